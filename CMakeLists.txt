@@ -1,0 +1,33 @@
+# palpate: a Drake-style systems framework and the tactile exploration system of Su et al. (2012).
+cmake_minimum_required(VERSION 3.22)
+project(palpate VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PALPATE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PALPATE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PalpateDependencies)   # find_package for everything, and the Simbody/SUNDIALS traps handled once
+include(PalpateTargets)        # palpate_add_library / palpate_add_test helpers
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+
+# One library per folder of the design card (systems/ has one per sub-folder).
+add_subdirectory(systems)
+add_subdirectory(plant)
+add_subdirectory(hardware)
+add_subdirectory(diagrams)
+add_subdirectory(examples)
+
+if(PALPATE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

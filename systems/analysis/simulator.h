@@ -1,0 +1,115 @@
+#pragma once
+// Simulator: advances a System (usually a Diagram) and its Context through time with a variable-step (or fixed-step)
+// integrator from systems/analysis/integrator.h, handling the diagram's events.
+//
+//   Simulator sim(*diagram, {.integrator = "arkode-erk", .rtol = 1e-6});
+//   sim.Initialize();
+//   sim.AdvanceTo(12.0);
+//
+// The step, as implemented in AdvanceTo (t is the current time, events of a kind run in declaration order):
+//
+//   Initialize():
+//     run initialization updates; t_k of every periodic event = offset + k*period for the smallest k with t_k >= t
+//     integrator.Initialize(x = context's contiguous continuous state, in place)
+//   loop while t < t_final:
+//     1. discrete updates due at t (periodic events whose t_k == t, all reading the same state; committed together)
+//        if any of them changed what the derivatives read (compiled-model analysis) -> integrator.Restart(t)
+//     2. per-step discrete updates (same restart rule)
+//     3. t_next = min(next timed event that RESTARTS, t_final); t_sample = min(next timed event, t_next)
+//        integrate toward t_sample without passing t_next (tout = t_sample, tstop = t_next): events that only
+//        read the state (samplers, loggers) get x(t_sample) from the integrator's dense output and cost no restart
+//        if a witness crossed first: t = t_root, run its handler (unrestricted update), integrator.Restart(t)
+//     4. publishes due at t (periodic publishes with t_k == t, then per-step publishes)
+//   Periodic event times are computed as offset + k*period from integer k: they never drift.
+//
+// Failure: an integrator failure, or a NaN/Inf in the derivatives, throws std::runtime_error naming the time, the
+// system and the state component (for NaNs) and the integrator's message.
+//
+// Optional real-time pacing: with realtime_rate > 0 the simulator sleeps so simulated time advances at most that
+// many times faster than wall time.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "systems/analysis/integrator.h"
+#include "systems/framework/context.h"
+#include "systems/framework/system.h"
+
+namespace palpate {
+
+struct SimulatorOptions {
+  std::string integrator = "arkode-erk";  ///< see IntegratorNames()
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  std::vector<double> atol_per_state;
+  double max_step = 0.0;
+  double initial_step = 0.0;
+  double fixed_step = 1e-3;  ///< for "euler" and "rk4"
+  double realtime_rate = 0.0;  ///< 0: as fast as possible
+};
+
+struct SimulatorStats {
+  std::int64_t steps = 0;
+  std::int64_t rhs_evals = 0;
+  std::int64_t jacobian_evals = 0;
+  std::int64_t rejected_steps = 0;
+  std::int64_t integrator_restarts = 0;
+  std::int64_t discrete_updates = 0;    ///< periodic discrete-update events run
+  std::int64_t periodic_publishes = 0;
+  std::int64_t per_step_events = 0;
+  std::int64_t witness_events = 0;
+  std::int64_t advance_calls = 0;      ///< calls into the integrator
+  double wall_s = 0.0;
+};
+
+class Simulator {
+ public:
+  /// Creates its own default context for system.
+  explicit Simulator(const System& system, SimulatorOptions options = {});
+  Simulator(const System& system, std::unique_ptr<Context> context, SimulatorOptions options = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  Context& context() { return *context_; }
+  const Context& context() const { return *context_; }
+  const SimulatorOptions& options() const { return options_; }
+  double time() const { return context_->time(); }
+
+  /// Runs initialization events and starts the integrator at the context's time. AdvanceTo calls it if needed.
+  void Initialize();
+  /// Advances to t_final (>= time()), handling every event on the way. Throws on failure (see above).
+  void AdvanceTo(double t_final);
+
+  /// Steps, right-hand sides, Jacobians, rejected steps (from the integrator) and events of each kind.
+  SimulatorStats stats() const;
+  const Integrator& integrator() const { return *integrator_; }
+
+ private:
+  class DiagramOde;
+  void ScheduleEvents();
+  void RunDueUpdates(double t);
+  void RunDuePublishes(double t);
+  void PaceToRealTime();
+
+  const System& system_;
+  std::unique_ptr<Context> context_;
+  SimulatorOptions options_;
+  std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<DiagramOde> ode_;
+  bool initialized_ = false;
+  SimulatorStats stats_;
+
+  // Periodic events: the next index k of each (time = offset + k * period), preallocated scratch lists.
+  std::vector<std::int64_t> next_k_;
+  std::vector<EventRef> due_;
+  std::vector<int> roots_;
+  std::vector<CrossingDirection> directions_;
+  double wall_start_ = 0.0;
+  double sim_start_ = 0.0;
+  std::uint64_t stamp_after_step_ = 0;
+};
+
+}  // namespace palpate

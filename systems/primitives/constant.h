@@ -1,0 +1,28 @@
+#pragma once
+#include "systems/framework/leaf_system.h"
+
+namespace palpate {
+
+/// A constant vector source.
+///
+///   Constant:  (no inputs) -> [ y ]
+/// The value is a numeric parameter ("value"), so a context can change it without rebuilding the diagram.
+class Constant final : public LeafSystem {
+ public:
+  explicit Constant(const Eigen::VectorXd& value);
+};
+
+/// A constant of any C++ type, on an abstract output port "y".
+template <typename T>
+class AbstractConstant final : public LeafSystem {
+ public:
+  explicit AbstractConstant(T value) : value_(std::move(value)) {
+    DeclareAbstractOutputPort<T>("y", value_, [this](const LeafContext&, T* out) { *out = value_; },
+                                 Dependencies::None());
+  }
+
+ private:
+  T value_;
+};
+
+}  // namespace palpate

@@ -1,0 +1,23 @@
+include(GoogleTest)
+# Test support: a global allocation counter (operator new replaced) and paths. An OBJECT library, so every test
+# program gets the replacement operator new linked in.
+add_library(palpate_test_support OBJECT support/alloc_counter.cc)
+target_include_directories(palpate_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(palpate_test_support PUBLIC GTest::gtest)
+
+palpate_add_test(DIR framework DEPS palpate_framework palpate_primitives)
+palpate_add_test(DIR primitives DEPS palpate_primitives)
+palpate_add_test(DIR analysis/integrators DEPS palpate_integrators palpate::simbody)
+palpate_add_test(DIR analysis DEPS palpate_analysis palpate_primitives palpate::simbody)
+palpate_add_test(DIR robot DEPS palpate_robot orocos-kdl)
+palpate_add_test(DIR sensors DEPS palpate_sensors palpate_analysis palpate_primitives)
+palpate_add_test(DIR controllers DEPS palpate_controllers palpate_primitives palpate_analysis)
+palpate_add_test(DIR perception DEPS palpate_perception)
+palpate_add_test(DIR plant DEPS palpate_plant palpate_analysis orocos-kdl)
+palpate_add_test(DIR hardware DEPS palpate_hardware palpate_hardware_emulated)
+palpate_add_test(DIR diagrams DEPS palpate_diagrams)
+palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_hardware_emulated)
+
+if(PALPATE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
