@@ -95,7 +95,7 @@ std::string DotId(const System* s) { return fmt::format("s{}", reinterpret_cast<
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<' || c == '>' || c == '{' || c == '}' || c == '|' || c == '"') out += '\\';
+    if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out;
@@ -103,15 +103,32 @@ std::string Escape(const std::string& text) {
 
 void EmitNode(const System& s, std::ostringstream& os, const std::string& indent);
 
-// A leaf: a record node {inputs | name | outputs}. A diagram: a cluster with its ports as small nodes.
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+// A leaf: an HTML-like table [inputs | name | outputs] with one PORT per port (Graphviz loses edges between record
+// nodes inside clusters, so records are not used).
 void EmitLeaf(const System& s, std::ostringstream& os, const std::string& indent) {
-  os << indent << DotId(&s) << " [shape=record, label=\"{{";
+  os << indent << DotId(&s)
+     << " [shape=plaintext, label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\"><TR><TD>"
+        "<TABLE BORDER=\"0\" CELLSPACING=\"0\">";
   for (int i = 0; i < s.num_input_ports(); ++i)
-    os << (i ? "|" : "") << "<u" << i << "> " << Escape(s.input_description(i).name);
-  os << "}|" << Escape(s.name()) << "|{";
+    os << "<TR><TD PORT=\"u" << i << "\">" << HtmlEscape(s.input_description(i).name) << "</TD></TR>";
+  if (s.num_input_ports() == 0) os << "<TR><TD> </TD></TR>";
+  os << "</TABLE></TD><TD><B>" << HtmlEscape(s.name()) << "</B></TD><TD><TABLE BORDER=\"0\" CELLSPACING=\"0\">";
   for (int i = 0; i < s.num_output_ports(); ++i)
-    os << (i ? "|" : "") << "<y" << i << "> " << Escape(s.output_description(i).name);
-  os << "}}\"];\n";
+    os << "<TR><TD PORT=\"y" << i << "\">" << HtmlEscape(s.output_description(i).name) << "</TD></TR>";
+  if (s.num_output_ports() == 0) os << "<TR><TD> </TD></TR>";
+  os << "</TABLE></TD></TR></TABLE>>];\n";
 }
 
 std::string InputEndpoint(const InputPort& p) {

@@ -19,6 +19,13 @@ struct SkinMesh {
   Eigen::VectorXd area;       ///< patch area on the core surface (m^2)
   Eigen::VectorXd outer_area; ///< patch area on the undeformed outer skin surface (m^2), where objects press; larger
                               ///< than `area` on the curved parts (empty: taken equal to `area`)
+  /// Optional sub-patch quadrature on the outer skin, with which the contact integrates partial contact of a patch:
+  /// column/entry i * quadrature_points + j is point j of patch i: its offset from the patch's outer point (m,
+  /// frame B), its outer-skin normal, and its weight (the weights of a patch sum to 1). 0 points: one per patch.
+  int quadrature_points = 0;
+  Eigen::Matrix3Xd quadrature_offset;
+  Eigen::Matrix3Xd quadrature_normal;
+  Eigen::VectorXd quadrature_weight;
   double fluid_gap = 1.0e-3;  ///< undeformed fluid gap g0 between skin and core (m)
   double skin_thickness = 0.6e-3;  ///< elastomer thickness over the gap (m); g0 + this = outer radius - core radius
 };

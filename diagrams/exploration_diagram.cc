@@ -1,0 +1,191 @@
+#include "diagrams/exploration_diagram.h"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "diagrams/force_plate_calibration.h"
+#include "plant/materials.h"
+#include "systems/framework/diagram_builder.h"
+#include "systems/robot/dh_robot_model.h"
+#include "systems/robot/wam_parameters.h"
+
+namespace palpate {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+// The undeformed skin lies this far outside the core's facet (the 1.6 mm skin-and-fluid layer).
+constexpr double kSkinLayer = 1.6e-3;
+}  // namespace
+
+ExplorationGeometry MakeExplorationGeometry(const Scenario& s) {
+  ExplorationGeometry g;
+  g.X_WP_nominal = WamPressingFacetPose();
+  const Eigen::Vector3d p = g.X_WP_nominal.translation();
+  // The object's surface: surface_gap below the undeformed skin, turned by A about x_W then B about y_W (about the
+  // point under the facet), then moved by the offset in the horizontal plane.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(s.tilt_deg[1] * kDeg, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(s.tilt_deg[0] * kDeg, Eigen::Vector3d::UnitX()))
+                                .matrix();
+  g.X_WO = Eigen::Isometry3d::Identity();
+  g.X_WO.linear() = R;
+  g.X_WO.translation() = Eigen::Vector3d(p.x() + s.offset_mm[0] * 1e-3, p.y() + s.offset_mm[1] * 1e-3,
+                                         p.z() - kSkinLayer - s.surface_gap_mm * 1e-3);
+  // The approach pose: 10 mm above the nominal pose, facet facing straight down. The arm sags under gravity by
+  // about 8 mm there (the cable springs; the encoders cannot see it), so the true gap at the end of the reach is
+  // about 10 + surface_gap - 8 mm, plus or minus what tilts and offsets change under the facet.
+  g.X_WP_approach = g.X_WP_nominal;
+  g.X_WP_approach.translation().z() += 10e-3;
+  return g;
+}
+
+Material ScenarioMaterial(const Scenario& s) {
+  if (s.modulus_MPa > 0) return MaterialFromModulus(s.modulus_MPa, fmt::format("E={}MPa", s.modulus_MPa));
+  return MaterialByName(s.material);
+}
+
+std::shared_ptr<CompliantObject> MakeObject(const Scenario& s, const Eigen::Isometry3d& X_WO) {
+  ValidateScenario(s);
+  const Material m = ScenarioMaterial(s);
+  const std::string& o = s.object;
+  const double thickness = s.thickness_mm * 1e-3;
+  if (o == "slab") {
+    if (m.name == "aluminum") return std::make_shared<AluminumPlate>(X_WO, thickness);
+    return std::make_shared<CompliantSlab>(m, X_WO, thickness);
+  }
+  if (o.rfind("sphere:", 0) == 0) {
+    const double r = std::stod(o.substr(7)) * 1e-3;
+    Eigen::Isometry3d X = X_WO;  // the sphere's centre lies one radius below the surface point
+    X.translation() -= X_WO.linear().col(2) * r;
+    return std::make_shared<CompliantSphere>(m, r, X);
+  }
+  if (o.rfind("cylinder:", 0) == 0) {
+    const double r = std::stod(o.substr(9)) * 1e-3;
+    Eigen::Isometry3d X = X_WO;
+    X.translation() -= X_WO.linear().col(2) * r;
+    return std::make_shared<CompliantCylinder>(m, r, X);
+  }
+  // lump:R:D
+  const std::size_t second = o.find(':', 5);
+  const double r = std::stod(o.substr(5, second - 5)) * 1e-3;
+  const double d = std::stod(o.substr(second + 1)) * 1e-3;
+  return std::make_shared<SlabWithBuriedLump>(m, r, d, Eigen::Vector2d::Zero(), X_WO);
+}
+
+ExplorationControllerConfig MakeControllerConfig(const Scenario& s, const ExplorationGeometry& g) {
+  ExplorationControllerConfig c;
+  c.rate_hz = s.control_rate_hz;
+  c.supervisor.approach_pose = g.X_WP_approach;
+  c.supervisor.target_force_N = s.target_force_N;
+  c.supervisor.force_rate_N_per_s = s.force_rate_N_per_s;
+  c.supervisor.hold_duration_s = s.hold_s;
+  c.supervisor.reach_duration_s = 1.5;
+  c.supervisor.approach_speed = 0.01;
+  c.servo.pitch_step = s.servo_step_deg * kDeg;
+  c.servo.roll_step = s.servo_step_deg * kDeg;
+  c.servo.deadband_counts = s.servo_deadband_counts;
+  c.force.K_I = Eigen::Vector3d::Constant(s.force_ki);
+  return c;
+}
+
+ForceCalibration SensorCalibration(const Scenario& s) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::uint64_t, int>, ForceCalibration> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(s.seed, s.patches);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  ForcePlateSetup setup;
+  setup.sensor.seed = s.seed;
+  setup.mesh.num_patches = s.patches;
+  ForceCalibration cal = CalibrateOnSimulatedForcePlate(setup);
+  cache[key] = cal;
+  return cal;
+}
+
+std::unique_ptr<Diagram> BuildControllerForDeployment(const Scenario& s, std::shared_ptr<const RobotModel>* model) {
+  auto robot = std::make_shared<DhRobotModel>(DefaultWamConfig());
+  if (model) *model = robot;
+  return MakeExplorationController(MakeControllerConfig(s, MakeExplorationGeometry(s)), robot);
+}
+
+ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string& trace_csv) {
+  ValidateScenario(s);
+  ExplorationDiagram e;
+  e.geometry = MakeExplorationGeometry(s);
+  e.calibration = SensorCalibration(s);
+
+  WamBioTacPlantConfig plant_config;
+  plant_config.object = MakeObject(s, e.geometry.X_WO);
+  plant_config.mesh.num_patches = s.patches;
+  // Start about 4 cm above the nominal pose: the reach brings the facet to the approach pose.
+  plant_config.q0 = WamPressingPose();
+  plant_config.q0[1] -= 0.04;
+  plant_config.q0[3] -= 0.06;
+
+  DiagramBuilder b;
+  auto& plant = b.AddSystem<WamBioTacPlant>("plant", plant_config);
+  BioTacSensorModelConfig sensor_config;
+  sensor_config.seed = s.seed;
+  auto& sensor = b.AddSystem<BioTacSensor>("biotac", sensor_config, plant.skin_mesh());
+  ForceEstimatorConfig estimator_config;
+  estimator_config.calibration = e.calibration;
+  auto& estimator = b.AddSystem<ForceEstimatorSystem>("force_estimator", estimator_config);
+  std::shared_ptr<const RobotModel> robot;
+  auto& controller = b.AddSystem(BuildControllerForDeployment(s, &robot), "controller");
+  e.robot_model = robot;
+  ExplorationTraceOptions trace_options;
+  trace_options.rate_hz = s.trace_rate_hz;
+  trace_options.csv_path = trace_csv;
+  auto& trace = b.AddSystem<ExplorationTrace>("trace", trace_options, robot);
+
+  b.Connect(plant.skin_state(), sensor.skin_state());
+  b.Connect(sensor.frame(), estimator.frame());
+  b.Connect(sensor.frame(), controller.input("frame"));
+  b.Connect(estimator.force_P(), controller.input("force"));
+  b.Connect(plant.encoders(), controller.input("encoders"));
+  b.Connect(controller.output("torque"), plant.torque());
+
+  // The contact normal (truth) for the trace's tilt error, from the plant's contact summary.
+  class ContactNormal final : public LeafSystem {
+   public:
+    ContactNormal() {
+      DeclareAbstractInputPort<SkinContactResult>("contact");
+      DeclareVectorOutputPort(
+          "normal_W", 3,
+          [this](const LeafContext& c, VectorRef y) {
+            y = EvalAbstractInput<SkinContactResult>(c, 0).contact_normal_W;
+          },
+          Dependencies::AllInputs());
+    }
+  };
+  auto& normal = b.AddSystem<ContactNormal>("contact_normal");
+  b.Connect(plant.contact(), normal.input("contact"));
+  b.Connect(sensor.frame(), trace.input("frame"));
+  b.Connect(plant.encoders(), trace.input("encoders"));
+  b.Connect(estimator.force_P(), trace.input("force_P_est"));
+  b.Connect(estimator.force_B(), trace.input("force_B_est"));
+  b.Connect(controller.output("phase"), trace.input("phase"));
+  b.Connect(controller.output("stop_reason"), trace.input("stop_reason"));
+  b.Connect(controller.output("angles"), trace.input("servo_angles"));
+  b.Connect(plant.contact_wrench_B(), trace.input("contact_wrench_B"));
+  b.Connect(plant.object_indentation(), trace.input("object_indentation"));
+  b.Connect(normal.output("normal_W"), trace.input("contact_normal_W"));
+
+  e.plant = &plant;
+  e.sensor = &sensor;
+  e.estimator = &estimator;
+  e.controller = &controller;
+  e.trace = &trace;
+  e.diagram = b.Build("exploration");
+  // reach + approach (gap + 4 mm at 1 cm/s, plus a margin for tilts and offsets) + ramp + hold.
+  const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / 0.01;
+  e.duration_s = s.duration_s > 0 ? s.duration_s
+                                   : std::min(40.0, 1.5 + approach + s.target_force_N / s.force_rate_N_per_s +
+                                                        2.0 + s.hold_s);
+  return e;
+}
+
+}  // namespace palpate

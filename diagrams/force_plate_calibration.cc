@@ -1,0 +1,114 @@
+#include "diagrams/force_plate_calibration.h"
+
+#include <cmath>
+
+#include "plant/compliant_object.h"
+#include "plant/materials.h"
+#include "systems/sensors/calibration.h"
+
+namespace palpate {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Facet normal z_P = (0.5, 0, -0.866) in B turned onto -z_W: R_WB = Ry(30 deg).
+Eigen::Matrix3d FacetDownRotation() { return Eigen::AngleAxisd(kPi / 6.0, Eigen::Vector3d::UnitY()).matrix(); }
+
+// The pose of B that puts the facet's outer skin `depth` below the plate's surface z = 0, shifted tangentially.
+Eigen::Isometry3d PoseAtDepth(double depth, double layer) {
+  const Eigen::Vector3d p_BP(3.031e-3, 0.0, -3.330e-3);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = FacetDownRotation();
+  const Eigen::Vector3d p_P = X_WB.linear() * p_BP;
+  X_WB.translation() = Eigen::Vector3d(-p_P.x(), -p_P.y(), -depth + layer - p_P.z());
+  return X_WB;
+}
+
+}  // namespace
+
+BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const ForcePlateSetup& setup) {
+  BioTacCoreGeometry core;
+  auto mesh = core.MakeSkinMesh(setup.mesh);
+  SkinContact contact(mesh, setup.contact);
+  AluminumPlate plate;
+  SkinState skin;
+  skin.Resize(mesh);
+  SkinContactResult result;
+  auto ws = contact.MakeWorkspace();
+  BioTacSensorModel sensor(setup.sensor, mesh);
+  const double layer = core.layer_thickness();
+  const double mu = plate.material().friction_dynamic;
+
+  // Depth for a given normal force: bisection on the quasi-static contact (monotone in depth).
+  auto force_at = [&](double depth) {
+    contact.Evaluate(PoseAtDepth(depth, layer), Vector6d::Zero(), plate, Eigen::Vector3d::Zero(), &ws, &skin, &result);
+    return result.normal_force;
+  };
+  auto depth_for = [&](double force) {
+    double lo = 0.0, hi = 3.0e-3;
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (force_at(mid) < force ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const Eigen::Matrix3d R_WB = FacetDownRotation();
+  const Eigen::Vector3d x_P_W = R_WB * Eigen::Vector3d(0, 1, 0);        // x_P = y_B
+  const Eigen::Vector3d y_P_W = R_WB * Eigen::Vector3d(0.866, 0, 0.5);  // y_P
+  Eigen::Vector2d dir = protocol.slide_direction_P.normalized();
+  const Eigen::Vector3d slide_W = dir.x() * x_P_W + dir.y() * y_P_W;
+
+  BioTacRecording rec;
+  rec.has_force_ref = true;
+  rec.source = "simulated force plate: " + protocol.name;
+  const double dt = 0.01;
+  const int frames = static_cast<int>(std::round((protocol.rest_s + protocol.cycles * protocol.cycle_s) / dt));
+  for (int f = 0; f < frames; ++f) {
+    const double t = f * dt;
+    double force = 0.0, slide = 0.0;
+    if (t >= protocol.rest_s) {
+      const double phase = std::fmod(t - protocol.rest_s, protocol.cycle_s) / protocol.cycle_s;  // 0..1
+      double shape = 0.5 - 0.5 * std::cos(2 * kPi * phase);
+      if (protocol.staircase) shape = std::floor(shape * 5.0 + 0.5) / 5.0;
+      const int cycle = static_cast<int>((t - protocol.rest_s) / protocol.cycle_s);
+      force = protocol.max_force_N * shape * (0.6 + 0.4 * ((cycle % 3) / 2.0));
+      slide = std::sin(4 * kPi * phase) * protocol.slide_fraction;  // back and forth within each press
+    }
+    const double depth = force > 0.02 ? depth_for(force) : -1e-3;
+    const Eigen::Isometry3d X_WB = PoseAtDepth(depth, layer);
+    // Prescribed skin shear: the tangential force is k_t |xi| (below friction by slide_fraction).
+    const double N = force > 0.02 ? force_at(depth) : 0.0;
+    const Eigen::Vector3d xi_W = slide_W * (slide * mu * N / setup.contact.shear_stiffness);
+    const Eigen::Vector3d xi_B = X_WB.linear().transpose() * xi_W;
+    contact.Evaluate(X_WB, Vector6d::Zero(), plate, xi_B, &ws, &skin, &result);
+    for (int k = 0; k < 22; ++k) sensor.SamplePressure(t + k * dt / 22.0, skin);
+    BioTacFrame frame;
+    sensor.MakeFrame(t, skin, &frame);
+    BioTacRecordingRow row = BioTacRecordingRow::FromFrame(frame);
+    row.t = t;
+    // The plate reads the force the fingertip applies to it: minus the force on the BioTac, in B.
+    row.F_ref = -(X_WB.linear().transpose() * result.F_B_W.tail<3>());
+    rec.rows.push_back(row);
+  }
+  return rec;
+}
+
+ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup) {
+  // Slides along x_P load y_B, slides along y_P load x_B: one recording of both motions, fitted at once.
+  ForcePlateProtocol protocol;
+  BioTacRecording rec = SimulateForcePlate(protocol, setup);
+  protocol.slide_direction_P = Eigen::Vector2d(0.0, 1.0);
+  protocol.rest_s = 0.0;
+  const BioTacRecording second = SimulateForcePlate(protocol, setup);
+  const double t0 = rec.rows.back().t + 0.01;
+  for (BioTacRecordingRow row : second.rows) {
+    row.t += t0;
+    rec.rows.push_back(row);
+  }
+  ForceCalibration cal = ForceCalibrationFit::Fit(rec);
+  cal.fitted_from = "simulated force plate (diagrams/force_plate_calibration.cc), sensor seed " +
+                    std::to_string(setup.sensor.seed);
+  return cal;
+}
+
+}  // namespace palpate

@@ -1,0 +1,45 @@
+#pragma once
+// The seed paper's force-plate calibration (FORCE EXTRACTION, Figure 4), simulated: the fingertip, with no arm, is
+// pressed and slid by a prescribed motion over a rigid plate with its facet parallel to the plate; the BioTac model
+// reports frames and the plate reports the true force. The result is a recording with reference forces, from which
+// ForceCalibrationFit fits the estimator's scales S, as the paper did on its ATMI force plate.
+
+#include <memory>
+#include <string>
+
+#include "plant/biotac_core_geometry.h"
+#include "plant/skin_contact.h"
+#include "systems/sensors/biotac_recording.h"
+#include "systems/sensors/biotac_sensor_model.h"
+#include "systems/sensors/force_estimator.h"
+
+namespace palpate {
+
+/// A press-and-slide motion: `cycles` presses to max_force_N (through the plate's depth), each with a tangential
+/// slide of the skin along `slide_direction_P` (x_P, y_P components) up to slide_fraction of friction.
+struct ForcePlateProtocol {
+  double max_force_N = 12.0;
+  int cycles = 3;
+  double cycle_s = 4.0;
+  double slide_fraction = 0.6;               ///< tangential force reached, as a fraction of mu N
+  Eigen::Vector2d slide_direction_P{1.0, 0.0};
+  double rest_s = 0.6;                       ///< out of contact at the start (the tare)
+  bool staircase = false;                    ///< hold the depth in steps instead of a smooth press
+  std::string name = "press-slide";
+};
+
+struct ForcePlateSetup {
+  SkinMeshOptions mesh;
+  SkinContactOptions contact;
+  BioTacSensorModelConfig sensor;
+};
+
+/// Simulates the protocol and returns the recording (100 Hz frames, F_ref = force the fingertip applies to the plate
+/// in the sensor frame B).
+BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const ForcePlateSetup& setup);
+
+/// Fits S on the default protocol for this sensor (its seed fixes its resting values); what a user would do once
+/// per sensor. Deterministic.
+ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup);
+
+}  // namespace palpate

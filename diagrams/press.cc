@@ -1,0 +1,200 @@
+#include "diagrams/press.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "systems/controllers/exploration_supervisor.h"
+
+namespace palpate {
+namespace {
+
+constexpr double kPress = 2.0, kHold = 3.0;
+
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const PressSummary& s) {
+  nlohmann::json j;
+  j["material"] = s.material;
+  j["object"] = s.object;
+  j["modulus_MPa"] = s.modulus_MPa;
+  j["tilt_deg"] = {s.tilt_deg[0], s.tilt_deg[1]};
+  j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
+  j["target_force_N"] = s.target_force_N;
+  j["reached_target"] = s.reached_target;
+  j["time_to_target_s"] = s.time_to_target_s;
+  j["contact_time_s"] = s.contact_time_s;
+  j["hold"] = {{"normal_force_true_N", s.hold.normal_force_true_N},
+               {"normal_force_est_N", s.hold.normal_force_est_N},
+               {"lateral_force_true_N", s.hold.lateral_force_true_N},
+               {"axial_tangential_true_N", s.hold.axial_tangential_true_N},
+               {"facet_tilt_error_deg", s.hold.facet_tilt_error_deg},
+               {"duration_s", s.hold.duration_s}};
+  j["indentation_encoder_mm"] = s.indentation_encoder_mm;
+  j["indentation_encoder_at_5N_mm"] = s.indentation_encoder_at_5N_mm;
+  j["object_indentation_true_mm"] = s.object_indentation_true_mm;
+  j["pdc_rise_counts"] = s.pdc_rise_counts;
+  j["e17_drop_counts"] = s.e17_drop_counts;
+  j["e7_10_drop_counts"] = s.e7_10_drop_counts;
+  j["compliance_index"] = s.compliance_index;
+  j["final_phase"] = s.final_phase;
+  j["stop_reason"] = s.stop_reason;
+  j["sim"] = {{"simulated_s", s.sim.simulated_s}, {"wall_s", s.sim.wall_s},
+              {"realtime_factor", s.sim.realtime_factor}, {"integrator", s.sim.integrator},
+              {"steps", s.sim.steps}, {"rhs_evals", s.sim.rhs_evals}, {"rejected_steps", s.sim.rejected_steps},
+              {"restarts", s.sim.restarts}};
+  return j;
+}
+
+PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
+  PressSummary p;
+  p.material = s.modulus_MPa > 0 ? fmt::format("E={}MPa", s.modulus_MPa) : s.material;
+  p.object = s.object;
+  p.modulus_MPa = s.modulus_MPa > 0 ? s.modulus_MPa : ScenarioMaterial(s).youngs_modulus * 1e-6;
+  p.tilt_deg[0] = s.tilt_deg[0];
+  p.tilt_deg[1] = s.tilt_deg[1];
+  p.offset_mm[0] = s.offset_mm[0];
+  p.offset_mm[1] = s.offset_mm[1];
+  p.target_force_N = s.target_force_N;
+  if (rows.empty()) return p;
+  p.final_phase = PhaseName(rows.back().phase);
+  p.stop_reason = StopReasonName(rows.back().stop_reason);
+
+  // Resting levels: the frames of the first 0.5 s (before the reach ends, far from the object).
+  int rest_n = 0;
+  double pdc_rest = 0, e17_rest = 0, e710_rest = 0;
+  for (const TraceRow& r : rows) {
+    if (r.t > 0.5) break;
+    if (r.frame.sequence == 0) continue;  // no frame yet
+    pdc_rest += r.frame.pdc;
+    e17_rest += r.frame.E(17);
+    e710_rest += 0.25 * (r.frame.E(7) + r.frame.E(8) + r.frame.E(9) + r.frame.E(10));
+    ++rest_n;
+  }
+  if (rest_n > 0) {
+    pdc_rest /= rest_n;
+    e17_rest /= rest_n;
+    e710_rest /= rest_n;
+  }
+  // Contact: the first row in press.
+  int contact = -1;
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
+    if (rows[i].phase >= kPress && rows[i].phase <= kHold + 0.5) {
+      contact = i;
+      break;
+    }
+  if (contact < 0) return p;
+  p.contact_time_s = rows[contact].t;
+  const Eigen::Vector3d p0 = rows[contact].p_WP_encoders;
+  const Eigen::Vector3d n0 = rows[contact].z_P_encoders;
+  for (int i = contact; i < static_cast<int>(rows.size()); ++i) {
+    if (p.time_to_target_s < 0 && rows[i].F_est_P.z() >= 0.98 * s.target_force_N)
+      p.time_to_target_s = rows[i].t - p.contact_time_s;
+    if (p.indentation_encoder_at_5N_mm == 0 && rows[i].F_est_P.z() >= 5.0)
+      p.indentation_encoder_at_5N_mm = (rows[i].p_WP_encoders - p0).dot(n0) * 1e3;
+  }
+  // Hold window: the last second of the hold phase.
+  int hold_end = -1;
+  for (int i = static_cast<int>(rows.size()) - 1; i >= 0; --i)
+    if (std::abs(rows[i].phase - kHold) < 0.5) {
+      hold_end = i;
+      break;
+    }
+  if (hold_end < 0) return p;
+  int hold_begin = hold_end;
+  while (hold_begin > 0 && std::abs(rows[hold_begin - 1].phase - kHold) < 0.5 &&
+         rows[hold_end].t - rows[hold_begin - 1].t <= 1.0 + 1e-9)
+    --hold_begin;
+  const int n = hold_end - hold_begin + 1;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  double pdc = 0, e17 = 0, e710 = 0;
+  for (int i = hold_begin; i <= hold_end; ++i) {
+    const TraceRow& r = rows[i];
+    p.hold.normal_force_true_N += r.F_true_P.z() / n;
+    p.hold.normal_force_est_N += r.F_est_P.z() / n;
+    p.hold.lateral_force_true_N += r.F_true_P.x() / n;
+    p.hold.axial_tangential_true_N += r.F_ref_B.x() / n;
+    p.hold.facet_tilt_error_deg += r.tilt_error_deg / n;
+    p.object_indentation_true_mm += r.object_indentation_max * 1e3 / n;
+    pos += r.p_WP_encoders / n;
+    pdc += static_cast<double>(r.frame.pdc) / n;
+    e17 += static_cast<double>(r.frame.E(17)) / n;
+    e710 += 0.25 * (r.frame.E(7) + r.frame.E(8) + r.frame.E(9) + r.frame.E(10)) / n;
+  }
+  p.hold.duration_s = rows[hold_end].t - rows[hold_begin].t;
+  p.indentation_encoder_mm = (pos - p0).dot(n0) * 1e3;
+  p.pdc_rise_counts = pdc - pdc_rest;
+  p.e17_drop_counts = e17_rest - e17;
+  p.e7_10_drop_counts = e710_rest - e710;
+  p.reached_target = std::abs(p.hold.normal_force_est_N - s.target_force_N) <= 0.5;
+  // A first compliance index (issue 7; systems/perception refines it): the spread of deformation to the lateral
+  // electrode E17 relative to the facet electrodes (the paper's Figure 11) times the indentation per newton
+  // (Figure 9). Both grow with softness; the product keeps the order where one of them saturates.
+  const double spread = p.e7_10_drop_counts > 1 ? p.e17_drop_counts / p.e7_10_drop_counts : 0.0;
+  const double yield = std::max(0.0, p.indentation_encoder_mm) / std::max(1.0, p.hold.normal_force_est_N);
+  p.compliance_index = spread * yield;
+  return p;
+}
+
+PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressProgress& progress) {
+  std::string trace_path;
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    trace_path = (std::filesystem::path(out_dir) / "trace.csv").string();
+  }
+  ExplorationDiagram e = BuildExplorationDiagram(s, trace_path);
+  SimulatorOptions options;
+  options.integrator = s.integrator;
+  options.rtol = s.rtol;
+  options.atol = s.atol;
+  options.max_step = s.max_step;
+  Simulator sim(*e.diagram, options);
+  const double wall0 = WallNow();
+  double last_report = wall0;
+  PressResult result;
+  try {
+    sim.Initialize();
+    for (double t = 0.25; ; t += 0.25) {
+      const double target = std::min(t, e.duration_s);
+      sim.AdvanceTo(target);
+      const auto& rows = e.trace->rows(sim.context());
+      // Stop early once the supervisor is done or stopped.
+      if (!rows.empty() && rows.back().phase >= 5.0 && target > 1.0) break;
+      if (progress && WallNow() - last_report > 1.0) {
+        progress(target, e.duration_s, WallNow() - wall0);
+        last_report = WallNow();
+      }
+      if (target >= e.duration_s) break;
+    }
+  } catch (...) {
+    e.trace->Flush(sim.context());
+    throw;
+  }
+  e.trace->Flush(sim.context());
+  result.rows = e.trace->rows(sim.context());
+  result.summary = Summarize(s, result.rows);
+  const SimulatorStats st = sim.stats();
+  result.summary.sim.simulated_s = sim.time();
+  result.summary.sim.wall_s = WallNow() - wall0;
+  result.summary.sim.realtime_factor = sim.time() / std::max(1e-9, result.summary.sim.wall_s);
+  result.summary.sim.integrator = s.integrator;
+  result.summary.sim.steps = st.steps;
+  result.summary.sim.rhs_evals = st.rhs_evals;
+  result.summary.sim.rejected_steps = st.rejected_steps;
+  result.summary.sim.restarts = st.integrator_restarts;
+  if (!out_dir.empty()) {
+    std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << ToJson(result.summary).dump(2)
+                                                                               << "\n";
+  }
+  return result;
+}
+
+}  // namespace palpate

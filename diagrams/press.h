@@ -1,0 +1,64 @@
+#pragma once
+// One press of the seed paper's experiment, simulated: build the exploration diagram from a Scenario, simulate it,
+// write DIR/trace.csv as it goes and DIR/summary.json at the end.
+
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "diagrams/exploration_diagram.h"
+#include "diagrams/scenario.h"
+#include "systems/analysis/simulator.h"
+
+namespace palpate {
+
+/// The fields of summary.json (see issue 7). Forces at hold are means over the last second of the hold (or all of
+/// it if shorter), in the facet frame P: normal = along z_P (what the controller regulates), lateral = along x_P
+/// (across the finger, the paper's "X force"), axial tangential = along x_B (the BioTac's long axis, the paper's
+/// ~4 N at 10 N from the 30-degree facet).
+struct PressSummary {
+  std::string material;
+  std::string object;
+  double modulus_MPa = 0;
+  double tilt_deg[2] = {0, 0};
+  double offset_mm[2] = {0, 0};
+  double target_force_N = 0;
+  bool reached_target = false;
+  double time_to_target_s = -1;  ///< from contact to 98% of the target (estimated force); -1 if never
+  double contact_time_s = -1;
+  struct Hold {
+    double normal_force_true_N = 0, normal_force_est_N = 0, lateral_force_true_N = 0, axial_tangential_true_N = 0;
+    double facet_tilt_error_deg = 0;
+    double duration_s = 0;
+  } hold;
+  double indentation_encoder_mm = 0;     ///< facet travel along its normal since contact, from the encoders
+  double indentation_encoder_at_5N_mm = 0;  ///< the same when the estimated force first reached 5 N
+  double object_indentation_true_mm = 0;
+  double pdc_rise_counts = 0, e17_drop_counts = 0, e7_10_drop_counts = 0;
+  double compliance_index = 0;  ///< see CompliancIndexFromSummary in press.cc
+  std::string final_phase, stop_reason;
+  struct Sim {
+    double simulated_s = 0, wall_s = 0, realtime_factor = 0;
+    std::string integrator;
+    long steps = 0, rhs_evals = 0, rejected_steps = 0, restarts = 0;
+  } sim;
+};
+
+nlohmann::json ToJson(const PressSummary& s);
+/// Summarizes trace rows (also used for traces of deployed presses).
+PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows);
+
+/// Progress callback: simulated time, total, wall seconds so far.
+using PressProgress = std::function<void(double t, double t_total, double wall_s)>;
+
+struct PressResult {
+  PressSummary summary;
+  std::vector<TraceRow> rows;
+};
+
+/// Runs one press. out_dir empty: nothing written. Throws std::runtime_error (with the time and block) if the
+/// simulation fails; the trace up to that point is on disk.
+PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressProgress& progress = nullptr);
+
+}  // namespace palpate

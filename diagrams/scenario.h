@@ -1,0 +1,67 @@
+#pragma once
+// Scenario: everything one simulated press depends on (the seed paper's setup by default), loadable from YAML
+// (diagrams/scenarios/*.yaml) and overridable from the command line. Errors name the file, line and field.
+//
+//   material: polyurethane_30a      # or modulus_MPa: 1.7 (a rubber given by modulus alone)
+//   object: slab                    # slab | sphere:R | cylinder:R (R in mm) | lump:R:D (rigid ball R mm at depth D)
+//   tilt_deg: [10, -5]              # A about the world's x axis, then B about its y axis
+//   offset_mm: [3, -2]              # moves the object in the horizontal plane
+//   target_force_N: 10
+//   seed: 1
+//   integrator: arkode-erk
+//   rtol: 1.0e-6
+//   ...                             # see Scenario's fields below for the rest
+
+#include <string>
+#include <vector>
+
+#include "systems/controllers/exploration_controller.h"
+
+namespace palpate {
+
+struct Scenario {
+  // The object (the world's secret: the controller is not told any of this).
+  std::string material = "polyurethane_30a";
+  double modulus_MPa = 0.0;           ///< > 0: a rubber of this Young's modulus instead of a named material
+  std::string object = "slab";        ///< slab | sphere:R | cylinder:R | lump:R:D  (mm)
+  double thickness_mm = 25.4;         ///< of slabs
+  double tilt_deg[2] = {0.0, 0.0};
+  double offset_mm[2] = {0.0, 0.0};
+  /// Depth of the object's surface below the skin at the nominal pressing pose (mm): the approach must find it.
+  double surface_gap_mm = 8.0;
+
+  // The press.
+  double target_force_N = 10.0;
+  double force_rate_N_per_s = 4.0;
+  double hold_s = 2.0;
+  double duration_s = 0.0;  ///< 0: until the hold ends (reach + approach + press + hold), with a limit of 40 s
+
+  // The sensor and the estimator.
+  std::uint64_t seed = 1;
+  int patches = 800;
+
+  // The simulation.
+  std::string integrator = "arkode-erk";
+  double rtol = 1e-5;
+  double atol = 1e-7;
+  double max_step = 0.0;
+  double trace_rate_hz = 100.0;  ///< rows of trace.csv per second (the BioTac's frame rate)
+
+  // The controller (ExplorationControllerConfig defaults, tuned in diagrams/exploration_diagram.cc).
+  double control_rate_hz = 500.0;
+  double servo_step_deg = 0.01;
+  double servo_deadband_counts = 4.0;
+  double force_ki = 10.0;
+
+  std::string source;  ///< where it came from (file name or "defaults"), for messages
+};
+
+/// Reads a scenario file; unknown keys, wrong types and bad values throw std::invalid_argument with
+/// "FILE:LINE: field 'x': what is wrong (allowed: ...)".
+Scenario LoadScenario(const std::string& path);
+/// Checks the values (names, ranges); throws std::invalid_argument naming the field and what is allowed.
+void ValidateScenario(const Scenario& s);
+/// The object shapes accepted by Scenario::object, for help texts.
+std::string ObjectSyntaxHelp();
+
+}  // namespace palpate

@@ -1,0 +1,45 @@
+#pragma once
+// The palpate program's subcommands beyond `press` and `graph` (examples/palpate/main.cc).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "diagrams/press.h"
+
+namespace palpate {
+
+/// Subcommands registered by other files: each adds its CLI11 subcommand and a function to run when it was chosen.
+class CommandRegistry {
+ public:
+  void Add(CLI::App* command, std::function<int()> run) { commands_.push_back({command, std::move(run)}); }
+  /// Runs the chosen one; returns its exit code (2 if none was chosen).
+  int Run() const {
+    for (const auto& c : commands_)
+      if (*c.first) return c.second();
+    return 2;
+  }
+
+ private:
+  std::vector<std::pair<CLI::App*, std::function<int()>>> commands_;
+};
+
+struct ExperimentOptions {
+  std::string out;
+  std::string integrator = "arkode-erk";
+  std::vector<std::string> materials;
+  int jobs = 0;  ///< 0: one per core
+};
+
+/// `palpate experiment`: the five materials, each from an orientation the controller does not know.
+int RunExperiment(const ExperimentOptions& options);
+/// One line per press: material, forces, indentation, PDC, E17, realtime factor.
+void PrintPressLine(const PressSummary& s);
+/// `palpate calibrate`, `palpate features` (examples/palpate/recording_commands.cc).
+void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry);
+/// `palpate deploy`, `palpate emulator` (examples/palpate/hardware_commands.cc).
+void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry);
+
+}  // namespace palpate

@@ -1,0 +1,91 @@
+// `palpate experiment`: the seed paper's experiment. Five materials, each pressed from an orientation and offset
+// the controller is not told, in parallel on the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
+// then DIR/results.md and results.csv (the table) and the figures DIR/fig05..fig11*.png (gnuplot).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "examples/palpate/commands.h"
+#include "examples/palpate/figures.h"
+
+namespace palpate {
+namespace {
+
+const std::vector<std::string> kMaterials = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
+                                             "polyurethane_30oo"};
+
+// Each material meets a different unknown pose (tilt A about x, B about y; offset in mm).
+struct Pose {
+  double tilt[2];
+  double offset[2];
+};
+const Pose kPoses[] = {{{6, -4}, {3, -2}}, {{-5, 7}, {-4, 3}}, {{8, 3}, {2, 5}}, {{-4, -6}, {-3, -4}},
+                       {{5, 5}, {4, 1}}};
+
+}  // namespace
+
+void PrintPressLine(const PressSummary& s) {
+  fmt::print("  {:<18} {:>6} F_est {:5.2f} N  F_true {:5.2f} N  lateral {:+5.2f} N  tilt err {:4.2f} deg  "
+             "indent {:5.2f} mm  PDC +{:4.0f}  E17 -{:4.0f}  E7-10 -{:4.0f}  index {:6.3f}  {:4.1f}x realtime  {}\n",
+             s.material, s.reached_target ? "ok" : "MISSED", s.hold.normal_force_est_N, s.hold.normal_force_true_N,
+             s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm, s.pdc_rise_counts,
+             s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index, s.sim.realtime_factor, s.stop_reason);
+  std::fflush(stdout);
+}
+
+int RunExperiment(const ExperimentOptions& options) {
+  const std::vector<std::string> materials = options.materials.empty() ? kMaterials : options.materials;
+  std::filesystem::create_directories(options.out);
+  std::vector<PressSummary> summaries(materials.size());
+  std::vector<std::string> errors(materials.size());
+  std::atomic<int> next{0}, done{0};
+  std::mutex print;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  fmt::print("palpate experiment: {} presses on {} cores into {}\n", materials.size(), jobs, options.out);
+  auto worker = [&] {
+    for (int i = next++; i < static_cast<int>(materials.size()); i = next++) {
+      Scenario s;
+      s.material = materials[i];
+      s.integrator = options.integrator;
+      const Pose& pose = kPoses[i % 5];
+      s.tilt_deg[0] = pose.tilt[0];
+      s.tilt_deg[1] = pose.tilt[1];
+      s.offset_mm[0] = pose.offset[0];
+      s.offset_mm[1] = pose.offset[1];
+      try {
+        summaries[i] = RunPress(s, (std::filesystem::path(options.out) / s.material).string()).summary;
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+      std::lock_guard<std::mutex> lock(print);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++done;
+      fmt::print("[{}/{}] {:.0f} s  ", done.load(), materials.size(), wall);
+      if (errors[i].empty())
+        PrintPressLine(summaries[i]);
+      else
+        fmt::print("{}: FAILED: {}\n", materials[i], errors[i]);
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+
+  WriteResultsTable(options.out, summaries, errors);
+  const int figures = DrawFigures(options.out, materials);
+  fmt::print("wrote {}/results.md, results.csv and {} figures\n", options.out, figures);
+  for (const auto& e : errors)
+    if (!e.empty()) return 1;
+  return 0;
+}
+
+}  // namespace palpate

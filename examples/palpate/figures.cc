@@ -1,0 +1,142 @@
+#include "examples/palpate/figures.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+namespace palpate {
+namespace {
+
+bool Monotone(const std::vector<double>& v, bool increasing) {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (increasing ? v[i] < v[i - 1] : v[i] > v[i - 1]) return false;
+  return true;
+}
+
+}  // namespace
+
+void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& presses,
+                       const std::vector<std::string>& errors) {
+  std::ofstream csv(std::filesystem::path(dir) / "results.csv");
+  csv << "material,modulus_MPa,tilt_A_deg,tilt_B_deg,offset_x_mm,offset_y_mm,reached_target,time_to_target_s,"
+         "normal_force_est_N,normal_force_true_N,lateral_force_true_N,axial_tangential_true_N,facet_tilt_error_deg,"
+         "indentation_encoder_mm,indentation_encoder_at_5N_mm,object_indentation_true_mm,pdc_rise_counts,"
+         "e17_drop_counts,e7_10_drop_counts,compliance_index,realtime_factor,integrator\n";
+  std::ofstream md(std::filesystem::path(dir) / "results.md");
+  md << "# palpate experiment: the seed paper's five materials\n\n"
+        "Each material was pressed to the target force from a surface pose the controller was not told.\n"
+        "Forces at hold (mean of the last second) in the facet frame; indentation from the drive-side encoders.\n\n"
+        "| material | E (MPa) | tilt (deg) | reached | t to target (s) | F est (N) | F true (N) | lateral (N) | "
+        "tilt err (deg) | indent (mm) | indent at 5 N (mm) | PDC rise | E17 drop | E7-10 drop | index | RT factor |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> t_target, indent5, pdc, e17, index;
+  for (std::size_t i = 0; i < presses.size(); ++i) {
+    const PressSummary& s = presses[i];
+    if (!errors[i].empty()) {
+      md << fmt::format("| {} | failed: {} |\n", s.material.empty() ? "?" : s.material, errors[i]);
+      continue;
+    }
+    csv << fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.1f},"
+                       "{:.1f},{:.1f},{:.4f},{:.2f},{}\n",
+                       s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1],
+                       s.reached_target, s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
+                       s.hold.lateral_force_true_N, s.hold.axial_tangential_true_N, s.hold.facet_tilt_error_deg,
+                       s.indentation_encoder_mm, s.indentation_encoder_at_5N_mm, s.object_indentation_true_mm,
+                       s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index,
+                       s.sim.realtime_factor, s.sim.integrator);
+    md << fmt::format("| {} | {:.3g} | {:.0f}, {:.0f} | {} | {:.2f} | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:.2f} | "
+                      "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.3f} | {:.1f}x |\n",
+                      s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.reached_target ? "yes" : "NO",
+                      s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
+                      s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm,
+                      s.indentation_encoder_at_5N_mm, s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts,
+                      s.compliance_index, s.sim.realtime_factor);
+    t_target.push_back(s.time_to_target_s);
+    indent5.push_back(s.indentation_encoder_at_5N_mm);
+    pdc.push_back(s.pdc_rise_counts);
+    e17.push_back(s.e17_drop_counts);
+    index.push_back(s.compliance_index);
+  }
+  auto yes = [](bool b) { return b ? "yes" : "no"; };
+  md << "\n## The paper's findings, from hard (aluminium) to soft (30 00)\n\n";
+  md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(Monotone(t_target, true)));
+  md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(Monotone(indent5, true)));
+  md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Monotone(pdc, true)));
+  md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Monotone(e17, true)));
+  md << fmt::format("- the compliance index orders all five: {}\n", yes(Monotone(index, true)));
+}
+
+int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {
+  namespace fs = std::filesystem;
+  std::string traces;
+  std::string example;  // the press for the single-press figures (5 and 6): the paper's "compliant surface"
+  for (const auto& m : materials)
+    if (fs::exists(fs::path(dir) / m / "trace.csv")) {
+      if (example.empty() || m == "polyurethane_30a") example = m;
+    }
+  if (example.empty()) return 0;
+  const fs::path script = fs::path(dir) / "figures.gp";
+  std::ofstream gp(script);
+  gp << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset key outside right\n";
+  gp << "set terminal pngcairo size 1400,900 font ',10'\n";
+  auto multi = [&](const std::string& file, const std::string& y, const std::string& ylabel,
+                   const std::string& x = "t_s", const std::string& xlabel = "time (s)") {
+    gp << fmt::format("set output '{}/{}'\nset xlabel '{}'\nset ylabel '{}'\nset title '{}'\nplot ", dir, file,
+                      xlabel, ylabel, file);
+    bool first = true;
+    for (const auto& m : materials) {
+      const fs::path t = fs::path(dir) / m / "trace.csv";
+      if (!fs::exists(t)) continue;
+      gp << (first ? "" : ", ") << fmt::format("'{}' using (column('{}')):({}) with lines lw 2 title '{}'",
+                                               t.string(), x, y, m);
+      first = false;
+    }
+    gp << "\n";
+  };
+  const std::string ex = (fs::path(dir) / example / "trace.csv").string();
+  gp << fmt::format("set output '{}/fig05_electrodes_and_orientation.png'\nset multiplot layout 3,2 title "
+                    "'Figure 5: electrode pairs and orientation corrections ({})'\n",
+                    dir, example);
+  gp << fmt::format("set xlabel 'time (s)'\nset ylabel 'counts'\nplot '{0}' using 't_s':'E8' w l title 'E8', '{0}' "
+                    "using 't_s':'E9' w l title 'E9'\n",
+                    ex);
+  gp << fmt::format("plot '{0}' using 't_s':'E7' w l title 'E7', '{0}' using 't_s':'E10' w l title 'E10'\n", ex);
+  gp << fmt::format("plot '{0}' using 't_s':'E8_minus_E9' w l title 'E8 - E9'\n", ex);
+  gp << fmt::format("plot '{0}' using 't_s':'E7_minus_E10' w l title 'E7 - E10'\n", ex);
+  gp << fmt::format("set ylabel 'deg'\nplot '{0}' using 't_s':'roll_gamma_deg' w l title 'roll correction'\n", ex);
+  gp << fmt::format("plot '{0}' using 't_s':'pitch_beta_deg' w l title 'pitch correction'\nunset multiplot\n", ex);
+  gp << fmt::format("set output '{}/fig06_forces.png'\nset title 'Figure 6: forces during the press ({})'\n"
+                    "set ylabel 'N'\nplot '{}' using 't_s':'F_lateral_true' w l lw 2 title 'lateral (x_P), true', "
+                    "'' using 't_s':'F_axial_true' w l lw 2 title 'axial (x_B), true', "
+                    "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
+                    "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
+                    dir, example, ex);
+  multi("fig07_normal_force.png", "column('F_est_Pz')", "estimated normal force (N)");
+  multi("fig08_indentation.png", "column('indentation_encoder_mm')", "encoder indentation (mm)");
+  multi("fig09_force_vs_indentation.png", "column('F_est_Pz')", "estimated normal force (N)",
+        "indentation_encoder_mm", "encoder indentation (mm)");
+  multi("fig10_pdc.png", "column('PDC')", "PDC (counts)");
+  multi("fig11_e17.png", "column('E17')", "E17 (counts)");
+  gp.close();
+  const std::string cmd = fmt::format("gnuplot '{}' 2>&1", script.string());
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) {
+    fmt::print("palpate: could not run gnuplot; the figures' script is {}\n", script.string());
+    return 0;
+  }
+  char buf[256];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  if (pclose(pipe) != 0) {
+    fmt::print("palpate: gnuplot failed ({}); the figures' script is {}\n", out, script.string());
+    return 0;
+  }
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".png") ++n;
+  return n;
+}
+
+}  // namespace palpate

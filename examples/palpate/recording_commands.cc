@@ -1,0 +1,83 @@
+// `palpate calibrate` and `palpate features`: the force estimator's calibration and the compliance features, on
+// real or simulated BioTac recordings (a simulated press's trace.csv is a recording too).
+#include <cstdio>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "examples/palpate/commands.h"
+#include "systems/sensors/biotac_recording.h"
+#include "systems/sensors/calibration.h"
+#include "systems/sensors/recording_features.h"
+
+namespace palpate {
+namespace {
+
+struct CalibrateOptions {
+  std::string recording, evaluate, out;
+};
+struct FeaturesOptions {
+  std::string recording;
+};
+
+void PrintErrors(const char* label, const CalibrationErrors& e) {
+  fmt::print("  {:<10} rms error  x {:.3f} N ({:.1f}%)  y {:.3f} N ({:.1f}%)  z {:.3f} N ({:.1f}%)  over {} frames\n",
+             label, e.rms_N.x(), e.percent.x(), e.rms_N.y(), e.percent.y(), e.rms_N.z(), e.percent.z(), e.frames);
+}
+
+int Calibrate(const CalibrateOptions& o) {
+  const BioTacRecording a = BioTacRecording::Read(o.recording);
+  ForceCalibration cal = ForceCalibrationFit::Fit(a);
+  const CalibrationErrors on_a = ForceCalibrationFit::Evaluate(a, cal);
+  fmt::print("palpate calibrate: S = ({:.5g}, {:.5g}, {:.5g}) fitted on {}\n", cal.S.x(), cal.S.y(), cal.S.z(),
+             o.recording);
+  PrintErrors("fit", on_a);
+  cal.rms_error_N = on_a.rms_N;
+  cal.rms_error_percent = on_a.percent;
+  cal.fitted_from = o.recording;
+  if (!o.evaluate.empty()) {
+    const BioTacRecording b = BioTacRecording::Read(o.evaluate);
+    const CalibrationErrors on_b = ForceCalibrationFit::Evaluate(b, cal);
+    PrintErrors("evaluate", on_b);
+    cal.rms_error_N = on_b.rms_N;
+    cal.rms_error_percent = on_b.percent;
+    cal.notes = "rms errors are those on " + o.evaluate;
+  }
+  cal.Save(o.out);
+  fmt::print("wrote {}\n", o.out);
+  return 0;
+}
+
+int Features(const FeaturesOptions& o) {
+  const BioTacRecording rec = BioTacRecording::Read(o.recording);
+  nlohmann::json j = RecordingFeatures::Extract(rec);
+  j["recording"] = o.recording;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry) {
+  static CalibrateOptions calibrate;
+  auto* cal = app.add_subcommand("calibrate", "fit the force estimator's Sx, Sy, Sz on a recording with Fx_ref.. "
+                                              "columns; report RMS errors; write the calibration JSON");
+  cal->add_option("--recording", calibrate.recording, "recording CSV (.csv or .csv.gz) with reference forces")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal->add_option("--evaluate", calibrate.evaluate, "a second recording to evaluate the fit on")
+      ->check(CLI::ExistingFile);
+  cal->add_option("--out", calibrate.out, "calibration JSON to write")->required();
+  registry->Add(cal, [] { return Calibrate(calibrate); });
+
+  static FeaturesOptions features;
+  auto* feat = app.add_subcommand("features", "print the tare, contact onset, PDC, E7-E10 and E17 features of a "
+                                              "recording as JSON");
+  feat->add_option("--recording", features.recording, "recording CSV (.csv or .csv.gz)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  registry->Add(feat, [] { return Features(features); });
+}
+
+}  // namespace palpate

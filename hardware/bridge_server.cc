@@ -1,0 +1,193 @@
+#include "hardware/bridge_server.h"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace palpate {
+
+BridgeServer::BridgeServer(const std::string& path, BridgeServerOptions options)
+    : path_(path), options_(std::move(options)) {
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  if (path.empty() || path.size() >= sizeof(addr.sun_path))
+    throw std::runtime_error(fmt::format("BridgeServer: socket path '{}' must be 1..{} bytes", path,
+                                         sizeof(addr.sun_path) - 1));
+  std::strcpy(addr.sun_path, path.c_str());
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode))
+      throw std::runtime_error(fmt::format("BridgeServer: '{}' exists and is not a socket; refusing to replace it",
+                                           path));
+    unlink(path.c_str());
+  }
+  listen_fd_ = socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) throw std::runtime_error(fmt::format("BridgeServer: socket(): {}", std::strerror(errno)));
+  // Create the file 0600 from the start (umask), not chmod'ed afterwards: no window where others could connect.
+  const mode_t old_mask = umask(0177);
+  const int b = bind(listen_fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
+  const int bind_errno = errno;
+  umask(old_mask);
+  if (b != 0) {
+    close(listen_fd_);
+    throw std::runtime_error(fmt::format("BridgeServer: cannot bind '{}': {}", path, std::strerror(bind_errno)));
+  }
+  chmod(path.c_str(), 0600);
+  if (listen(listen_fd_, 1) != 0) {
+    close(listen_fd_);
+    throw std::runtime_error(fmt::format("BridgeServer: listen on '{}': {}", path, std::strerror(errno)));
+  }
+  last_tau_ = Eigen::VectorXd::Zero(options_.num_joints);
+}
+
+std::unique_ptr<BridgeServer> BridgeServer::FromConnectedSocket(int fd, BridgeServerOptions options) {
+  std::unique_ptr<BridgeServer> s(new BridgeServer());
+  s->options_ = std::move(options);
+  s->client_fd_ = fd;
+  s->last_tau_ = Eigen::VectorXd::Zero(s->options_.num_joints);
+  return s;
+}
+
+BridgeServer::~BridgeServer() {
+  if (client_fd_ >= 0) close(client_fd_);
+  if (listen_fd_ >= 0) {
+    close(listen_fd_);
+    if (!path_.empty()) unlink(path_.c_str());
+  }
+}
+
+void BridgeServer::Accept(double timeout_s) {
+  if (listen_fd_ < 0) throw std::runtime_error("BridgeServer::Accept: not listening on a socket file");
+  pollfd p{listen_fd_, POLLIN, 0};
+  if (poll(&p, 1, static_cast<int>(timeout_s * 1000.0)) <= 0)
+    throw std::runtime_error(fmt::format("BridgeServer: no client connected to '{}' within {} s", path_, timeout_s));
+  const int fd = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(fmt::format("BridgeServer: accept: {}", std::strerror(errno)));
+  ucred cred{};
+  socklen_t len = sizeof(cred);
+  if (getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0 || cred.uid != geteuid()) {
+    close(fd);
+    throw std::runtime_error(fmt::format("BridgeServer: refused a client of uid {} (we are uid {})", cred.uid,
+                                         geteuid()));
+  }
+  client_fd_ = fd;
+  Handshake(timeout_s);
+}
+
+void BridgeServer::Handshake(double timeout_s) {
+  std::uint8_t buf[bridge::kMaxRecordBytes + 64];
+  pollfd p{client_fd_, POLLIN, 0};
+  if (poll(&p, 1, static_cast<int>(timeout_s * 1000.0)) <= 0)
+    throw std::runtime_error(fmt::format("BridgeServer: no hello from the client within {} s", timeout_s));
+  const ssize_t n = recv(client_fd_, buf, sizeof(buf), MSG_TRUNC);
+  if (n <= 0) throw std::runtime_error("BridgeServer: the client closed the connection before its hello");
+  bridge::RecordHeader h;
+  const bridge::DecodeError e = bridge::DecodeRecord(buf, static_cast<std::size_t>(n), &h);
+  if (e != bridge::DecodeError::kOk)
+    throw std::runtime_error(fmt::format("BridgeServer: bad hello: {}", bridge::DecodeErrorName(e)));
+  if (h.type != static_cast<std::uint16_t>(bridge::RecordType::kHello) || h.sequence != 1)
+    throw std::runtime_error(fmt::format("BridgeServer: expected hello with sequence 1, got {} with sequence {}",
+                                         bridge::RecordTypeName(h.type), h.sequence));
+  rx_sequence_ = 1;
+  const auto hello = bridge::PayloadOf<bridge::HelloPayload>(buf);
+  bridge::HelloAckPayload ack{};
+  ack.num_joints = static_cast<std::uint32_t>(options_.num_joints);
+  ack.frame_period_s = options_.frame_period_s;
+  ack.arm_period_s = options_.arm_period_s;
+  ack.accepted = static_cast<int>(hello.num_joints) == options_.num_joints ? 1u : 0u;
+  std::snprintf(ack.driver_name, sizeof(ack.driver_name), "%s",
+                ack.accepted ? options_.driver_name.c_str() : "joint count differs");
+  SendRecord(bridge::RecordType::kHelloAck, &ack, sizeof(ack));
+  if (!ack.accepted)
+    throw std::runtime_error(fmt::format("BridgeServer: the client expects {} joints, we have {}", hello.num_joints,
+                                         options_.num_joints));
+}
+
+bool BridgeServer::SendRecord(bridge::RecordType type, const void* payload, std::size_t bytes) {
+  if (client_fd_ < 0) return false;
+  std::uint8_t buf[bridge::kMaxRecordBytes];
+  const std::size_t n = bridge::EncodeRecord(type, ++tx_sequence_, payload, bytes, buf);
+  return send(client_fd_, buf, n, MSG_NOSIGNAL) == static_cast<ssize_t>(n);
+}
+
+bool BridgeServer::SendRaw(const void* bytes, std::size_t n) {
+  if (client_fd_ < 0) return false;
+  return send(client_fd_, bytes, n, MSG_NOSIGNAL) == static_cast<ssize_t>(n);
+}
+
+bool BridgeServer::SendArmState(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& qdot) {
+  bridge::ArmStatePayload p{};
+  p.t = t;
+  p.num_joints = static_cast<std::uint32_t>(options_.num_joints);
+  for (int i = 0; i < options_.num_joints && i < q.size(); ++i) {
+    p.q[i] = q[i];
+    p.qdot[i] = qdot[i];
+  }
+  return SendRecord(bridge::RecordType::kArmState, &p, sizeof(p));
+}
+
+bool BridgeServer::SendFrame(const BioTacFrame& frame) {
+  const bridge::BioTacFramePayload p = bridge::ToPayload(frame);
+  return SendRecord(bridge::RecordType::kBioTacFrame, &p, sizeof(p));
+}
+
+bool BridgeServer::SendFault(const std::string& message) {
+  bridge::FaultPayload p{};
+  std::snprintf(p.message, sizeof(p.message), "%s", message.c_str());
+  return SendRecord(bridge::RecordType::kFault, &p, sizeof(p));
+}
+
+BridgeServer::Command BridgeServer::Poll(double timeout_s) {
+  Command c;
+  c.tau = last_tau_;
+  if (client_fd_ < 0) {
+    c.kind = Command::Kind::kClosed;
+    return c;
+  }
+  int wait_ms = static_cast<int>(timeout_s * 1000.0);
+  for (;;) {
+    pollfd p{client_fd_, POLLIN, 0};
+    const int r = poll(&p, 1, wait_ms);
+    wait_ms = 0;
+    if (r <= 0) break;
+    std::uint8_t buf[bridge::kMaxRecordBytes + 64];
+    const ssize_t n = recv(client_fd_, buf, sizeof(buf), MSG_TRUNC | MSG_DONTWAIT);
+    if (n == 0 || (n < 0 && errno != EAGAIN)) {
+      c.kind = Command::Kind::kClosed;
+      break;
+    }
+    if (n < 0) break;
+    bridge::RecordHeader h;
+    const bridge::DecodeError e = bridge::DecodeRecord(buf, static_cast<std::size_t>(n), &h);
+    if (e != bridge::DecodeError::kOk || h.sequence != rx_sequence_ + 1) {
+      c.kind = Command::Kind::kError;
+      c.text = e != bridge::DecodeError::kOk ? bridge::DecodeErrorName(e) : "out-of-order record";
+      break;
+    }
+    rx_sequence_ = h.sequence;
+    if (h.type == static_cast<std::uint16_t>(bridge::RecordType::kTorqueCommand)) {
+      const auto t = bridge::PayloadOf<bridge::TorqueCommandPayload>(buf);
+      for (int i = 0; i < options_.num_joints; ++i) last_tau_[i] = t.tau[i];
+      c.tau = last_tau_;
+      ++torque_commands_;
+      if (c.kind == Command::Kind::kNone) c.kind = Command::Kind::kTorque;
+    } else if (h.type == static_cast<std::uint16_t>(bridge::RecordType::kStop)) {
+      const auto s = bridge::PayloadOf<bridge::StopPayload>(buf);
+      c.kind = Command::Kind::kStop;
+      c.text = std::string(s.reason, strnlen(s.reason, sizeof(s.reason)));
+    }
+  }
+  c.torque_commands = torque_commands_;
+  return c;
+}
+
+}  // namespace palpate

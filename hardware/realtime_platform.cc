@@ -1,0 +1,74 @@
+#include "hardware/realtime_platform.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+namespace palpate::realtime {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1000000000;
+
+std::atomic<int> g_signal{0};
+extern "C" void OnStopSignal(int sig) { g_signal.store(sig); }
+
+struct sigaction g_old_int {}, g_old_term {};
+bool g_installed = false;
+
+}  // namespace
+
+std::int64_t MonotonicNs() noexcept {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+void SleepUntilNs(std::int64_t t_ns) noexcept {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(t_ns % kNsPerS);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::string TrySchedFifo(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  return err == 0 ? std::string() : std::string(std::strerror(err));
+}
+
+std::string TryLockMemory() {
+  return mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? std::string() : std::string(std::strerror(errno));
+}
+
+void UnlockMemory() { munlockall(); }
+
+void StopSignals::Install() {
+  if (g_installed) return;
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: clock_nanosleep returns EINTR and SleepUntilNs sleeps again
+  sigaction(SIGINT, &sa, &g_old_int);
+  sigaction(SIGTERM, &sa, &g_old_term);
+  g_installed = true;
+}
+
+void StopSignals::Restore() {
+  if (!g_installed) return;
+  sigaction(SIGINT, &g_old_int, nullptr);
+  sigaction(SIGTERM, &g_old_term, nullptr);
+  g_installed = false;
+}
+
+int StopSignals::Received() noexcept { return g_signal.load(std::memory_order_relaxed); }
+void StopSignals::Clear() noexcept { g_signal.store(0); }
+
+}  // namespace palpate::realtime

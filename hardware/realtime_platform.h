@@ -1,0 +1,32 @@
+#pragma once
+// The POSIX pieces of the real-time loop: CLOCK_MONOTONIC time and absolute-deadline sleeps, SCHED_FIFO and
+// mlockall requests that may be refused, and the SIGINT/SIGTERM flag the loop polls each tick.
+
+#include <cstdint>
+#include <string>
+
+namespace palpate::realtime {
+
+/// CLOCK_MONOTONIC in nanoseconds. Allocation-free.
+std::int64_t MonotonicNs() noexcept;
+/// clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) until t_ns, resumed after signals.
+void SleepUntilNs(std::int64_t t_ns) noexcept;
+
+/// Asks SCHED_FIFO at priority for the calling thread. Empty on success, else why it was refused.
+std::string TrySchedFifo(int priority);
+/// mlockall(MCL_CURRENT | MCL_FUTURE). Empty on success, else why it was refused.
+std::string TryLockMemory();
+void UnlockMemory();
+
+/// SIGINT and SIGTERM while installed: the handler only records the signal; the loop polls Received().
+class StopSignals {
+ public:
+  static void Install();
+  /// Puts back the dispositions Install() replaced.
+  static void Restore();
+  /// The last stop signal received since Clear() (0: none). Async-signal-safe, allocation-free.
+  static int Received() noexcept;
+  static void Clear() noexcept;
+};
+
+}  // namespace palpate::realtime

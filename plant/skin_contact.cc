@@ -1,0 +1,435 @@
+#include "plant/skin_contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace palpate {
+
+void SkinContactWorkspace::Reset() {
+  tau_prev.setZero();
+  delta_prev.setZero();
+  ds_prev.setZero();
+  std::fill(active_prev.begin(), active_prev.end(), 0);
+  P_prev = 0.0;
+}
+
+SkinContactWorkspace::SkinContactWorkspace(int num_points, int num_patches)
+    : tau_prev(Eigen::VectorXd::Zero(num_points)),
+      delta_prev(Eigen::VectorXd::Zero(num_points)),
+      ds_prev(Eigen::VectorXd::Zero(num_points)),
+      active_prev(num_points, 0),
+      patch(num_points, 0),
+      point(num_points, 0),
+      delta(num_points), cosine(num_points), k(num_points), a_force(num_points), a_vol(num_points),
+      tau(num_points), s(num_points), ds(num_points),
+      q_W(3, num_points), nu_W(3, num_points),
+      patch_area(Eigen::VectorXd::Zero(num_patches)) {}
+
+namespace {
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("SkinContact: " + what);
+}
+
+}  // namespace
+
+SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContactOptions& options)
+    : mesh_(std::move(mesh)), options_(options) {
+  Require(mesh_ != nullptr && mesh_->num_patches() > 0, "the skin mesh is null or has no patches");
+  const int n = mesh_->num_patches();
+  Require(mesh_->position.cols() == n && mesh_->normal.cols() == n,
+          "mesh.position and mesh.normal must have one column per patch (mesh.area.size() = " + std::to_string(n) +
+              ")");
+  Require(mesh_->outer_area.size() == 0 || mesh_->outer_area.size() == n,
+          "mesh.outer_area must be empty or have one entry per patch");
+  Require(mesh_->fluid_gap > 0.0 && mesh_->skin_thickness >= 0.0,
+          "mesh.fluid_gap must be > 0 and mesh.skin_thickness >= 0 (m)");
+  Require(options.stress_scale > 0.0, "options.stress_scale (tau0, Pa) must be > 0");
+  Require(options.knee_exponent >= 1.0, "options.knee_exponent (m) must be >= 1");
+  Require(options.bottomed_stiffness > 0.0, "options.bottomed_stiffness (k_a, Pa/m) must be > 0");
+  Require(options.onset > 0.0, "options.onset (eps, in units of tau0) must be > 0");
+  Require(!options.fluid_coupling || options.fluid_compliance > 0.0,
+          "options.fluid_compliance (C, m^3/Pa) must be > 0 when fluid_coupling is on");
+  Require(options.damping_reference_frequency >= 0.0, "options.damping_reference_frequency must be >= 0");
+  Require(options.shear_stiffness > 0.0 && options.shear_damping >= 0.0,
+          "options.shear_stiffness must be > 0 and options.shear_damping >= 0");
+  Require(options.breakaway_fraction >= 0.0 && options.breakaway_fraction < 1.0,
+          "options.breakaway_fraction must lie in [0, 1)");
+  Require(options.slip_relaxation_time > 0.0 && options.contact_force_scale > 0.0,
+          "options.slip_relaxation_time and options.contact_force_scale must be > 0");
+  Require(options.min_cosine > 0.0 && options.min_cosine < 1.0, "options.min_cosine must lie in (0, 1)");
+  Require(options.max_outer_iterations > 0 && options.max_inner_iterations > 0, "iteration limits must be > 0");
+
+  const double H = mesh_->fluid_gap + mesh_->skin_thickness;
+  outer_B_ = mesh_->position + H * mesh_->normal;
+  outer_area_ = mesh_->outer_area.size() == n ? mesh_->outer_area : mesh_->area;
+  const int nq_mesh = mesh_->quadrature_points;
+  Require(nq_mesh == 0 || (mesh_->quadrature_offset.cols() == n * nq_mesh &&
+                           mesh_->quadrature_normal.cols() == n * nq_mesh &&
+                           mesh_->quadrature_weight.size() == n * nq_mesh),
+          "mesh.quadrature_offset / quadrature_normal / quadrature_weight must have num_patches * "
+          "quadrature_points entries");
+  if (nq_mesh > 0) {
+    nq_ = nq_mesh;
+    q_offset_ = mesh_->quadrature_offset;
+    q_normal_ = mesh_->quadrature_normal;
+    q_weight_ = mesh_->quadrature_weight;
+  } else {  // one point per patch, at its centre
+    nq_ = 1;
+    q_offset_.setZero(3, n);
+    q_normal_ = mesh_->normal;
+    q_weight_.setOnes(n);
+  }
+  reach_.setZero(n);
+  centre_.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    centre_[i] = i * nq_;
+    for (int j = 0; j < nq_; ++j) {
+      const double r = q_offset_.col(i * nq_ + j).norm();
+      reach_[i] = std::max(reach_[i], r);
+      if (r < q_offset_.col(centre_[i]).norm()) centre_[i] = i * nq_ + j;
+    }
+  }
+  own_workspace_ = MakeWorkspace();
+}
+
+double SkinContact::SkinCompression(double tau, double* ds_dtau) const {
+  if (options_.rigid_skin || !(tau > 0.0)) {
+    *ds_dtau = 0.0;
+    return 0.0;
+  }
+  const double tau0 = options_.stress_scale, eps = options_.onset, g0 = mesh_->fluid_gap;
+  const double x = tau / tau0;
+  const double psi = x * x / (x + eps);
+  const double dpsi = x * (x + 2.0 * eps) / ((x + eps) * (x + eps));
+  double t, q;
+  if (options_.knee_exponent == 8.0) {
+    const double y2 = psi * psi, y4 = y2 * y2;
+    t = 1.0 + y4 * y4;
+    q = 1.0 / std::sqrt(std::sqrt(std::sqrt(t)));
+  } else {
+    t = 1.0 + std::pow(psi, options_.knee_exponent);
+    q = std::pow(t, -1.0 / options_.knee_exponent);
+  }
+  const double ka = options_.bottomed_stiffness;
+  *ds_dtau = (g0 * q / t + tau0 / ka) * dpsi / tau0;
+  return g0 * psi * q + tau0 * psi / ka;
+}
+
+int SkinContact::SolvePatch(double P, double delta, double c, double k, double guess, double* tau_out,
+                            double* s_out, double* ds_out) const {
+  // Residual r(tau) = c (tau + P) / k + s(tau) - c delta, increasing; the root lies in [0, k delta - P] when that
+  // is positive, else the patch presses less than P: the skin stays put (s = 0) and tau = k delta - P.
+  const double hi0 = k * delta - P;
+  if (hi0 <= 0.0 || options_.rigid_skin) {
+    *tau_out = hi0;
+    *s_out = 0.0;
+    *ds_out = 0.0;
+    return 1;
+  }
+  double lo = 0.0, hi = hi0;
+  double tau = std::clamp(guess, lo, hi);
+  const double tol_r = 1e-12 * mesh_->fluid_gap;
+  double s = 0.0, ds = 0.0;
+  int it = 0;
+  for (; it < options_.max_inner_iterations; ++it) {
+    s = SkinCompression(tau, &ds);
+    const double r = c * (tau + P) / k + s - c * delta;
+    if (std::abs(r) <= tol_r) break;
+    if (r > 0.0) hi = tau; else lo = tau;
+    double next = tau - r / (c / k + ds);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - tau) <= 1e-12 * (std::abs(tau) + 1.0)) {
+      tau = next;
+      s = SkinCompression(tau, &ds);
+      break;
+    }
+    tau = next;
+  }
+  *tau_out = tau;
+  *s_out = s;
+  *ds_out = ds;
+  return it + 1;
+}
+
+void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const CompliantObject& object,
+                           const Eigen::Vector3d& shear_B, SkinState* skin, SkinContactResult* result) const {
+  Evaluate(X_WB, V_WB, object, shear_B, &own_workspace_, skin, result);
+}
+
+void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
+                            const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
+                            int* m) const {
+  const int j = (*m)++;
+  ws->patch[j] = patch;
+  ws->point[j] = col;
+  ws->delta[j] = delta;
+  ws->cosine[j] = cosine;
+  ws->k[j] = k;
+  ws->a_vol[j] = area;
+  ws->a_force[j] = area * cosine;
+  ws->nu_W.col(j) = nu_W;
+  ws->q_W.col(j) = q_W;
+  if (ws->active_prev[col]) {
+    // First-order predictor from the last solution: dtau/ddelta = c / (c/k + ds/dtau) at fixed P.
+    ws->tau[j] = ws->tau_prev[col] +
+                 (delta - ws->delta_prev[col]) * cosine / (cosine / k + ws->ds_prev[col]);
+  } else {
+    // Cold start: the series combination of the object-only and skin-only (linearized at the knee) stresses.
+    const double t_obj = k * delta;
+    const double t_skin = options_.stress_scale * cosine * delta / mesh_->fluid_gap;
+    ws->tau[j] = 1.0 / (1.0 / t_obj + 1.0 / t_skin);
+  }
+}
+
+void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const CompliantObject& object,
+                           const Eigen::Vector3d& shear_B, SkinContactWorkspace* ws, SkinState* skin,
+                           SkinContactResult* result) const {
+  const int n = mesh_->num_patches();
+  if (ws->tau_prev.size() != n * nq_ || ws->patch_area.size() != n || skin->compression.size() != n || skin->contact_pressure.size() != n) {
+    throw std::invalid_argument(
+        "SkinContact::Evaluate: workspace or SkinState not sized for this mesh (use MakeWorkspace() and "
+        "SkinState::Resize(contact.shared_mesh()) once, before the first step)");
+  }
+  const Eigen::Isometry3d& X_WO = object.X_WO();
+  const Eigen::Matrix3d R_OW = X_WO.linear().transpose();
+  const Eigen::Matrix3d R_OB = R_OW * X_WB.linear();
+  const Eigen::Vector3d p_OB = R_OW * (X_WB.translation() - X_WO.translation());
+  const Eigen::Matrix3d& R_WO = X_WO.linear();
+  const Eigen::Vector3d p_WB = X_WB.translation();
+  const Eigen::Vector3d w_WB = V_WB.head<3>(), v_WB = V_WB.tail<3>();
+  const Material& material = object.material();
+
+  // 1. Geometry. Each patch is integrated over its quadrature points (partial contact, curvature): every point
+  // that penetrates the object (plane-approximated over the patch, along the object's normal) is one column of
+  // the series model with its own projected area and obliquity.
+  const Eigen::Matrix3d& R_WB = X_WB.linear();
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d q_O = R_OB * outer_B_.col(i) + p_OB;
+    const ObjectContactPoint cp = object.CalcContactPoint(q_O);
+    if (!(cp.depth > -reach_[i])) continue;
+    const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
+    // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
+    // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
+    if (nq_ > 1) {
+      double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
+      double sw = 0.0, swd = 0.0, swc = 0.0;
+      for (int j = 0; j < nq_; ++j) {
+        const int col = i * nq_ + j;
+        const double d = cp.depth - q_offset_.col(col).dot(nu_B);
+        const double c = -q_normal_.col(col).dot(nu_B);
+        d_min = std::min(d_min, d);
+        d_max = std::max(d_max, d);
+        c_min = std::min(c_min, c);
+        c_max = std::max(c_max, c);
+        sw += q_weight_[col];
+        swd += q_weight_[col] * d;
+        swc += q_weight_[col] * c;
+      }
+      if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
+          c_max - c_min <= 1e-3) {
+        AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, R_WO * cp.normal_O,
+                  X_WO * q_O, ws, &m);
+        continue;
+      }
+    }
+    for (int j = 0; j < nq_; ++j) {
+      const int col = i * nq_ + j;
+      const double d = cp.depth - q_offset_.col(col).dot(nu_B);
+      if (!(d > 0.0)) continue;
+      const double c = -q_normal_.col(col).dot(nu_B);
+      if (c <= options_.min_cosine) continue;
+      AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], R_WO * cp.normal_O,
+                X_WO * q_O + R_WB * q_offset_.col(col), ws, &m);
+    }
+  }
+
+  // 2. The bordered solve: Newton on F(P) = C P - V(P), each column solved exactly for the current P.
+  int inner = 0, outer = 0;
+  bool converged = true;
+  double P = options_.fluid_coupling ? std::max(ws->P_prev, 0.0) : 0.0;
+  double V = 0.0;
+  double P_lo = 0.0, P_hi = std::numeric_limits<double>::infinity();
+  const double C = options_.fluid_compliance;
+  for (outer = 1; outer <= options_.max_outer_iterations; ++outer) {
+    V = 0.0;
+    double dF = options_.fluid_coupling ? C : 1.0;
+    for (int j = 0; j < m; ++j) {
+      inner += SolvePatch(P, ws->delta[j], ws->cosine[j], ws->k[j], ws->tau[j], &ws->tau[j], &ws->s[j], &ws->ds[j]);
+      V += ws->a_vol[j] * ws->s[j];
+      const double ck = ws->cosine[j] / ws->k[j];
+      if (ws->ds[j] > 0.0) dF += ws->a_vol[j] * ws->ds[j] * ck / (ck + ws->ds[j]);
+    }
+    if (!options_.fluid_coupling || m == 0) {
+      P = 0.0;
+      break;
+    }
+    const double F = C * P - V;
+    if (std::abs(F) <= 1e-9 * (V + C * P) + 1e-24) break;
+    if (F < 0.0) P_lo = P; else P_hi = P;
+    double next = P - F / dF;
+    if (!(next > P_lo && next < P_hi)) next = std::isfinite(P_hi) ? 0.5 * (P_lo + P_hi) : std::max(V / C, 2.0 * P);
+    if (std::abs(next - P) <= 1e-8 * P + 1e-6) {
+      P = next;  // the columns were solved at the previous P, within 1e-8 of this one (~1e-8 N)
+      break;
+    }
+    // Predict each column's stress at the new P (dtau/dP = -(c/k) / (c/k + ds/dtau)) so the next sweep starts close.
+    for (int j = 0; j < m; ++j) {
+      const double ck = ws->cosine[j] / ws->k[j];
+      ws->tau[j] -= (next - P) * ck / (ck + ws->ds[j]);
+    }
+    P = next;
+    if (outer == options_.max_outer_iterations) converged = false;
+  }
+
+  // 3. Forces, damping, summaries. Per patch: compression = that of its centre point (where the sensor model
+  // places electrodes; a patch straddling the facet's rim would otherwise mix rim and flat); pressure = its force
+  // over its loaded projected area.
+  skin->compression.setZero();
+  skin->contact_pressure.setZero();
+  for (int j = 0; j < m; ++j) ws->patch_area[ws->patch[j]] = 0.0;
+  std::fill(ws->active_prev.begin(), ws->active_prev.end(), 0);
+  const double eta_over_w =
+      options_.damping_reference_frequency > 0.0 ? material.loss_factor / options_.damping_reference_frequency : 0.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero(), nu_sum = Eigen::Vector3d::Zero();
+  double N = 0.0, area = 0.0, w_max = 0.0, w_area = 0.0;
+  for (int j = 0; j < m; ++j) {
+    const int i = ws->patch[j];
+    const double k = ws->k[j], c = ws->cosine[j];
+    const double p_el = ws->tau[j] + P;  // = k w
+    const double w = p_el / k;
+    const Eigen::Vector3d nu = ws->nu_W.col(j);
+    const Eigen::Vector3d q = ws->q_W.col(j);
+    // Penetration rate (object static) and the share of it the object takes (P fixed): dw/ddelta = c/(c + k s').
+    const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
+    const double delta_rate = -nu.dot(v_q);
+    const double dw_ddelta = c / (c + k * ws->ds[j]);
+    const double p = std::max(0.0, p_el + eta_over_w * k * dw_ddelta * delta_rate);
+    const double f = p * ws->a_force[j];
+    force += f * nu;
+    torque += (q - p_WB).cross(f * nu);
+    p_c += f * q;
+    nu_sum += f * nu;
+    N += f;
+    if (p > 0.0) {
+      area += ws->a_force[j];
+      w_area += ws->a_force[j] * w;
+      w_max = std::max(w_max, w);
+      ws->patch_area[i] += ws->a_force[j];
+    }
+    if (ws->point[j] == centre_[i]) skin->compression[i] = ws->s[j];
+    skin->contact_pressure[i] += f;
+    ws->tau_prev[ws->point[j]] = ws->tau[j];
+    ws->delta_prev[ws->point[j]] = ws->delta[j];
+    ws->ds_prev[ws->point[j]] = ws->ds[j];
+    ws->active_prev[ws->point[j]] = 1;
+  }
+  for (int j = 0; j < m; ++j) {
+    const int i = ws->patch[j];
+    if (ws->patch_area[i] > 0.0) {
+      skin->contact_pressure[i] /= ws->patch_area[i];
+      ws->patch_area[i] = 0.0;  // divide once per patch
+    }
+  }
+  ws->P_prev = P;
+
+  // 4. Friction from the shear state.
+  const Eigen::Vector3d xi_W = R_WB * shear_B;
+  Eigen::Vector3d nu = Eigen::Vector3d::UnitZ();
+  if (N > 0.0) {
+    p_c /= N;
+    nu = nu_sum.normalized();
+  } else {
+    p_c = p_WB;
+  }
+  bool sticking = true;
+  const Eigen::Vector3d rate_W = ShearRateW(xi_W, N, nu, p_c, p_WB, V_WB, material.friction_dynamic, &sticking);
+  Eigen::Vector3d F_t = Eigen::Vector3d::Zero();
+  if (N > 0.0) {
+    const Eigen::Vector3d xi_t = xi_W - nu.dot(xi_W) * nu;
+    const Eigen::Vector3d rate_t = rate_W - nu.dot(rate_W) * nu;
+    F_t = options_.shear_stiffness * xi_t + options_.shear_damping * rate_t;
+  }
+  force += F_t;
+  torque += (p_c - p_WB).cross(F_t);
+
+  result->F_B_W << torque, force;
+  const Eigen::Vector3d r_OB_W = p_WB - X_WO.translation();
+  result->F_O_W << -torque - r_OB_W.cross(force), -force;
+  result->normal_force = N;
+  result->tangential_force_W = F_t;
+  result->contact_point_W = p_c;
+  result->contact_normal_W = nu;
+  result->friction_coefficient = material.friction_dynamic;
+  result->shear_rate_B = R_WB.transpose() * rate_W;
+  result->max_indentation = w_max;
+  result->mean_indentation = area > 0.0 ? w_area / area : 0.0;
+  result->contact_area = area;
+  result->fluid_pressure = P;
+  result->displaced_volume = V;
+  result->num_contact_patches = m;
+  result->outer_iterations = outer;
+  result->inner_iterations = inner;
+  result->converged = converged;
+
+  skin->fluid_pressure = P;
+  skin->displaced_volume = V;
+  skin->shear_displacement = shear_B;
+  skin->shear_velocity = result->shear_rate_B;
+  skin->sticking = sticking;
+  skin->contact_area = area;
+  skin->object_effusivity = material.effusivity();
+}
+
+Eigen::Vector3d SkinContact::ShearRateW(const Eigen::Vector3d& xi_W, double N, const Eigen::Vector3d& nu,
+                                        const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB,
+                                        const Vector6d& V_WB, double mu, bool* sticking) const {
+  const double tr = options_.slip_relaxation_time;
+  if (!(N > 0.0)) {
+    *sticking = false;
+    return -xi_W / tr;  // no contact: the skin springs back over the core
+  }
+  const double chi = N / (N + options_.contact_force_scale);
+  const Eigen::Vector3d v_c = V_WB.tail<3>() + V_WB.head<3>().cross(p_c - p_WB);
+  const Eigen::Vector3d v_t = v_c - nu.dot(v_c) * nu;
+  const Eigen::Vector3d xi_n = nu.dot(xi_W) * nu;
+  const Eigen::Vector3d xi_t = xi_W - xi_n;
+  // While stuck the skin stays with the object, so relative to the core it moves by -v_t.
+  Eigen::Vector3d rate = -chi * v_t - xi_n / tr;
+  const double xi_max = mu * N / options_.shear_stiffness;
+  const double e = xi_t.norm();
+  double alpha = 0.0;
+  if (e > 1e-300) {
+    const Eigen::Vector3d e_hat = xi_t / e;
+    const double r = xi_max > 0.0 ? e / xi_max : std::numeric_limits<double>::infinity();
+    const double rb = options_.breakaway_fraction;
+    if (r >= 1.0) {
+      alpha = 1.0;
+    } else if (r > rb) {
+      const double z = (r - rb) / (1.0 - rb);
+      alpha = z * z;
+    }
+    // The slipping part of loading: only motion that stretches the shear further slips (Dupont's alpha).
+    const double loading = std::max(0.0, -v_t.dot(e_hat));
+    rate -= chi * alpha * loading * e_hat;
+    if (r > 1.0) rate -= (e - xi_max) / tr * e_hat;  // the limit fell (N dropped): slip back to it
+  }
+  *sticking = alpha < 0.9;
+  return rate;
+}
+
+Eigen::Vector3d SkinContact::CalcShearRate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB,
+                                           const Eigen::Vector3d& shear_B, const SkinContactResult& contact) const {
+  bool sticking;
+  const Eigen::Vector3d rate_W =
+      ShearRateW(X_WB.linear() * shear_B, contact.normal_force, contact.contact_normal_W, contact.contact_point_W,
+                 X_WB.translation(), V_WB, contact.friction_coefficient, &sticking);
+  return X_WB.linear().transpose() * rate_W;
+}
+
+}  // namespace palpate

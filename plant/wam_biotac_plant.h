@@ -1,0 +1,95 @@
+#pragma once
+// WamBioTacPlant: the continuous plant of the exploration diagram (ARCHITECTURE.md "Data flow"): the Simbody WAM
+// with cable drives, the BH-280 finger and the BioTac body (WamMultibody), pressing a compliant object of a pose
+// the controllers are not told, through the distributed skin contact (SkinContact).
+//
+//              +------------------+
+//   torque --->|                  |---> encoders           (14: drive-side angles, rates)
+//   (7, N m)   |  WamBioTacPlant  |---> link_angles        (7)
+//              |                  |---> biotac_pose        (Eigen::Isometry3d, X_WB)
+//              |                  |---> biotac_velocity    (6: V_WB = [w; v] in W)
+//              |                  |---> skin_state         (SkinState: the sensor model's input)
+//              |                  |---> contact_wrench_B   (6: [torque; force] on the BioTac about B, in B: truth)
+//              |                  |---> object_indentation (2: max, projected-area mean; m: truth)
+//              |                  |---> contact            (SkinContactResult: the whole contact summary, truth)
+//              +------------------+
+//
+// Continuous state (31): WamMultibody's 28 [q u theta_m omega_m] then the skin shear state (3, frame B).
+// The torque commands act on the drives; the encoders read the drive side. One evaluation of the contact per
+// context change is shared by the derivatives and every output (a per-context cache that also owns that context's
+// Simbody system, so contexts in different threads never share one).
+
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "plant/biotac_core_geometry.h"
+#include "plant/compliant_object.h"
+#include "plant/skin_contact.h"
+#include "plant/wam_multibody.h"
+#include "systems/framework/leaf_system.h"
+#include "systems/robot/wam_parameters.h"
+
+namespace palpate {
+
+struct WamBioTacPlantConfig {
+  WamConfig arm = DefaultWamConfig();
+  WamMultibodyOptions multibody;
+  SkinMeshOptions mesh;
+  SkinContactOptions contact;
+  /// The object pressed; required. Its pose X_WO is the world's secret.
+  std::shared_ptr<const CompliantObject> object;
+  /// Initial link angles (rad); empty: the arm's pressing pose. The arm starts at rest there, drives holding it
+  /// against gravity.
+  Eigen::VectorXd q0;
+};
+
+class WamBioTacPlant final : public LeafSystem {
+ public:
+  static constexpr int kNumStates = WamMultibody::kNumStates + SkinContact::kShearStateSize;
+
+  explicit WamBioTacPlant(WamBioTacPlantConfig config);
+  ~WamBioTacPlant() override;
+
+  const WamBioTacPlantConfig& config() const { return config_; }
+  const CompliantObject& object() const { return *config_.object; }
+  const SkinContact& skin_contact() const { return *contact_; }
+  const std::shared_ptr<const SkinMesh>& skin_mesh() const { return mesh_; }
+  /// The drive torques that hold the initial state at rest (gravity), for a controller's first command.
+  const Eigen::VectorXd& initial_hold_torque() const { return hold_torque_; }
+
+  InputPort torque() const { return input(0); }
+  OutputPort encoders() const { return output(encoders_); }
+  OutputPort link_angles() const { return output(link_angles_); }
+  OutputPort biotac_pose() const { return output(pose_); }
+  OutputPort biotac_velocity() const { return output(velocity_); }
+  OutputPort skin_state() const { return output(skin_); }
+  OutputPort contact_wrench_B() const { return output(wrench_); }
+  OutputPort object_indentation() const { return output(indentation_); }
+  OutputPort contact() const { return output(contact_out_); }
+
+  /// Puts the plant at rest at link angles q (drives wound up against gravity) in `context` (a root context that
+  /// contains this plant); returns the holding drive torques.
+  Eigen::VectorXd SetRestState(Context* context, const Eigen::VectorXd& q) const;
+
+  /// The energy of the arm (kinetic + gravity + cable springs) at the context's state (J).
+  double CalcArmEnergy(const LeafContext& context) const;
+
+  /// Everything one evaluation computes; per context (see the file comment).
+  struct Evaluation;
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& context, VectorRef xdot) const override;
+  const Evaluation& Evaluate(const LeafContext& context) const;
+
+  WamBioTacPlantConfig config_;
+  std::shared_ptr<const SkinMesh> mesh_;
+  std::shared_ptr<const SkinContact> contact_;
+  Eigen::VectorXd hold_torque_;
+  int torque_ = -1, encoders_ = -1, link_angles_ = -1, pose_ = -1, velocity_ = -1, skin_ = -1, wrench_ = -1,
+      indentation_ = -1, contact_out_ = -1;
+  int scratch_ = -1;
+};
+
+}  // namespace palpate

@@ -1,0 +1,121 @@
+#include "plant/wam_multibody.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "plant/wam_simbody_model.h"
+
+namespace palpate {
+
+struct WamMultibody::Impl {
+  explicit Impl(const WamConfig& c) : model(c) {}
+  WamSimbodyModel model;
+  SimTK::Vector_<SimTK::SpatialVec> gravity;
+  SimTK::Vector tau;
+};
+
+WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& options)
+    : config_(config), options_(options), impl_(std::make_unique<Impl>(config)) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!(config.cable_stiffness[j] > 0.0) || !(config.reflected_inertia[j] > 0.0)) {
+      throw std::invalid_argument("WamMultibody (plant/wam_multibody.cc): WamConfig.cable_stiffness[" +
+                                  std::to_string(j) + "] and reflected_inertia[" + std::to_string(j) +
+                                  "] must be > 0 (got " + std::to_string(config.cable_stiffness[j]) + ", " +
+                                  std::to_string(config.reflected_inertia[j]) + ")");
+    }
+    k_[j] = config.cable_stiffness[j];
+    d_[j] = 2.0 * config.cable_damping_ratio * std::sqrt(k_[j] * config.reflected_inertia[j]);
+  }
+  impl_->tau.resize(kNumJoints);
+}
+
+WamMultibody::~WamMultibody() = default;
+
+void WamMultibody::SetSimbodyState(const double* x) {
+  SimTK::State& s = impl_->model.state();
+  SimTK::Vector& q = s.updQ();
+  for (int j = 0; j < kNumJoints; ++j) q[j] = x[j];
+  SimTK::Vector& u = s.updU();
+  for (int j = 0; j < kNumJoints; ++j) u[j] = x[kNumJoints + j];
+}
+
+void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen::VectorXd>& tau_cmd,
+                                   const Vector6d& F_Bo_W, double* xdot) {
+  const double* q = x;
+  const double* u = x + 7;
+  const double* th = x + 14;
+  const double* om = x + 21;
+  WamAppliedForces& f = impl_->model.applied_forces();
+  for (int j = 0; j < kNumJoints; ++j) {
+    double cable = k_[j] * (th[j] - q[j]);
+    if (options_.damping) cable += d_[j] * (om[j] - u[j]);
+    double link = cable;
+    if (options_.friction) {
+      link -= config_.viscous_friction[j] * u[j] +
+              config_.coulomb_friction[j] * std::tanh(u[j] / config_.coulomb_velocity_scale);
+    }
+    f.mobility[j] = link;
+    xdot[14 + j] = om[j];
+    xdot[21 + j] = (tau_cmd[j] - cable) / config_.reflected_inertia[j];
+  }
+  f.biotac = SimTK::SpatialVec(SimTK::Vec3(F_Bo_W[0], F_Bo_W[1], F_Bo_W[2]),
+                               SimTK::Vec3(F_Bo_W[3], F_Bo_W[4], F_Bo_W[5]));
+  SetSimbodyState(x);
+  impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Acceleration);
+  const SimTK::Vector& udot = impl_->model.state().getUDot();
+  for (int j = 0; j < kNumJoints; ++j) {
+    xdot[j] = u[j];  // pin joints: qdot = u
+    xdot[7 + j] = udot[j];
+  }
+}
+
+Eigen::Isometry3d WamMultibody::CalcBioTacPose(const double* x) {
+  SetSimbodyState(x);
+  impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Position);
+  const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());
+  return ToEigen(b.getBodyTransform(impl_->model.state()));
+}
+
+WamMultibody::Vector6d WamMultibody::CalcBioTacVelocity(const double* x) {
+  SetSimbodyState(x);
+  impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Velocity);
+  const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());
+  const SimTK::SpatialVec V = b.getBodyVelocity(impl_->model.state());
+  Vector6d out;
+  out << V[0][0], V[0][1], V[0][2], V[1][0], V[1][1], V[1][2];
+  return out;
+}
+
+double WamMultibody::CalcTotalEnergy(const double* x) {
+  SetSimbodyState(x);
+  SimTK::MultibodySystem& system = impl_->model.system();
+  system.realize(impl_->model.state(), SimTK::Stage::Dynamics);
+  double e = system.calcKineticEnergy(impl_->model.state()) + system.calcPotentialEnergy(impl_->model.state());
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double stretch = x[14 + j] - x[j];
+    e += 0.5 * config_.reflected_inertia[j] * x[21 + j] * x[21 + j] + 0.5 * k_[j] * stretch * stretch;
+  }
+  return e;
+}
+
+void WamMultibody::MakeRestState(const Eigen::Ref<const Eigen::VectorXd>& q, double* x,
+                                 Eigen::Ref<Eigen::VectorXd> tau_hold) {
+  if (q.size() != kNumJoints || tau_hold.size() != kNumJoints) {
+    throw std::invalid_argument("WamMultibody::MakeRestState: q and tau_hold must have 7 entries");
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    x[j] = q[j];
+    x[7 + j] = 0.0;
+    x[21 + j] = 0.0;
+  }
+  SetSimbodyState(x);
+  impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Position);
+  impl_->model.CalcGravityBodyForces(impl_->gravity);
+  impl_->model.matter().multiplyBySystemJacobianTranspose(impl_->model.state(), impl_->gravity, impl_->tau);
+  for (int j = 0; j < kNumJoints; ++j) {
+    tau_hold[j] = -impl_->tau[j];
+    x[14 + j] = q[j] + tau_hold[j] / k_[j];
+  }
+}
+
+}  // namespace palpate

@@ -1,0 +1,87 @@
+#pragma once
+// WamMultibody: the Simbody WAM with cable drives, the BH8-280 hand, one finger (joints fixed) and the BioTac body,
+// as an ODE right-hand side for the plant block (the lead composes it with the skin contact).
+//
+// State x (28 doubles): [q(7) u(7) theta_m(7) omega_m(7)]: link angles and rates (Simbody), drive angles and rates
+// (kept outside Simbody, in joint units). Per joint j:
+//   link:   M(q) udot + h(q, u) = tau_cable + tau_friction + J_B^T F_Bo_W
+//   drive:  I_m,j omega_m,j' = tau_cmd,j - tau_cable,j
+//   tau_cable,j    = k_j (theta_m,j - q_j) + d_j (omega_m,j - u_j)
+//   tau_friction,j = -fv_j u_j - fc_j tanh(u_j / v_c)
+// The encoders read theta_m (drive side), so cable stretch is invisible to the controller, as on the real WAM.
+//
+// Choices (documented because they are not published):
+// - Friction (Sousa 2014, identified at the joint with rigid cables) acts on the LINK coordinate: the identified
+//   model relates commanded torque to link motion, and the links' larger inertia keeps the smoothed Coulomb term
+//   less stiff than it would be on the rotors. Coulomb is smoothed as fc tanh(u / v_c), v_c = 0.01 rad/s
+//   (WamConfig.coulomb_velocity_scale): 99% of fc above 0.026 rad/s.
+// - The J2/J3 and J5/J6 cable differentials are ignored: each drive is one reflected inertia on its own joint.
+// - Cable stiffness rule: k_j = s * tau_cont,j (stiffness proportional to each joint's continuous torque: the
+//   cables and capstans are sized by the torque they carry). s is fitted by FitCableStiffness (cable_drive_fit.h)
+//   so that, in the pressing pose with the drives locked, 10 N along the facet normal at the facet deflects the
+//   fingertip 13.5 mm (the paper's ~15 mm encoder-measured indentation on aluminium, minus ~1.4 mm of skin).
+//   Result s = 6.582 1/rad: k = 412.0 554.2 329.8 176.4 45.4 45.4 9.0 N m/rad (WamConfig.cable_stiffness).
+//   The arm is that soft because the pressing pose reaches 0.5 m forward: J2 alone sees a ~0.6 m lever.
+// - Damping: d_j = 2 zeta sqrt(k_j I_m,j), zeta = WamConfig.cable_damping_ratio = 0.3, the damping ratio of the
+//   rotor oscillating against a link held still (the drive mode); d = 5.51 4.33 3.34 1.48 0.162 0.162 0.031
+//   N m s/rad.
+// - Drive modes: sqrt(k/I_m) = 45 77 59 71 168 168 173 rad/s. The linearized 28-state system at rest in the pressing
+//   pose (wam_multibody_test, FastestEigenvalueOfTheDriveModes): fastest eigenvalue -81 +/- 190i 1/s (|.| = 207)
+//   with friction off; with friction on the smoothed Coulomb slope fc/v_c at u = 0 adds a real one at -1920 1/s,
+//   which bounds explicit steps (RK4: h < 2.8/1920 = 1.4 ms while a joint is near rest). Softer than the ~930 1/s
+//   of DEBIAN-PITFALLS.md because this fit's springs are softer.
+
+#include <array>
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "systems/robot/wam_parameters.h"
+
+namespace palpate {
+
+struct WamMultibodyOptions {
+  bool friction = true;  ///< viscous + smoothed Coulomb joint friction
+  bool damping = true;   ///< cable damping d_j
+};
+
+class WamMultibody {
+ public:
+  static constexpr int kNumJoints = 7;
+  static constexpr int kNumStates = 28;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+  explicit WamMultibody(const WamConfig& config, const WamMultibodyOptions& options = WamMultibodyOptions{});
+  ~WamMultibody();
+  WamMultibody(const WamMultibody&) = delete;
+  WamMultibody& operator=(const WamMultibody&) = delete;
+
+  int num_states() const { return kNumStates; }
+  const WamConfig& config() const { return config_; }
+  const std::array<double, 7>& stiffness() const { return k_; }
+  const std::array<double, 7>& damping() const { return d_; }
+
+  /// xdot = f(x, tau_cmd, F_Bo_W). F_Bo_W: spatial force [torque; force] on the BioTac body at B's origin, in W.
+  /// Allocation-free apart from what Simbody allocates inside realize().
+  void CalcDerivatives(const double* x, const Eigen::Ref<const Eigen::VectorXd>& tau_cmd, const Vector6d& F_Bo_W,
+                       double* xdot);
+  /// X_WB and V_WB = [w; v] of the BioTac frame B.
+  Eigen::Isometry3d CalcBioTacPose(const double* x);
+  Vector6d CalcBioTacVelocity(const double* x);
+  /// Kinetic energy of links and rotors + gravity potential + cable spring energy (J).
+  double CalcTotalEnergy(const double* x);
+  /// A state at rest at link angles q with the drives wound up to hold the arm against gravity; tau_hold receives
+  /// the drive torques that keep it there (= the gravity torques). The cable stretch is (theta_m - q) = g(q) / k.
+  void MakeRestState(const Eigen::Ref<const Eigen::VectorXd>& q, double* x, Eigen::Ref<Eigen::VectorXd> tau_hold);
+
+ private:
+  struct Impl;
+  void SetSimbodyState(const double* x);
+  WamConfig config_;
+  WamMultibodyOptions options_;
+  std::array<double, 7> k_{}, d_{};
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace palpate

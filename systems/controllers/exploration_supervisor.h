@@ -1,0 +1,94 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "systems/controllers/controller_math.h"
+#include "systems/framework/leaf_system.h"
+#include "systems/robot/robot_model.h"
+
+namespace palpate {
+
+/// The phases of the exploratory movement (the paper's reach / normal contact / press, then hold and retract).
+enum class ExplorationPhase { kReach = 0, kApproach = 1, kPress = 2, kHold = 3, kRetract = 4, kDone = 5, kStopped = 6 };
+/// Why the supervisor stopped (its "stop_reason" output). Not hardware/stop_reason.h's StopReason, which says why a
+/// hardware run ended; the executor's safety monitor and this supervisor stop independently.
+enum class SupervisorStopReason {
+  kNone = 0,
+  kForceOverLimit = 1,
+  kLostContact = 2,
+  kEstimatorSaturated = 3,
+  kNoContact = 4,
+};
+/// "reach", "approach", ...; "unknown" for a number that is no phase.
+const char* PhaseName(double phase);
+/// "none", "force_over_limit", "lost_contact", "estimator_saturated", "no_contact".
+const char* StopReasonName(double reason);
+inline const char* StopReasonName(SupervisorStopReason reason) { return StopReasonName(static_cast<double>(reason)); }
+
+struct ExplorationSupervisorConfig {
+  double rate_hz = 500.0;
+  std::string frame_name = "facet";
+  /// X_WP at the end of the reach, given a priori (the paper: "provided a priori or estimated by machine vision").
+  /// The approach then moves along its z_P (the facet normal, toward the object).
+  Eigen::Isometry3d approach_pose = Eigen::Isometry3d::Identity();
+  double reach_duration_s = 2.0;        ///< minimum-jerk reach from the first tick's pose
+  double approach_speed = 0.01;         ///< m/s along z_P of approach_pose
+  double approach_max_distance = 0.08;  ///< m: no contact by then -> stop (kNoContact)
+  double contact_force_N = 0.5;         ///< contact: F_P.z at or above this ...
+  double contact_pdc_counts = 30.0;     ///< ... or PDC this far above its level at the approach start (or first frame)
+  double target_force_N = 10.0;         ///< the press's normal force
+  double force_rate_N_per_s = 4.0;      ///< ramp of F_des (press up, unload down)
+  double hold_duration_s = 3.0;
+  double retract_distance = 0.05;       ///< m along -z_P after unloading
+  double retract_duration_s = 1.5;      ///< minimum-jerk
+  double max_force_N = 25.0;            ///< |F| above this -> stop (kForceOverLimit)
+  double lost_contact_force_N = 0.2;    ///< F_P.z below this during press/hold ...
+  double lost_contact_time_s = 0.1;     ///< ... for this long -> stop (kLostContact)
+  int electrode_min_count = 0;          ///< an electrode at or below this is saturated (12-bit ADC rails)
+  int electrode_max_count = 4095;       ///< ... or at or above this
+};
+
+/// The phase logic around the controllers (ARCHITECTURE.md's ExplorationSupervisor).
+///
+///   [ encoders (14) ] ->                         -> [ position_d (3, W), velocity_d (3, W)     ]
+///   [ force (3, P)  ] -> ExplorationSupervisor   -> [ orientation_d (4), omega_d (3, W)        ]
+///   [ frame         ] ->   (discrete, rate)      -> [ force_d (3, P), force_enable, servo_enable ]
+///                                                -> [ compliant_axis (3, W), phase, stop_reason ]
+///   reach:    minimum-jerk path (s = 10 tau^3 - 15 tau^4 + 6 tau^5) from the first tick's facet pose to approach_pose
+///             (position linear, orientation slerp, both along s).
+///   approach: p_d moves along the approach normal at approach_speed until contact (force or PDC threshold).
+///   press:    F_des = (0, 0, F_n) in P ramps from the contact force to the target at force_rate; servo and force
+///             loop on. The OSC must not fight the force loop along the facet normal n (z_P in W, current FK):
+///             compliant_axis = n makes the OSC drop its position stiffness along n, and p_d's component along n
+///             is set to the measured one (p_d = p_c + n n^T (p - p_c), p_c the contact point), so the force loop
+///             alone moves the finger along n while the OSC holds the tangential position and the orientation.
+///   hold:     F_des at the target for hold_duration.
+///   retract:  unload (F_des ramps down to 0), then servo and force loop off and a minimum-jerk retreat of
+///             retract_distance along -n from the measured pose; then done (holds the final pose).
+/// Faults (any phase before done): |F| over max_force, an estimator saturated (an electrode on an ADC rail, or a
+/// non-finite force), lost contact during press/hold, no contact within approach_max_distance. Each is a safe stop:
+/// hold the facet pose measured at the fault, zero force command, servo and force loop off; stop_reason says why.
+/// An all-zero frame is taken as "no frame yet" (the sensor's first frame has not arrived) and not as saturation.
+class ExplorationSupervisor final : public LeafSystem {
+ public:
+  ExplorationSupervisor(const ExplorationSupervisorConfig& config, std::shared_ptr<const RobotModel> model);
+  const ExplorationSupervisorConfig& config() const { return config_; }
+
+  // Discrete-state layout.
+  static constexpr int kPhase = 0, kReason = 1, kT0 = 2, kP0 = 3, kQ0 = 6, kFdes = 10, kPdcRest = 11,
+                       kLostTimer = 12, kInit = 13, kPosD = 14, kVelD = 17, kOriD = 20, kOmegaD = 24,
+                       kForceD = 27, kForceEn = 30, kServoEn = 31, kAxis = 32, kUnloaded = 35, kSize = 36;
+
+ private:
+  void Update(const LeafContext& c, State& next) const;
+
+  ExplorationSupervisorConfig config_;
+  RobotModelAccess model_;
+  double dt_ = 0.002;
+  int in_enc_ = -1, in_f_ = -1, in_frame_ = -1;
+};
+
+}  // namespace palpate

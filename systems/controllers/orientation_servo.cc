@@ -1,0 +1,106 @@
+#include "systems/controllers/orientation_servo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "systems/controllers/controller_math.h"
+#include "systems/sensors/biotac_frame.h"
+
+namespace palpate {
+
+OrientationServo::OrientationServo(const OrientationServoConfig& config, std::shared_ptr<const RobotModel> model)
+    : config_(config), model_(std::move(model), config.frame_name, "OrientationServo") {
+  if (!(config_.rate_hz > 0.0))
+    throw std::invalid_argument(fmt::format("OrientationServo: rate_hz = {} must be positive", config_.rate_hz));
+  if (config_.rest_frames < 1 || config_.deadband_counts < 0 || config_.pitch_step < 0 || config_.roll_step < 0 ||
+      config_.proportional_gain < 0 || !(config_.max_angle > 0) || (config_.K_o.array() < 0).any())
+    throw std::invalid_argument(
+        "OrientationServo: deadband_counts, pitch_step, roll_step, proportional_gain and K_o must be >= 0 and "
+        "max_angle > 0");
+
+  in_encoders_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
+  in_frame_ = DeclareAbstractInputPort<BioTacFrame>("frame");
+  in_enable_ = DeclareVectorInputPort("enable", 1);
+  in_ref_ = DeclareVectorInputPort("orientation_ref", 4);
+  in_omega_d_ = DeclareVectorInputPort("omega_d", 3);
+
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kSize);
+  x0[kRef] = 1.0;  // kQd stays a zero quaternion until the first tick: "no pose yet" for the OSC
+  DeclareDiscreteState(x0);
+  DeclarePeriodicDiscreteUpdate(1.0 / config_.rate_hz, 0.0,
+                                [this](const LeafContext& c, State& next) { Update(c, next); });
+  DeclareVectorOutputPort(
+      "orientation_d", 4, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<4>(kQd); },
+      Dependencies::StateOnly(), {"w", "x", "y", "z"});
+  DeclareVectorOutputPort(
+      "omega_r", 3, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<3>(kOmegaR); },
+      Dependencies::StateOnly());
+  DeclareVectorOutputPort(
+      "angles", 2, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<2>(kBeta); },
+      Dependencies::StateOnly(), {"beta", "gamma"});
+}
+
+double OrientationServo::Step(double e_deeper_side, double e_other_side, double step) const {
+  // Counts fall under compression: the higher count is the less compressed side, which must go deeper.
+  const double diff = e_deeper_side - e_other_side;
+  if (std::abs(diff) <= config_.deadband_counts) return 0.0;
+  if (config_.mode == OrientationServoConfig::Mode::kStep) return diff > 0 ? step : -step;
+  const double beyond = diff - std::copysign(config_.deadband_counts, diff);
+  return std::clamp(config_.proportional_gain * beyond, -step, step);
+}
+
+void OrientationServo::Update(const LeafContext& c, State& next) const {
+  const auto enc = EvalVectorInput(c, in_encoders_);
+  const BioTacFrame& frame = EvalAbstractInput<BioTacFrame>(c, in_frame_);
+  const bool enable = EvalVectorInput(c, in_enable_)[0] > 0.5;
+  const auto ref = EvalVectorInput(c, in_ref_);
+  const Eigen::Vector3d omega_d = EvalVectorInput(c, in_omega_d_);
+  const auto x = c.discrete_state();
+  auto xn = next.discrete();
+
+  const Vector7d q = enc.head<kArmJoints>(), v = enc.tail<kArmJoints>();
+  Eigen::Isometry3d X_WP;
+  model_.Update(q, v, &X_WP, nullptr);
+  const Eigen::Quaterniond q_WP(X_WP.rotation());
+
+  Eigen::Quaterniond q_d;
+  if (enable) {
+    Eigen::Quaterniond q_ref;
+    double beta = x[kBeta], gamma = x[kGamma];
+    if (x[kEnabled] < 0.5) {  // rising edge: latch the FK, start from zero angles
+      q_ref = CanonicalQuaternion(q_WP);
+      beta = gamma = 0.0;
+    } else {
+      q_ref = Eigen::Quaterniond(x[kRef], x[kRef + 1], x[kRef + 2], x[kRef + 3]);
+    }
+    // Table 1: pitch from E8 vs E9, roll from E7 vs E10, on the changes from rest (see rest_frames).
+    const auto dE = [&](int k) { return frame.E(k) - x[kRest + (k - 7)]; };
+    beta = std::clamp(beta + Step(dE(8), dE(9), config_.pitch_step), -config_.max_angle, config_.max_angle);
+    gamma = std::clamp(gamma + Step(dE(7), dE(10), config_.roll_step), -config_.max_angle, config_.max_angle);
+    q_d = CanonicalQuaternion(Eigen::Quaterniond(q_ref.toRotationMatrix() * LocalPitchRoll(beta, gamma)));
+    xn[kBeta] = beta;
+    xn[kGamma] = gamma;
+    xn[kEnabled] = 1.0;
+    xn.segment<4>(kRef) << q_ref.w(), q_ref.x(), q_ref.y(), q_ref.z();
+  } else {
+    // Off: learn the resting counts from each new frame (a running mean over the last rest_frames frames).
+    if (frame.sequence > 0 && frame.sequence != static_cast<std::uint32_t>(x[kLastSequence])) {
+      const double n = std::min<double>(x[kRestFrames] + 1.0, config_.rest_frames);
+      for (int k = 7; k <= 10; ++k) xn[kRest + (k - 7)] = x[kRest + (k - 7)] + (frame.E(k) - x[kRest + (k - 7)]) / n;
+      xn[kRestFrames] = n;
+      xn[kLastSequence] = frame.sequence;
+    }
+    q_d = Eigen::Quaterniond(ref[0], ref[1], ref[2], ref[3]);
+    const double norm = q_d.norm();
+    q_d = norm > 1e-9 ? CanonicalQuaternion(Eigen::Quaterniond(q_d.coeffs() / norm)) : CanonicalQuaternion(q_WP);
+    xn[kBeta] = xn[kGamma] = xn[kEnabled] = 0.0;
+  }
+  xn.segment<4>(kQd) << q_d.w(), q_d.x(), q_d.y(), q_d.z();
+  // Equations 1-2.
+  xn.segment<3>(kOmegaR) = omega_d - config_.K_o.cwiseProduct(QuaternionError(q_WP, q_d));
+}
+
+}  // namespace palpate

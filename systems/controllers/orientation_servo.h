@@ -1,0 +1,74 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "systems/controllers/controller_math.h"
+#include "systems/framework/leaf_system.h"
+#include "systems/robot/robot_model.h"
+
+namespace palpate {
+
+struct OrientationServoConfig {
+  double rate_hz = 500.0;               ///< update rate (the WAM's 500 Hz loop)
+  std::string frame_name = "facet";     ///< the RobotModel frame whose orientation is servoed (P)
+  enum class Mode { kStep, kProportional };
+  /// kStep: Table 1 exactly, a fixed step per tick while the pair differs by more than the deadband.
+  /// kProportional (optional variant): step = gain x (difference beyond the deadband), clamped to the step size.
+  Mode mode = Mode::kStep;
+  double deadband_counts = 4.0;         ///< |dE8 - dE9| (|dE7 - dE10|) at or below this: no step
+  /// Frames averaged for each electrode's resting count while the servo is off (a running mean over the last
+  /// this many frames). Table 1 compares the pairs' changes from rest, dE = E - E_rest: resting counts differ by
+  /// hundreds between electrodes of one sensor (shared/data/biotac/README.md), so raw counts would turn the
+  /// facet before any contact.
+  int rest_frames = 50;
+  double pitch_step = 0.01 * M_PI / 180.0;  ///< Delta beta per tick (rad): 5 deg/s at 500 Hz
+  double roll_step = 0.01 * M_PI / 180.0;   ///< Delta gamma per tick (rad)
+  double proportional_gain = 0.002 * M_PI / 180.0;  ///< rad per count per tick (kProportional)
+  double max_angle = 30.0 * M_PI / 180.0;   ///< |beta|, |gamma| are clamped here (the facet cannot turn further)
+  Eigen::Vector3d K_o = Eigen::Vector3d::Constant(20.0);  ///< equation 1's orientation gain (1/s)
+};
+
+/// The seed paper's online orientation generation from tactile feedback (Table 1) and its velocity-based
+/// quaternion orientation law (equations 1-2).
+///
+///   [ encoders (q; qdot, 14) ]      ->                      -> [ orientation_d (w, x, y, z of R_WP desired) ]
+///   [ frame (BioTacFrame)    ]      -> OrientationServo     -> [ omega_r (3, W) = omega_d - K_o e_o           ]
+///   [ enable (1)             ]      ->   (discrete, rate)   -> [ angles (beta, gamma)                         ]
+///   [ orientation_ref (4)    ]      ->
+///   [ omega_d (3)            ]      ->
+///
+/// Each tick, while enabled: if E8 > E9 (E8 less compressed: counts fall under compression), beta += step, if
+/// E8 < E9, beta -= step; E7 vs E10 steps gamma the same way; a difference within the deadband leaves the angle.
+/// R_WPd = R_WP0 R_local(beta, gamma) (Table 1's B_F R * R_local), converted to a unit quaternion with w >= 0.
+/// R_WP0 is the forward kinematics of the facet frame latched on the tick the servo is enabled, and beta, gamma
+/// accumulate from zero relative to it: composing the accumulated angles with the *current* FK every tick would add
+/// the whole correction again each tick (the paper's beta_c is the current angle, i.e. the accumulated one here).
+/// While disabled the servo passes orientation_ref through (the supervisor's desired orientation) and resets beta,
+/// gamma; a zero orientation_ref (the supervisor before its first tick) gives the current FK orientation. omega_r uses the current FK orientation (equations 1-2, see QuaternionError). Outputs are computed from the
+/// state: no direct feedthrough.
+class OrientationServo final : public LeafSystem {
+ public:
+  /// Throws std::invalid_argument for a bad rate, negative deadband or steps, or a model without the frame.
+  OrientationServo(const OrientationServoConfig& config, std::shared_ptr<const RobotModel> model);
+
+  const OrientationServoConfig& config() const { return config_; }
+  /// The step of one angle for one electrode pair (E_minus is the electrode on the side the positive angle moves
+  /// deeper: E8 for pitch, E7 for roll). Public for tests.
+  double Step(double e_deeper_side, double e_other_side, double step) const;
+
+  // Discrete-state layout.
+  static constexpr int kBeta = 0, kGamma = 1, kEnabled = 2, kRef = 3 /* 4: w x y z */, kQd = 7 /* 4 */,
+                       kOmegaR = 11 /* 3 */, kRest = 14 /* 4: E7..E10 at rest */, kRestFrames = 18,
+                       kLastSequence = 19, kSize = 20;
+
+ private:
+  void Update(const LeafContext& c, State& next) const;
+
+  OrientationServoConfig config_;
+  RobotModelAccess model_;
+  int in_encoders_ = -1, in_frame_ = -1, in_enable_ = -1, in_ref_ = -1, in_omega_d_ = -1;
+};
+
+}  // namespace palpate

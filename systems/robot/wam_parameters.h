@@ -1,0 +1,136 @@
+#pragma once
+// WamConfig: every number of the Barrett WAM 7-DOF + BH8-280 hand + BioTac fingertip that the plant and the
+// controllers need, as C++ data with defaults (DefaultWamConfig()). The sources of each number are cited next to
+// it in wam_parameters.cc (rows of ../shared/data/wam/*.csv and ../shared/data/biotac/*).
+//
+// Frames (monogram notation):
+//   0 / W   the arm base (shoulder, where the J1/J2 axes meet); gravity along -z_W.
+//   1..7    the standard-DH link frames, T(i-1,i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
+//   H       "hand": the BH8-280 palm frame (Barrett's frame "W"), bolted to the J7 tool plate (= frame 7).
+//   D       the distal-link frame of the one modelled finger (modified DH frame 3 of Barrett's finger table).
+//   T       "finger_tip": the finger's tip frame (modified DH frame 4), fixed to the distal link.
+//   B       "biotac": frame of electrodes.csv (origin at the tip-hemisphere centre, +x toward the tip, -z toward
+//           the pad); +x_B continues the distal link, -z_B faces the finger's pad (grasping) side.
+//   P       "facet": origin at the E7-E10 centroid, z_P the flat facet's outward normal (ARCHITECTURE.md).
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace palpate {
+
+/// One standard-DH row (theta = q, no offsets).
+struct DhRow {
+  double a = 0.0;
+  double alpha = 0.0;
+  double d = 0.0;
+};
+
+/// Mass properties of one rigid body: mass, centre of mass and inertia TENSOR about the centre of mass
+/// (Ixy = -integral(xy dm)), both in the body's own frame.
+struct RigidBodyParameters {
+  double mass = 0.0;
+  Eigen::Vector3d p_com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_com = Eigen::Matrix3d::Zero();
+};
+
+/// A rigid body welded to a link: its pose in the link frame and its mass properties in its own frame.
+struct WeldedBody {
+  std::string name;
+  Eigen::Isometry3d X_LB = Eigen::Isometry3d::Identity();
+  RigidBodyParameters inertia;
+};
+
+/// A named frame fixed to a link (link 0 = base).
+struct FixedFrame {
+  std::string name;
+  int link = 0;
+  Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();
+};
+
+/// The BH8-280 finger that carries the BioTac, with its joints fixed (Barrett's modified-DH finger table).
+struct FingerConfig {
+  int finger = 3;               ///< 1, 2 or 3 (F3 is the fixed "thumb": no spread)
+  double spread = 0.0;          ///< TH_k1 (rad), used by F1/F2 only
+  double inner_angle = 0.0;     ///< TH_k2 (rad): open; with PHI3 = 42 deg the facet normal is 12 deg off z_H
+  double distal_angle = 0.0;    ///< TH_k3 (rad), relative to the inner link (+PHI3)
+  double Aw = 0.025, A1 = 0.050, A2 = 0.070, A3 = 0.050, Dw = 0.076, D3 = 0.0095;  ///< m
+  double phi2 = 0.0, phi3 = 42.0 * M_PI / 180.0;  ///< fixed angle offsets (rad)
+  double inner_link_mass = 0.0, distal_link_mass = 0.0;  ///< kg (defaults: the measured 179 g finger split)
+};
+
+/// The BioTac body on the distal link. Mount and mass are not published: chosen (wam_parameters.cc says why).
+struct BioTacMountConfig {
+  /// x_B sits on the distal link's axis, this far beyond the finger's tip frame origin along x_D (m).
+  double offset_along_link = 0.020;
+  double mass = 0.030;            ///< kg
+  double core_radius = 5.08e-3;   ///< m, electrodes.csv
+  double skin_thickness = 1.6e-3; ///< m, skin + fluid (biotac README)
+  double length = 0.028;          ///< m, outer skin length (biotac README)
+};
+
+struct WamConfig {
+  // --- arm (7 joints) ---
+  std::array<DhRow, 7> dh{};
+  std::array<double, 7> q_min{}, q_max{};
+  std::array<RigidBodyParameters, 7> links{};      ///< libbarrett set, DH link frames
+  std::array<double, 7> reflected_inertia{};       ///< kg m^2 at the joint
+  std::array<double, 7> viscous_friction{};        ///< N m s/rad (Sousa 2014)
+  std::array<double, 7> coulomb_friction{};        ///< N m (Sousa 2014)
+  double coulomb_velocity_scale = 0.01;            ///< rad/s: Coulomb term = fc tanh(qdot / scale)
+  std::array<double, 7> continuous_torque{};       ///< N m
+  std::array<double, 7> kp{}, kd{};                ///< libbarrett default joint PD gains
+  double gravity = 9.805;                          ///< m/s^2 along -z_W (libbarrett)
+  // --- cable drives (plant/wam_multibody.h; stiffness fitted by FitCableStiffness) ---
+  std::array<double, 7> cable_stiffness{};         ///< N m/rad, joint side
+  double cable_damping_ratio = 0.3;                ///< of each drive mode sqrt(k / I_reflected)
+  // --- tool ---
+  bool include_hand = true;     ///< false: the bare arm (no hand, finger, BioTac)
+  Eigen::Isometry3d X_7H = Eigen::Isometry3d::Identity();  ///< palm frame H on the tool plate
+  RigidBodyParameters palm;     ///< palm + the two unmodelled fingers + the modelled finger's knuckle, in H
+  FingerConfig finger;
+  BioTacMountConfig biotac;
+  // --- facet frame P in B (ARCHITECTURE.md Conventions) ---
+  Eigen::Vector3d p_BP = Eigen::Vector3d(3.031e-3, 0.0, -3.330e-3);
+};
+
+/// The defaults, with the sources cited in wam_parameters.cc.
+WamConfig DefaultWamConfig();
+
+/// The cable-stiffness rule: k_j = s * tau_cont,j^2 / (1 N m), tau_cont the joint's continuous torque. Stiffness
+/// grows with the square of what a drive is sized for (its cable cross-section and capstan radius both grow), so
+/// the shoulder cables are far stiffer than the wrist's and the 10 N deflection of the seed paper's Figure 9 is
+/// "dominated by the stretching of the cables in the robot wrist", as the paper says, while gravity sags the arm
+/// by millimetres, not centimetres. s is fitted by FitCableStiffness (plant/cable_drive_fit.h).
+double CableStiffnessRule(double continuous_torque);
+
+/// The 7-joint pressing pose of the default config: facet normal z_P along -z_W (facing down onto a table), the
+/// facet origin at (0.5, 0, -0.20) m in W (0.5 m in front of the shoulder, 0.2 m below it), y_P along -x_W (the
+/// BioTac's tip points back toward the arm, 30 deg below the horizontal; the hand is beyond it, at x = 0.69 m).
+/// Found by SolveInverseKinematics from the peer pose (0, 0.5, 0, 2.1, 0, pi-2.6, 0); inverse_kinematics_test checks it.
+Eigen::Matrix<double, 7, 1> WamPressingPose();
+/// The target pose of the facet frame P in the pressing pose.
+Eigen::Isometry3d WamPressingFacetPose();
+
+/// Finger kinematics: X_HD (distal link frame in the palm frame) and X_DT (tip frame in the distal frame).
+Eigen::Isometry3d FingerDistalPose(const FingerConfig& f);
+Eigen::Isometry3d FingerTipInDistal(const FingerConfig& f);
+/// X_DB: the BioTac frame in the distal link frame.
+Eigen::Isometry3d BioTacInDistal(const WamConfig& c);
+/// X_BP: the facet frame in B.
+Eigen::Isometry3d FacetInBioTac(const WamConfig& c);
+
+/// The bodies welded to link 7 (empty if !include_hand): "hand" (palm, in H), "finger_inner", "finger_distal"
+/// (in D), "biotac" (in B), each with X_7B.
+std::vector<WeldedBody> WamToolBodies(const WamConfig& c);
+/// The fixed frames on link 7: "hand", "finger_tip", "biotac", "facet" (none if !include_hand).
+std::vector<FixedFrame> WamToolFrames(const WamConfig& c);
+
+/// Mass properties of the bodies combined, expressed in frame L (each given with X_LB).
+RigidBodyParameters CombineBodies(const RigidBodyParameters& base, const std::vector<WeldedBody>& bodies);
+
+}  // namespace palpate

@@ -1,0 +1,34 @@
+#pragma once
+// Fitting the force estimator's scales S on a recording with reference forces (the paper's force-plate
+// calibration, FORCE EXTRACTION and Figure 4).
+
+#include <Eigen/Core>
+
+#include "systems/sensors/biotac_recording.h"
+#include "systems/sensors/force_estimator.h"
+#include "systems/sensors/recording_features.h"
+
+namespace palpate {
+
+/// Per-axis error of a calibration on one recording (frame B).
+struct CalibrationErrors {
+  Eigen::Vector3d rms_N = Eigen::Vector3d::Zero();    ///< RMS of F_est - F_ref (N)
+  Eigen::Vector3d range_N = Eigen::Vector3d::Zero();  ///< max - min of F_ref over the frames used (N)
+  Eigen::Vector3d percent = Eigen::Vector3d::Zero();  ///< 100 rms / range (NaN for an axis with no range)
+  int frames = 0;
+};
+
+/// Least-squares fit of S in F = diag(S) N (E_rest - E): each axis separately, S_a = sum(r_a F_a) / sum(r_a^2) with
+/// r = N (E_rest - E), over the frames after the tare (E_rest from the recording's own pre-contact frames,
+/// RecordingRest). Rows whose reference force is not finite are skipped.
+class ForceCalibrationFit {
+ public:
+  /// Throws std::invalid_argument naming the recording if it has no Fx_ref/Fy_ref/Fz_ref columns, too few frames,
+  /// or no electrode signal along an axis.
+  static ForceCalibration Fit(const BioTacRecording& rec, const ContactDetectionConfig& tare = {});
+  /// Errors of calibration on rec (tared from its own pre-contact frames).
+  static CalibrationErrors Evaluate(const BioTacRecording& rec, const ForceCalibration& calibration,
+                                    const ContactDetectionConfig& tare = {});
+};
+
+}  // namespace palpate

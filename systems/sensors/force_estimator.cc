@@ -1,0 +1,190 @@
+#include "systems/sensors/force_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "systems/sensors/biotac_geometry.h"
+
+namespace palpate {
+namespace {
+
+constexpr const char* kFormat = "palpate.force_calibration";
+constexpr int kVersion = 1;
+
+Eigen::Vector3d ReadVector3(const nlohmann::json& j, const char* field, const std::string& path, bool required) {
+  if (!j.contains(field)) {
+    if (required) {
+      throw std::runtime_error(fmt::format(
+          "calibration file '{}': missing field '{}' (an array of 3 numbers, e.g. \"{}\": [0.003, 0.003, 0.003])",
+          path, field, field));
+    }
+    return Eigen::Vector3d::Constant(ForceCalibration::kNaN);
+  }
+  const auto& a = j.at(field);
+  if (!a.is_array() || a.size() != 3) {
+    throw std::runtime_error(fmt::format("calibration file '{}': field '{}' must be an array of 3 numbers, got {}",
+                                         path, field, a.dump()));
+  }
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    if (!a[i].is_number()) {
+      throw std::runtime_error(fmt::format("calibration file '{}': field '{}'[{}] must be a number, got {}", path,
+                                           field, i, a[i].dump()));
+    }
+    v[i] = a[i].get<double>();
+  }
+  return v;
+}
+
+std::string ReadString(const nlohmann::json& j, const char* field, const std::string& path) {
+  if (!j.contains(field)) return {};
+  if (!j.at(field).is_string()) {
+    throw std::runtime_error(
+        fmt::format("calibration file '{}': field '{}' must be a string, got {}", path, field, j.at(field).dump()));
+  }
+  return j.at(field).get<std::string>();
+}
+
+nlohmann::json VectorJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+
+}  // namespace
+
+ForceCalibration ForceCalibration::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("calibration file '{}': cannot open it for reading", path));
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(
+        fmt::format("calibration file '{}': not valid JSON (at byte {}): {}", path, e.byte, e.what()));
+  }
+  if (!j.is_object()) throw std::runtime_error(fmt::format("calibration file '{}': top level must be an object", path));
+  if (j.contains("format") && j.at("format") != kFormat) {
+    throw std::runtime_error(fmt::format("calibration file '{}': field 'format' is {}, expected \"{}\"", path,
+                                         j.at("format").dump(), kFormat));
+  }
+  if (j.contains("version") && (!j.at("version").is_number_integer() || j.at("version").get<int>() != kVersion)) {
+    throw std::runtime_error(fmt::format("calibration file '{}': field 'version' is {}, this program reads version {}",
+                                         path, j.at("version").dump(), kVersion));
+  }
+  ForceCalibration c;
+  c.S = ReadVector3(j, "S", path, true);
+  if (!c.S.allFinite()) {
+    throw std::runtime_error(fmt::format("calibration file '{}': field 'S' must be finite", path));
+  }
+  c.rms_error_N = ReadVector3(j, "rms_error_N", path, false);
+  c.rms_error_percent = ReadVector3(j, "rms_error_percent", path, false);
+  c.sensor_id = ReadString(j, "sensor_id", path);
+  c.fitted_from = ReadString(j, "fitted_from", path);
+  c.notes = ReadString(j, "notes", path);
+  return c;
+}
+
+void ForceCalibration::Save(const std::string& path) const {
+  if (!valid()) throw std::runtime_error(fmt::format("ForceCalibration::Save('{}'): S is not set (NaN)", path));
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["S"] = VectorJson(S);
+  j["units"] = "N per count; F = diag(S) N (E_rest - E), the force the fingertip applies to the object, frame B";
+  j["sensor_id"] = sensor_id;
+  j["fitted_from"] = fitted_from;
+  j["notes"] = notes;
+  if (rms_error_N.allFinite()) j["rms_error_N"] = VectorJson(rms_error_N);
+  if (rms_error_percent.allFinite()) j["rms_error_percent"] = VectorJson(rms_error_percent);
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("calibration file '{}': cannot open it for writing", path));
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error(fmt::format("calibration file '{}': write failed", path));
+}
+
+ForceEstimator::ForceEstimator(const ForceEstimatorConfig& config) : config_(config) {
+  if (!config.calibration.valid()) {
+    throw std::invalid_argument(
+        "ForceEstimator: config.calibration.S is not set; load a calibration (ForceCalibration::Load) or set S "
+        "(newtons per count)");
+  }
+  if (config.tare_frames < 1) {
+    throw std::invalid_argument(
+        fmt::format("ForceEstimator: tare_frames = {} must be at least 1", config.tare_frames));
+  }
+  if (!(config.contact_pdc_sigmas >= 0) || !(config.contact_pdc_min_counts > 0)) {
+    throw std::invalid_argument(fmt::format(
+        "ForceEstimator: contact_pdc_sigmas = {} must be >= 0 and contact_pdc_min_counts = {} > 0",
+        config.contact_pdc_sigmas, config.contact_pdc_min_counts));
+  }
+}
+
+Eigen::Vector3d ForceEstimator::WeightedNormalSum(const ElectrodeArray& drops) {
+  return BioTacGeometry::N() * Eigen::Map<const Eigen::Matrix<double, kNumElectrodes, 1>>(drops.data());
+}
+
+Eigen::Vector3d ForceEstimator::ForceFromDrops_B(const ElectrodeArray& drops) const {
+  return config_.calibration.S.cwiseProduct(WeightedNormalSum(drops));
+}
+
+Eigen::Vector3d ForceEstimator::ToFacetFrame(const Eigen::Vector3d& v_B) {
+  return BioTacGeometry::X_BP().linear().transpose() * v_B;
+}
+
+double ForceEstimator::contact_threshold() const {
+  return pdc_rest_ + std::max(config_.contact_pdc_sigmas * pdc_sigma_, config_.contact_pdc_min_counts);
+}
+
+void ForceEstimator::Retare() {
+  tare_count_ = 0;
+  e_sum_.fill(0.0);
+  pdc_sum_ = pdc_sum2_ = 0.0;
+  estimate_ = ForceEstimate{};
+}
+
+void ForceEstimator::SetRest(const ElectrodeArray& electrode_rest, double pdc_rest, double pdc_sigma) {
+  e_rest_ = electrode_rest;
+  pdc_rest_ = pdc_rest;
+  pdc_sigma_ = pdc_sigma;
+  tare_count_ = config_.tare_frames;
+  estimate_ = ForceEstimate{};
+  estimate_.tared = true;
+}
+
+const ForceEstimate& ForceEstimator::Update(const BioTacFrame& frame) {
+  if (tare_count_ < config_.tare_frames) {
+    for (int i = 0; i < kNumElectrodes; ++i) e_sum_[i] += frame.electrodes[i];
+    pdc_sum_ += frame.pdc;
+    pdc_sum2_ += static_cast<double>(frame.pdc) * frame.pdc;
+    ++tare_count_;
+    if (tare_count_ == config_.tare_frames) {
+      const double n = tare_count_;
+      for (int i = 0; i < kNumElectrodes; ++i) e_rest_[i] = e_sum_[i] / n;
+      pdc_rest_ = pdc_sum_ / n;
+      pdc_sigma_ = std::sqrt(std::max(0.0, pdc_sum2_ / n - pdc_rest_ * pdc_rest_));
+      estimate_.tared = true;
+    }
+    estimate_.F_B.setZero();
+    estimate_.F_P.setZero();
+    estimate_.in_contact = false;
+    return estimate_;
+  }
+  estimate_ = Evaluate(frame);
+  return estimate_;
+}
+
+ForceEstimate ForceEstimator::Evaluate(const BioTacFrame& frame) const {
+  ForceEstimate e;
+  e.tared = tare_count_ >= config_.tare_frames;
+  if (!e.tared) return e;
+  ElectrodeArray drops;
+  for (int i = 0; i < kNumElectrodes; ++i) drops[i] = e_rest_[i] - frame.electrodes[i];
+  e.F_B = ForceFromDrops_B(drops);
+  e.F_P = ToFacetFrame(e.F_B);
+  e.in_contact = frame.pdc > contact_threshold();
+  return e;
+}
+
+}  // namespace palpate

@@ -1,0 +1,261 @@
+#include "hardware/bridge_device.h"
+
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "hardware/bridge_server.h"
+#include "hardware/deployment_diagram.h"
+#include "hardware/hardware_clock_executor.h"
+#include "tests/hardware/mock_devices.h"
+
+namespace palpate {
+namespace {
+
+enum class Inject { kNone, kBadCrc, kBadMagic, kBadVersion, kOutOfOrder, kTruncated, kDriverFault };
+
+struct ServerResult {
+  long torque_commands = 0;
+  Eigen::VectorXd last_tau;
+  std::string stop_reason;
+  bool closed = false;
+};
+
+// A driver stand-in: a still arm at q, a frame every 10 ms, commands polled every 2 ms. Injects one fault at
+// iteration 25 (50 ms).
+void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* out) {
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7), qdot = Eigen::VectorXd::Zero(7);
+  BioTacFrame frame;
+  frame.pdc = 2100;
+  const double t0 = test::MonotonicNow();
+  for (long i = 0;; ++i) {
+    const double t = test::MonotonicNow() - t0;
+    if (t > run_s) break;
+    if (i == 25 && inject != Inject::kNone) {
+      std::uint8_t buf[bridge::kMaxRecordBytes];
+      bridge::ArmStatePayload p{};
+      p.num_joints = 7;
+      const std::size_t n = bridge::Encode(bridge::RecordType::kArmState, server.next_sequence(), p, buf);
+      switch (inject) {
+        case Inject::kBadCrc: buf[40] ^= 0x04; server.SendRaw(buf, n); break;
+        case Inject::kBadMagic: buf[0] = 'X'; server.SendRaw(buf, n); break;
+        case Inject::kBadVersion: buf[4] = 2; server.SendRaw(buf, n); break;
+        case Inject::kTruncated: server.SendRaw(buf, n - 7); break;
+        case Inject::kOutOfOrder: server.set_next_sequence(server.next_sequence() - 2); break;
+        case Inject::kDriverFault: server.SendFault("motor 3 overheated"); break;
+        case Inject::kNone: break;
+      }
+    }
+    if (!server.SendArmState(t, q, qdot)) {
+      out->closed = true;
+      break;
+    }
+    if (i % 5 == 0) {
+      frame.sequence = static_cast<std::uint32_t>(i / 5 + 1);
+      frame.t = t;
+      server.SendFrame(frame);
+    }
+    const BridgeServer::Command c = server.Poll(0.002);
+    out->torque_commands = c.torque_commands;
+    out->last_tau = c.tau;
+    if (c.kind == BridgeServer::Command::Kind::kStop) {
+      out->stop_reason = c.text;
+      break;
+    }
+    if (c.kind == BridgeServer::Command::Kind::kClosed) {
+      out->closed = true;
+      break;
+    }
+  }
+}
+
+std::unique_ptr<Diagram> Deployment() {
+  DiagramBuilder b;
+  auto& ctrl = b.AddSystem<test::TestController>("ctrl", 7, 1.0, 0.5);  // tau = -q + 0.5
+  b.ExportInput(ctrl.input("encoders"), "encoders");
+  b.ExportInput(ctrl.input("frame"), "frame");
+  b.ExportOutput(ctrl.output("torque"), "torque");
+  return BuildDeploymentDiagram(b.Build("controller"));
+}
+
+ExecutorOptions Options(const std::string& trace) {
+  ExecutorOptions o;
+  o.quiet = true;
+  o.handle_signals = false;
+  o.lock_memory = false;
+  o.sched_fifo_priority = 0;
+  o.hold_s = 0.01;
+  o.trace_csv_path = trace.empty() ? "" : ::testing::TempDir() + "/" + trace;
+  return o;
+}
+
+struct Pair {
+  int client = -1, server = -1;
+  Pair() {
+    int fds[2];
+    if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) throw std::runtime_error("socketpair");
+    client = fds[0];
+    server = fds[1];
+  }
+};
+
+ExecutorStats RunAgainstThreadServer(Inject inject, double duration, ServerResult* result,
+                                     const std::string& trace = "") {
+  Pair p;
+  auto server = BridgeServer::FromConnectedSocket(p.server);
+  std::thread driver([&] {
+    server->Handshake(2.0);
+    ServeLoop(*server, inject, 2.0, result);
+  });
+  BridgeDevice device(p.client, BridgeDeviceOptions{});
+  auto d = Deployment();
+  HardwareClockExecutor exec(*d, {&device, &device, nullptr}, Options(trace));
+  ExecutorStats s = exec.Run(duration);
+  driver.join();
+  return s;
+}
+
+TEST(BridgeDevice, RoundTripOverASocketPair) {
+  ServerResult r;
+  const ExecutorStats s = RunAgainstThreadServer(Inject::kNone, 0.2, &r);
+  EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed) << s.stop_detail;
+  EXPECT_EQ(r.stop_reason, "duration_elapsed");  // the driver was told to hold
+  // Every tick sent a command (diagram ticks and hold ticks).
+  EXPECT_EQ(r.torque_commands, s.ticks_executed);
+  // The hold torque about q (the arm does not move) is zero: the last diagram command was -q + 0.5, so look at
+  // the torque the controller computed instead: the hold replaced it.
+  ASSERT_EQ(r.last_tau.size(), 7);
+  EXPECT_NEAR(r.last_tau.norm(), 0.0, 1e-9);
+}
+
+TEST(BridgeDevice, ControllerCommandsReachTheDriver) {
+  ServerResult r;
+  Pair p;
+  auto server = BridgeServer::FromConnectedSocket(p.server);
+  std::thread driver([&] {
+    server->Handshake(2.0);
+    ServeLoop(*server, Inject::kNone, 2.0, &r);
+  });
+  BridgeDevice device(p.client, BridgeDeviceOptions{});
+  auto d = Deployment();
+  HardwareClockExecutor exec(*d, {&device, &device, nullptr}, Options(""));
+  exec.Start(0.0);
+  for (int i = 0; i < 20; ++i) {
+    exec.Tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // tau = -q + 0.5 with the driver's q = (0.1 .. 0.7).
+  EXPECT_NEAR(exec.last_torque()[0], 0.4, 1e-12);
+  EXPECT_NEAR(exec.last_torque()[6], -0.2, 1e-12);
+  exec.RequestStop();
+  while (exec.Tick()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  exec.Finish();
+  driver.join();
+  EXPECT_GE(r.torque_commands, 20);
+  EXPECT_EQ(device.driver_name(), "palpate-driver");
+}
+
+struct FaultCase {
+  Inject inject;
+  const char* expected;
+};
+
+class BridgeFaults : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(BridgeFaults, BecomeASafeStop) {
+  ServerResult r;
+  const ExecutorStats s = RunAgainstThreadServer(GetParam().inject, 1.0, &r);
+  EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
+  EXPECT_NE(s.stop_detail.find(GetParam().expected), std::string::npos) << s.stop_detail;
+  // The fault came at about 50 ms of the driver's time.
+  EXPECT_GT(s.ticks, 10);
+  EXPECT_LT(s.ticks, 60);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Records, BridgeFaults,
+    ::testing::Values(FaultCase{Inject::kBadCrc, "CRC mismatch"}, FaultCase{Inject::kBadMagic, "bad magic"},
+                      FaultCase{Inject::kBadVersion, "unsupported protocol version"},
+                      FaultCase{Inject::kTruncated, "length does not match"},
+                      FaultCase{Inject::kOutOfOrder, "out-of-order"},
+                      FaultCase{Inject::kDriverFault, "motor 3 overheated"}));
+
+TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
+  Pair p;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    close(p.client);
+    auto server = BridgeServer::FromConnectedSocket(p.server);
+    try {
+      server->Handshake(2.0);
+      ServerResult r;
+      ServeLoop(*server, Inject::kNone, 10.0, &r);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  close(p.server);
+  BridgeDevice device(p.client, BridgeDeviceOptions{});
+  auto d = Deployment();
+  const std::string trace = ::testing::TempDir() + "/killed_trace.csv";
+  ExecutorOptions o = Options("killed_trace.csv");
+  HardwareClockExecutor exec(*d, {&device, &device, nullptr}, o);
+  std::thread killer([child] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    kill(child, SIGKILL);
+  });
+  const ExecutorStats s = exec.Run(5.0);
+  killer.join();
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
+  EXPECT_NE(s.stop_detail.find("closed the connection"), std::string::npos) << s.stop_detail;
+  EXPECT_LT(s.run_wall_s, 1.0);
+  std::ifstream in(trace);
+  std::string line;
+  long rows = 0;
+  double last_t = 0.0;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    ++rows;
+    last_t = std::stod(line.substr(0, line.find(',')));
+  }
+  EXPECT_EQ(rows, s.ticks_executed);
+  EXPECT_GT(rows, 40);               // about 150 ms at 2 ms
+  EXPECT_NEAR(last_t, 0.15, 0.06);   // the trace runs up to the fault
+}
+
+TEST(BridgeServer, SocketFileIsPrivateAndHandshakes) {
+  const std::string path = ::testing::TempDir() + "/palpate_bridge_test.sock";
+  BridgeServer server(path, BridgeServerOptions{7, 0.01, 0.002, "test-driver"});
+  struct stat st {};
+  ASSERT_EQ(stat(path.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISSOCK(st.st_mode));
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  BridgeDeviceOptions opts;
+  opts.socket_path = path;
+  BridgeDevice device(opts);
+  std::thread client([&] { device.Configure(); });
+  server.Accept(2.0);
+  client.join();
+  EXPECT_EQ(device.driver_name(), "test-driver");
+  EXPECT_EQ(device.state(), DeviceState::kConfigured);
+  EXPECT_DOUBLE_EQ(device.frame_period(), 0.01);
+  // A regular file in the way is not replaced.
+  const std::string file = ::testing::TempDir() + "/palpate_not_a_socket";
+  std::ofstream(file) << "x";
+  EXPECT_THROW(BridgeServer(file, {}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace palpate

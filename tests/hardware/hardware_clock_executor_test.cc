@@ -1,0 +1,286 @@
+#include "hardware/hardware_clock_executor.h"
+
+#include <csignal>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "hardware/deployment_diagram.h"
+#include "systems/primitives/constant.h"
+#include "systems/primitives/integrator_block.h"
+#include "systems/primitives/zero_order_hold.h"
+#include "tests/hardware/mock_devices.h"
+#include "tests/support/alloc_counter.h"
+
+namespace palpate {
+namespace {
+
+using test::Counter;
+
+// A counter at 500 Hz feeding a 500 Hz zero-order hold, and a 100 Hz counter.
+std::unique_ptr<Diagram> CounterDiagram() {
+  DiagramBuilder b;
+  auto& counter = b.AddSystem<Counter>("counter", 0.002);
+  auto& slow = b.AddSystem<Counter>("slow", 0.01);
+  auto& zoh = b.AddSystem<ZeroOrderHold>("zoh", 0.002, 1);
+  b.Connect(counter.output("count"), zoh.input("u"));
+  b.ExportOutput(zoh.output("y"), "held");
+  b.ExportOutput(counter.output("count"), "count");
+  b.ExportOutput(slow.output("count"), "slow");
+  return b.Build("counters");
+}
+
+ExecutorOptions QuietOptions(double period) {
+  ExecutorOptions o;
+  o.period_s = period;
+  o.quiet = true;
+  o.handle_signals = false;
+  o.lock_memory = false;
+  return o;
+}
+
+void ExpectCounts(double period) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(period);
+  o.sched_fifo_priority = 80;  // tried; refused where not permitted (then a note)
+  HardwareClockExecutor exec(*d, {}, o);
+  const ExecutorStats s = exec.Run(0.2);
+  const auto ticks = std::llround(0.2 / period);
+  // Under kSkip an overrun on a loaded machine drops ticks; count what ran.
+  EXPECT_EQ(s.ticks + s.skipped_ticks, ticks);
+  EXPECT_GE(s.ticks, ticks * 9 / 10);
+  EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed);
+  const double count = exec.context().EvalVectorOutput(1)[0];
+  const double held = exec.context().EvalVectorOutput(0)[0];
+  const double slow = exec.context().EvalVectorOutput(2)[0];
+  if (s.skipped_ticks == 0) {
+    EXPECT_EQ(count, 100.0);  // 0.2 s at 500 Hz, at either tick period
+    EXPECT_EQ(slow, 20.0);
+  }
+  EXPECT_EQ(held, count - 1.0);  // the hold samples the count before this tick's update is committed
+  EXPECT_EQ(s.jitter.count, s.ticks - 1 + 0);
+  EXPECT_EQ(s.tick_compute.count, s.ticks);
+  EXPECT_GT(s.tick_compute.max_us, 0.0);
+  EXPECT_LE(s.tick_compute.p50_us, s.tick_compute.p99_us);
+  EXPECT_LE(s.tick_compute.p99_us, s.tick_compute.max_us);
+  EXPECT_LE(s.jitter.p50_us, s.jitter.max_us);
+  EXPECT_NEAR(s.run_wall_s, 0.2, 0.1);
+  EXPECT_EQ(s.ToJson()["stop_reason"], "duration_elapsed");
+  EXPECT_TRUE(s.ToJson()["jitter_us"].contains("p99"));
+  // SCHED_FIFO was either granted or refused with a note.
+  if (!s.sched_fifo) {
+    bool noted = false;
+    for (const auto& n : s.notes) noted = noted || n.find("SCHED_FIFO") != std::string::npos;
+    EXPECT_TRUE(noted);
+  }
+}
+
+TEST(HardwareClockExecutor, RunsCountersAt2ms) { ExpectCounts(0.002); }
+TEST(HardwareClockExecutor, RunsCountersAt1ms) { ExpectCounts(0.001); }
+
+TEST(HardwareClockExecutor, RefusesContinuousStateNamingTheBlock) {
+  DiagramBuilder b;
+  auto& c = b.AddSystem<Constant>("c", Eigen::VectorXd::Ones(2));
+  auto& integ = b.AddSystem<IntegratorBlock>("my_integrator", 2);
+  b.Connect(c.output("y"), integ.input("u"));
+  b.ExportOutput(integ.output("y"), "y");
+  auto d = b.Build("continuous");
+  try {
+    HardwareClockExecutor exec(*d, {}, QuietOptions(0.002));
+    FAIL() << "accepted a diagram with continuous state";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("my_integrator"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("continuous state"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HardwareClockExecutor, NotesEventsRoundedToTicks) {
+  DiagramBuilder b;
+  b.AddSystem<Counter>("odd_rate", 0.003);  // not a multiple of the 2 ms tick
+  auto d = b.Build("odd");
+  HardwareClockExecutor exec(*d, {}, QuietOptions(0.002));
+  ASSERT_EQ(exec.notes().size(), 1u);
+  EXPECT_NE(exec.notes()[0].find("odd_rate"), std::string::npos);
+  exec.Start(0.06);  // 30 ticks; occurrences at 0, 3, 6, ... ms round to ticks 0, 2 (1.5), 3, 4 (4.5 -> 5?) ...
+  int ticks = 0;
+  while (exec.Tick()) ++ticks;
+  exec.Finish();
+  EXPECT_EQ(ticks + 1, 30);
+  // 60 ms / 3 ms = 20 occurrences, each in its own tick.
+  EXPECT_EQ(exec.context().discrete_state()[0], 20.0);
+}
+
+// The deployment diagram between mock devices, ticked by hand in this thread: no heap allocation in any tick.
+TEST(HardwareClockExecutor, TicksAllocateNothing) {
+  auto ctrl_builder = std::make_unique<DiagramBuilder>();
+  auto& ctrl = ctrl_builder->AddSystem<test::TestController>("ctrl", 7, 2.0, 0.1);
+  auto& zoh = ctrl_builder->AddSystem<ZeroOrderHold>("zoh", 0.002, 7);
+  ctrl_builder->Connect(ctrl.output("torque"), zoh.input("u"));
+  ctrl_builder->ExportInput(ctrl.input("encoders"), "encoders");
+  ctrl_builder->ExportInput(ctrl.input("frame"), "frame");
+  ctrl_builder->ExportOutput(zoh.output("y"), "torque");
+  ctrl_builder->ExportOutput(ctrl.output("force"), "force");
+  auto d = BuildDeploymentDiagram(ctrl_builder->Build("controller"));
+  test::MockArm arm(7);
+  arm.q_ = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7);
+  test::MockTactile biotac(0.01);
+  biotac.new_each_read = true;
+  ExecutorOptions o = QuietOptions(0.002);
+  o.force_output = "force";
+  o.safety = SafetyLimits::Uniform(7, 10.0, 10.0, 1.0);
+  o.safety->force_limit_N = 20.0;
+  o.trace_csv_path = ::testing::TempDir() + "/alloc_trace.csv";
+  HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, o);
+  exec.Start(0.0);
+  ASSERT_TRUE(exec.Tick());  // first tick outside the counter
+  {
+    test::AllocationCounter counter;
+    for (int i = 0; i < 500; ++i) ASSERT_TRUE(exec.Tick());
+    EXPECT_EQ(counter.count(), 0);
+  }
+  // The command reached the arm: zoh(-2 q + 0.1), one tick late.
+  EXPECT_NEAR(arm.tau_[6], -2.0 * 0.7 + 0.1, 1e-12);
+  exec.RequestStop();
+  while (exec.Tick()) {
+  }
+  const ExecutorStats s = exec.Finish();
+  EXPECT_EQ(s.stop_reason, StopReason::kRequested);
+  EXPECT_EQ(arm.activates, 1);
+  EXPECT_EQ(arm.deactivates, 1);
+  EXPECT_EQ(arm.safe_stops.load(), 1);
+  EXPECT_GT(s.hold_ticks, 0);
+  EXPECT_EQ(s.log_rows_written, s.ticks_executed);
+}
+
+// The same, counted inside the real-time thread through the tick hook.
+std::atomic<long> g_rt_allocs{0};
+std::int64_t g_tick_start_allocs = 0;
+long g_hooked_ticks = 0;
+void CountingHook(void*, int phase) {
+  if (phase == 0) {
+    g_tick_start_allocs = test::ThreadAllocations();
+  } else {
+    g_rt_allocs += test::ThreadAllocations() - g_tick_start_allocs;
+    ++g_hooked_ticks;
+  }
+}
+
+TEST(HardwareClockExecutor, RealTimeThreadTicksAllocateNothing) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(0.001);
+  o.tick_hook = &CountingHook;
+  o.trace_csv_path = ::testing::TempDir() + "/rt_trace.csv";
+  HardwareClockExecutor exec(*d, {}, o);
+  g_rt_allocs = 0;
+  g_hooked_ticks = 0;
+  const ExecutorStats s = exec.Run(0.1);
+  EXPECT_EQ(g_hooked_ticks, s.ticks);
+  EXPECT_EQ(g_rt_allocs.load(), 0);
+  std::ifstream trace(o.trace_csv_path);
+  std::string header;
+  std::getline(trace, header);
+  EXPECT_EQ(header.rfind("t_s,tick,period_us,compute_us", 0), 0u);
+  long rows = 0;
+  for (std::string line; std::getline(trace, line);) ++rows;
+  EXPECT_EQ(rows, s.ticks);
+}
+
+std::unique_ptr<Diagram> StallDiagram(long first, long last, double busy_s, bool sleep = false) {
+  DiagramBuilder b;
+  b.AddSystem<Counter>("counter", 0.002);
+  b.AddSystem<test::Staller>("staller", 0.002, first, last, busy_s, sleep);
+  return b.Build("stall");
+}
+
+TEST(HardwareClockExecutor, OverrunSkipDropsTicks) {
+  auto d = StallDiagram(10, 10, 0.0071);  // one tick takes 7.1 ms: releases 11, 12, 13 pass
+  HardwareClockExecutor exec(*d, {}, QuietOptions(0.002));
+  const ExecutorStats s = exec.Run(0.1);
+  EXPECT_GE(s.overruns, 1);
+  EXPECT_GE(s.skipped_ticks, 3);
+  EXPECT_EQ(s.missed_deadlines, s.skipped_ticks);
+  EXPECT_EQ(s.ticks + s.skipped_ticks, 50);
+  EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed);
+}
+
+TEST(HardwareClockExecutor, OverrunCatchUpRunsEveryTick) {
+  auto d = StallDiagram(10, 10, 0.0071);
+  ExecutorOptions o = QuietOptions(0.002);
+  o.overrun_policy = OverrunPolicy::kCatchUp;
+  HardwareClockExecutor exec(*d, {}, o);
+  const ExecutorStats s = exec.Run(0.1);
+  EXPECT_GE(s.overruns, 1);
+  EXPECT_GE(s.missed_deadlines, 3);
+  EXPECT_EQ(s.skipped_ticks, 0);
+  EXPECT_EQ(s.ticks, 50);
+  EXPECT_EQ(exec.context().discrete_state()[0], 50.0);  // the counter ran every tick
+}
+
+TEST(HardwareClockExecutor, OverrunStopStopsSafely) {
+  auto d = StallDiagram(10, 10, 0.0071);
+  ExecutorOptions o = QuietOptions(0.002);
+  o.overrun_policy = OverrunPolicy::kStop;
+  HardwareClockExecutor exec(*d, {}, o);
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kOverrun);
+  EXPECT_LE(s.ticks, 12);
+  EXPECT_LT(s.run_wall_s, 0.5);
+}
+
+TEST(HardwareClockExecutor, WatchdogStopsAStalledLoop) {
+  auto d = StallDiagram(5, 5, 0.15, /*sleep=*/true);
+  ExecutorOptions o = QuietOptions(0.002);
+  o.watchdog_timeout_s = 0.03;
+  HardwareClockExecutor exec(*d, {}, o);
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kWatchdog);
+  EXPECT_NE(s.stop_detail.find("stalled"), std::string::npos) << s.stop_detail;
+  EXPECT_LT(s.run_wall_s, 0.5);
+  EXPECT_LE(s.ticks, 8);
+}
+
+TEST(HardwareClockExecutor, ExceptionInABlockBecomesASafeStop) {
+  DiagramBuilder b;
+  b.AddSystem<test::Thrower>("thrower", 7);
+  auto d = b.Build("throws");
+  HardwareClockExecutor exec(*d, {}, QuietOptions(0.002));
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kTickException);
+  EXPECT_NE(s.stop_detail.find("boom"), std::string::npos);
+  EXPECT_EQ(s.ticks, 7);  // the throwing tick did not complete
+}
+
+TEST(HardwareClockExecutor, SigintStopsCleanly) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(0.002);
+  o.handle_signals = true;
+  o.trace_csv_path = ::testing::TempDir() + "/sigint_trace.csv";
+  HardwareClockExecutor exec(*d, {}, o);
+  std::thread raiser([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    std::raise(SIGINT);
+  });
+  const ExecutorStats s = exec.Run(5.0);
+  raiser.join();
+  EXPECT_EQ(s.stop_reason, StopReason::kSignal);
+  EXPECT_NE(s.stop_detail.find("SIGINT"), std::string::npos);
+  EXPECT_LT(s.run_wall_s, 1.0);
+  EXPECT_EQ(s.log_rows_written, s.ticks_executed);  // flushed, up to the last tick
+  EXPECT_EQ(s.ticks_executed, s.ticks + 1);        // the tick that saw the signal ran no diagram
+  // The default disposition is back: a handler is no longer installed.
+  struct sigaction now {};
+  sigaction(SIGINT, nullptr, &now);
+  EXPECT_EQ(now.sa_handler, SIG_DFL);
+}
+
+TEST(HardwareClockExecutor, ParsesOverrunPolicies) {
+  EXPECT_EQ(ParseOverrunPolicy("skip"), OverrunPolicy::kSkip);
+  EXPECT_EQ(ParseOverrunPolicy("catch_up"), OverrunPolicy::kCatchUp);
+  EXPECT_EQ(ParseOverrunPolicy("stop"), OverrunPolicy::kStop);
+  EXPECT_THROW(ParseOverrunPolicy("retry"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace palpate

@@ -1,0 +1,90 @@
+#include "hardware/replay_tactile_device.h"
+
+#include <fstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hardware/hardware_clock_executor.h"
+#include "hardware/tactile_device_source.h"
+#include "systems/framework/diagram_builder.h"
+#include "tests/hardware/mock_devices.h"
+
+namespace palpate {
+namespace {
+
+// rows at 10 ms: E1 = 3000 + i, PDC = 2000 + 10 i.
+std::string WriteRecording(int rows) {
+  const std::string path = ::testing::TempDir() + "/replay_" + std::to_string(rows) + ".csv";
+  std::ofstream out(path);
+  out << "t_s";
+  for (int e = 1; e <= 19; ++e) out << ",E" << e;
+  out << ",PDC,PAC,TDC,TAC\n";
+  for (int i = 0; i < rows; ++i) {
+    out << 5.0 + 0.01 * i;
+    for (int e = 1; e <= 19; ++e) out << "," << (e == 1 ? 3000 + i : 3100);
+    out << "," << 2000 + 10 * i << ",2048,2500,10\n";
+  }
+  return path;
+}
+
+TEST(ReplayTactileDevice, PlaysAtTheRecordingsRate) {
+  ReplayTactileDevice device(WriteRecording(10));
+  EXPECT_EQ(device.num_frames(), 10);
+  EXPECT_NEAR(device.frame_period(), 0.01, 1e-9);
+  device.Configure();
+  device.Activate();
+  const double t0 = test::MonotonicNow();
+  TactileReading r;
+  std::vector<double> first_seen(11, -1.0);
+  while (test::MonotonicNow() - t0 < 0.15) {
+    ASSERT_TRUE(device.ReadFrame(&r));
+    if (r.valid && first_seen[r.frame.sequence] < 0) first_seen[r.frame.sequence] = test::MonotonicNow() - t0;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  for (int k = 1; k <= 10; ++k) {
+    ASSERT_GE(first_seen[static_cast<std::size_t>(k)], 0.0) << "frame " << k << " never seen";
+    // Never early; late only by the polling and the machine's load.
+    EXPECT_GE(first_seen[static_cast<std::size_t>(k)], 0.01 * (k - 1) - 5e-4) << "frame " << k;
+    EXPECT_LE(first_seen[static_cast<std::size_t>(k)], 0.01 * (k - 1) + 0.01) << "frame " << k;
+  }
+  EXPECT_EQ(r.frame.sequence, 10u);  // it ended and holds the last frame
+  EXPECT_EQ(r.frame.E(1), 3009);
+  EXPECT_EQ(r.frame.pdc, 2090);
+  EXPECT_EQ(r.frame.pac[21], 2048);
+  EXPECT_DOUBLE_EQ(r.frame.t, 5.09);
+  EXPECT_EQ(device.frames_played(), 10);
+}
+
+TEST(ReplayTactileDevice, LoopsWhenAsked) {
+  ReplayTactileDevice device(WriteRecording(5), ReplayOptions{true, 2.0});  // 5 rows, 2x speed: 25 ms a loop
+  device.Activate();
+  std::this_thread::sleep_for(std::chrono::milliseconds(110));
+  TactileReading r;
+  device.ReadFrame(&r);
+  // 110 ms at 2x = 220 ms of recording = 4.4 loops of 50 ms: frame 23 (sequence counts on).
+  EXPECT_NEAR(static_cast<double>(r.frame.sequence), 23.0, 2.0);
+  EXPECT_EQ(device.frames_played(), static_cast<long>(r.frame.sequence));
+}
+
+TEST(ReplayTactileDevice, EndOfRecordingIsAStaleSensorStop) {
+  ReplayTactileDevice device(WriteRecording(10));
+  DiagramBuilder b;
+  auto& src = b.AddSystem<TactileDeviceSource>("biotac");
+  b.ExportOutput(src.output("frame"), "frame");
+  auto d = b.Build("replay");
+  ExecutorOptions o;
+  o.quiet = true;
+  o.handle_signals = false;
+  o.lock_memory = false;
+  o.sched_fifo_priority = 0;
+  HardwareClockExecutor exec(*d, {nullptr, &device, nullptr}, o);
+  const ExecutorStats s = exec.Run(2.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kStaleSensor);
+  // The last frame is due at 90 ms; stale 30 ms later.
+  EXPECT_NEAR((s.ticks + s.skipped_ticks) * 0.002, 0.12, 0.012);
+  EXPECT_EQ(exec.context().EvalOutput<BioTacFrame>(0).sequence, 10u);  // the diagram saw the last frame
+}
+
+}  // namespace
+}  // namespace palpate

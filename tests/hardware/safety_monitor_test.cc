@@ -1,0 +1,187 @@
+#include "hardware/safety_monitor.h"
+
+#include <gtest/gtest.h>
+
+#include "hardware/deployment_diagram.h"
+#include "hardware/hardware_clock_executor.h"
+#include "tests/hardware/mock_devices.h"
+
+namespace palpate {
+namespace {
+
+TEST(SafetyMonitor, TorqueOverLimitStopsOnlyAfterTheAllowedTime) {
+  SafetyLimits l = SafetyLimits::Uniform(2, 5.0, 10.0, 1.0);
+  l.torque_over_limit_s = 0.01;
+  l.require_tactile = false;
+  SafetyMonitor m(l, 0.01);
+  m.Reset(0.0);
+  Eigen::VectorXd tau(2);
+  // 8 ms over the limit, then back under: saturated, never stopped.
+  for (int k = 0; k <= 4; ++k) {
+    tau << 6.0, -1.0;
+    EXPECT_EQ(m.CheckAndSaturateTorque(0.002 * k, tau), StopReason::kNone) << k;
+    EXPECT_DOUBLE_EQ(tau[0], 5.0);
+  }
+  tau << 1.0, 1.0;
+  EXPECT_EQ(m.CheckAndSaturateTorque(0.010, tau), StopReason::kNone);
+  EXPECT_DOUBLE_EQ(m.over_limit_time()[0], 0.0);
+  // Now joint 2 asks for -7 N m for 10 ms: the sixth tick (t = 22 ms, 10 ms after the first) stops.
+  for (int k = 6; k <= 10; ++k) {
+    tau << 0.0, -7.0;
+    EXPECT_EQ(m.CheckAndSaturateTorque(0.002 * k, tau), StopReason::kNone) << k;
+    EXPECT_DOUBLE_EQ(tau[1], -5.0);
+  }
+  tau << 0.0, -7.0;
+  EXPECT_EQ(m.CheckAndSaturateTorque(0.022, tau), StopReason::kTorqueLimit);
+  EXPECT_NE(std::string(m.detail()).find("joint 2"), std::string::npos) << m.detail();
+}
+
+TEST(SafetyMonitor, StaleAfterThreeFramePeriods) {
+  SafetyLimits l = SafetyLimits::Uniform(1, 5.0, 10.0, 1.0);
+  SafetyMonitor m(l, 0.01);
+  EXPECT_DOUBLE_EQ(m.stale_limit_s(), 0.03);
+  m.Reset(0.0);
+  TactileReading r;
+  r.valid = true;
+  r.frame.sequence = 1;
+  EXPECT_EQ(m.CheckFrame(0.0, r), StopReason::kNone);
+  EXPECT_EQ(m.CheckFrame(0.030, r), StopReason::kNone);  // exactly 3 periods: still fine
+  EXPECT_EQ(m.CheckFrame(0.032, r), StopReason::kStaleSensor);
+  r.frame.sequence = 2;  // a new frame resets it
+  EXPECT_EQ(m.CheckFrame(0.034, r), StopReason::kNone);
+  EXPECT_EQ(m.CheckFrame(0.060, r), StopReason::kNone);
+}
+
+TEST(SafetyMonitor, ForceLimitAndHoldTorque) {
+  SafetyLimits l = SafetyLimits::Uniform(2, 5.0, 100.0, 10.0);
+  l.force_limit_N = 15.0;
+  SafetyMonitor m(l, 0.01);
+  EXPECT_EQ(m.CheckForce(10.0), StopReason::kNone);
+  EXPECT_EQ(m.CheckForce(15.5), StopReason::kForceLimit);
+  Eigen::Vector2d q_hold(0.1, 0.2), q(0.11, 0.1), qdot(0.05, 0.0);
+  Eigen::VectorXd tau(2);
+  m.CalcHoldTorque(q_hold, q, qdot, nullptr, tau);
+  EXPECT_NEAR(tau[0], 100.0 * -0.01 - 10.0 * 0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(tau[1], 5.0);  // 10 N m asked, saturated
+}
+
+TEST(SafetyMonitor, WamDefaults) {
+  const SafetyLimits l = SafetyLimits::ForWam(DefaultWamConfig());
+  EXPECT_DOUBLE_EQ(l.torque_limit[1], 84.2);
+  EXPECT_DOUBLE_EQ(l.hold_kp[0], 900.0);
+}
+
+// --- The checks in the executor's loop, between mock devices ---------------------------------------------------------
+
+std::unique_ptr<Diagram> Deployment(double bias) {
+  DiagramBuilder b;
+  auto& ctrl = b.AddSystem<test::TestController>("ctrl", 3, 1.0, bias);
+  b.ExportInput(ctrl.input("encoders"), "encoders");
+  b.ExportInput(ctrl.input("frame"), "frame");
+  b.ExportOutput(ctrl.output("torque"), "torque");
+  b.ExportOutput(ctrl.output("force"), "force");
+  DeploymentPorts ports;
+  ports.num_joints = 3;
+  return BuildDeploymentDiagram(b.Build("controller"), ports);
+}
+
+ExecutorOptions Options(const std::string& trace) {
+  ExecutorOptions o;
+  o.quiet = true;
+  o.handle_signals = false;
+  o.lock_memory = false;
+  o.sched_fifo_priority = 0;
+  o.hold_s = 0.02;
+  o.force_output = "force";
+  o.safety = SafetyLimits::Uniform(3, 10.0, 50.0, 2.0);
+  o.safety->torque_over_limit_s = 0.02;
+  o.safety->force_limit_N = 20.0;
+  o.trace_csv_path = ::testing::TempDir() + "/" + trace;
+  return o;
+}
+
+TEST(SafetyInExecutor, TorqueLimitStops) {
+  auto d = Deployment(15.0);  // asks for 15 N m on every joint: limit 10
+  test::MockArm arm(3);
+  test::MockTactile biotac(0.01);
+  HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, Options("torque_trace.csv"));
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kTorqueLimit);
+  EXPECT_NE(s.stop_detail.find("above its limit"), std::string::npos) << s.stop_detail;
+  // The first command reaches the controller's output one tick after the first update; 20 ms = 10 ticks later.
+  EXPECT_GE(s.ticks, 11);
+  EXPECT_LE(s.ticks, 14);
+  EXPECT_GT(s.hold_ticks, 5);  // 20 ms of PD hold about the last position
+  EXPECT_LE(arm.tau_.cwiseAbs().maxCoeff(), 10.0);
+  EXPECT_NEAR(arm.tau_.norm(), 0.0, 1e-12);  // holding at q_hold = q: zero torque
+  EXPECT_EQ(arm.safe_stops.load(), 1);
+}
+
+TEST(SafetyInExecutor, StaleSensorStops) {
+  auto d = Deployment(0.0);
+  test::MockArm arm(3);
+  test::MockTactile biotac(0.01, /*stop_after_s=*/0.05);
+  HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, Options("stale_trace.csv"));
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kStaleSensor);
+  // The mock's frames stop 50 ms after the mock was made, which is a little before the executor's time 0 (its setup
+  // takes a few ms, more on a loaded machine): the stop comes 30 ms (3 frame periods) after the last frame, so
+  // between 30 + 10 ms and 80 ms + a tick of the executor's start, never before the frames stopped.
+  const double t_stop = (s.ticks + s.skipped_ticks) * 0.002;
+  EXPECT_GE(t_stop, 0.04);
+  EXPECT_LE(t_stop, 0.084);
+  EXPECT_NE(s.stop_detail.find("no new BioTac frame"), std::string::npos) << s.stop_detail;
+}
+
+TEST(SafetyInExecutor, ForceLimitStops) {
+  auto d = Deployment(0.0);
+  test::MockArm arm(3);
+  test::MockTactile biotac(0.01);
+  biotac.force_counts = 2500;  // 25 N
+  HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, Options("force_trace.csv"));
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kForceLimit);
+  EXPECT_LE(s.ticks, 3);
+}
+
+TEST(SafetyInExecutor, DeviceFaultStopsWithoutHold) {
+  auto d = Deployment(0.0);
+  test::MockArm arm(3);
+  arm.fault_at_read = 20;
+  test::MockTactile biotac(0.01);
+  HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, Options("fault_trace.csv"));
+  const ExecutorStats s = exec.Run(1.0);
+  EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
+  EXPECT_EQ(s.stop_detail, "mock fault");
+  EXPECT_EQ(s.ticks, 20);
+  EXPECT_EQ(s.hold_ticks, 0);  // a faulted arm is not commanded further
+  EXPECT_EQ(arm.writes, 20);
+  EXPECT_EQ(arm.safe_stops.load(), 1);
+}
+
+}  // namespace
+}  // namespace palpate
+
+namespace palpate {
+namespace {
+
+TEST(SafetyMonitor, UpstreamSaturationFlagsCountAsOverTheLimit) {
+  SafetyLimits l = SafetyLimits::Uniform(2, 5.0, 10.0, 1.0);
+  l.torque_over_limit_s = 0.004;
+  l.require_tactile = false;
+  SafetyMonitor m(l, 0.01);
+  m.Reset(0.0);
+  Eigen::VectorXd tau(2);
+  const double flags[2] = {0.0, -1.0};  // joint 2 was clipped at its lower limit by the controller
+  for (int k = 0; k < 2; ++k) {
+    tau << 1.0, -5.0;
+    EXPECT_EQ(m.CheckAndSaturateTorque(0.002 * k, tau, flags), StopReason::kNone);
+  }
+  tau << 1.0, -5.0;
+  EXPECT_EQ(m.CheckAndSaturateTorque(0.004, tau, flags), StopReason::kTorqueLimit);
+  EXPECT_NE(std::string(m.detail()).find("clipped by the controller"), std::string::npos) << m.detail();
+  EXPECT_DOUBLE_EQ(tau[1], -5.0);
+}
+
+}  // namespace
+}  // namespace palpate

@@ -1,0 +1,179 @@
+// WamMultibody: derivatives against DhRobotModel, the gravity-holding rest state, the drive-mode eigenvalues, and
+// energy conservation under palpate's ARKODE integrator. (The cable fit through Simbody: cable_drive_fit_test.cc.)
+#include "plant/wam_multibody.h"
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "systems/analysis/integrator.h"
+#include "systems/robot/dh_robot_model.h"
+
+namespace palpate {
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using State = Eigen::Matrix<double, 28, 1>;
+
+TEST(WamMultibodyTest, LinkAndDriveAccelerationsMatchDhRobotModel) {
+  const WamConfig c = DefaultWamConfig();
+  WamMultibody plant(c);
+  DhRobotModel model(c);
+  const int biotac = model.FrameIndex("biotac");
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    State x;
+    for (int j = 0; j < 7; ++j) {
+      x[j] = std::uniform_real_distribution<double>(c.q_min[j], c.q_max[j])(rng);
+      x[7 + j] = unit(rng);
+      x[14 + j] = x[j] + 0.02 * unit(rng);
+      x[21 + j] = unit(rng);
+    }
+    Eigen::VectorXd tau(7);
+    for (int j = 0; j < 7; ++j) tau[j] = 5.0 * unit(rng);
+    Vector6d F;
+    for (int k = 0; k < 6; ++k) F[k] = 3.0 * unit(rng);
+    State xdot;
+    plant.CalcDerivatives(x.data(), tau, F, xdot.data());
+
+    // Independent: M udot = tau_cable + tau_friction + J_B^T F - h, from DhRobotModel.
+    const Eigen::VectorXd q = x.head<7>(), u = x.segment<7>(7);
+    model.SetState(q, u);
+    Eigen::MatrixXd M(7, 7), J(6, 7);
+    Eigen::VectorXd h(7);
+    model.CalcMassMatrix(M);
+    model.CalcBiasTorques(h);
+    model.CalcFrameJacobian(biotac, J);
+    Eigen::VectorXd gen = J.transpose() * F - h, rotor(7);
+    for (int j = 0; j < 7; ++j) {
+      const double cable = plant.stiffness()[j] * (x[14 + j] - x[j]) + plant.damping()[j] * (x[21 + j] - x[7 + j]);
+      gen[j] += cable - c.viscous_friction[j] * u[j] - c.coulomb_friction[j] * std::tanh(u[j] / 0.01);
+      rotor[j] = (tau[j] - cable) / c.reflected_inertia[j];
+    }
+    const Eigen::VectorXd udot = M.ldlt().solve(gen);
+    worst = std::max(worst, (xdot.segment<7>(7) - udot).cwiseAbs().maxCoeff() / (1.0 + udot.cwiseAbs().maxCoeff()));
+    EXPECT_LT((xdot.head<7>() - u).norm(), 1e-15);
+    EXPECT_LT((xdot.segment<7>(14) - x.segment<7>(21)).norm(), 1e-15);
+    EXPECT_LT((xdot.segment<7>(21) - rotor).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + rotor.cwiseAbs().maxCoeff()));
+    // BioTac pose and velocity against the "biotac" frame of the Eigen model.
+    const Eigen::Isometry3d X_WB = plant.CalcBioTacPose(x.data());
+    EXPECT_LT((X_WB.matrix() - model.CalcFramePose(biotac).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((plant.CalcBioTacVelocity(x.data()) - J * u).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  std::printf("max relative |udot(Simbody) - udot(DhRobotModel)| = %.2e\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(WamMultibodyTest, RestStateHoldsTheArmAgainstGravity) {
+  WamMultibody plant(DefaultWamConfig());
+  State x, xdot;
+  Eigen::VectorXd tau(7);
+  plant.MakeRestState(WamPressingPose(), x.data(), tau);
+  plant.CalcDerivatives(x.data(), tau, Vector6d::Zero(), xdot.data());
+  std::printf("rest state in the pressing pose: max |xdot| = %.2e, cable stretch (theta_m - q):",
+              xdot.cwiseAbs().maxCoeff());
+  for (int j = 0; j < 7; ++j) std::printf(" %.4f", x[14 + j] - x[j]);
+  std::printf(" rad; holding torques");
+  for (int j = 0; j < 7; ++j) std::printf(" %.2f", tau[j]);
+  std::printf(" N m\n");
+  EXPECT_LT(xdot.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(std::abs(tau[1]), 10.0);  // J2 really carries the arm: the check is not trivially zero
+}
+
+// The stiffest modes of the linearized plant in the pressing pose, which bound an explicit integrator's step.
+TEST(WamMultibodyTest, FastestEigenvalueOfTheDriveModes) {
+  for (bool friction : {false, true}) {
+    WamMultibody plant(DefaultWamConfig(), WamMultibodyOptions{friction, true});
+    State x, xp, xm, fp, fm;
+    Eigen::VectorXd tau(7);
+    plant.MakeRestState(WamPressingPose(), x.data(), tau);
+    Eigen::Matrix<double, 28, 28> A;
+    for (int k = 0; k < 28; ++k) {
+      xp = x;
+      xm = x;
+      xp[k] += 1e-7;
+      xm[k] -= 1e-7;
+      plant.CalcDerivatives(xp.data(), tau, Vector6d::Zero(), fp.data());
+      plant.CalcDerivatives(xm.data(), tau, Vector6d::Zero(), fm.data());
+      A.col(k) = (fp - fm) / 2e-7;
+    }
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::Matrix<double, 28, 28>>(A).eigenvalues();
+    int fastest = 0;
+    for (int k = 1; k < 28; ++k) if (std::abs(ev[k]) > std::abs(ev[fastest])) fastest = k;
+    // Under CONSTANT drive torques (no controller) the arm's rest pose is open-loop unstable where gravity's
+    // stiffness is negative: a few slow real eigenvalues of a few 1/s may be positive. The fast modes (the drives
+    // against the links, |lambda| > 20 1/s) must all be damped.
+    double max_real_fast = -1e300, max_real = -1e300;
+    for (int k = 0; k < 28; ++k) {
+      max_real = std::max(max_real, ev[k].real());
+      if (std::abs(ev[k]) > 20.0) max_real_fast = std::max(max_real_fast, ev[k].real());
+    }
+    std::printf("EIGENVALUE (friction %s): fastest %.1f %+.1fi 1/s (|.| = %.1f); largest real part %.3g (open-loop "
+                "gravity), of the modes above 20 1/s %.3g\n",
+                friction ? "on" : "off", ev[fastest].real(), ev[fastest].imag(), std::abs(ev[fastest]), max_real,
+                max_real_fast);
+    EXPECT_LT(max_real_fast, 0.0);
+    EXPECT_LT(max_real, 5.0);
+    EXPECT_GT(std::abs(ev[fastest]), 100.0);
+    EXPECT_LT(std::abs(ev[fastest]), 20000.0);
+  }
+}
+
+class ConstantTorqueOde : public OdeSystem {
+ public:
+  ConstantTorqueOde(WamMultibody* plant, const Eigen::VectorXd& tau) : plant_(plant), tau_(tau) {}
+  int num_states() const override { return 28; }
+  bool CalcDerivatives(double, const double* x, double* xdot) override {
+    plant_->CalcDerivatives(x, tau_, Vector6d::Zero(), xdot);
+    return std::isfinite(xdot[7]);
+  }
+
+ private:
+  WamMultibody* plant_;
+  Eigen::VectorXd tau_;
+};
+
+// Friction and damping off, no contact, constant drive torques (whose work -tau . theta_m is counted as potential):
+// the total energy must stay constant while the arm swings about its rest pose.
+TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
+  WamMultibody plant(DefaultWamConfig(), WamMultibodyOptions{false, false});
+  State x;
+  Eigen::VectorXd tau(7);
+  plant.MakeRestState(WamPressingPose(), x.data(), tau);
+  const double u0[7] = {0.6, -0.5, 0.8, 0.7, -1.0, 1.2, 1.5};
+  for (int j = 0; j < 7; ++j) x[7 + j] = u0[j];
+  auto energy = [&](const State& s) { return plant.CalcTotalEnergy(s.data()) - tau.dot(s.segment<7>(14)); };
+  const double E0 = energy(x);
+  State x_rest = x;
+  x_rest.segment<7>(7).setZero();
+  const double ke0 = plant.CalcTotalEnergy(x.data()) - plant.CalcTotalEnergy(x_rest.data());
+  ConstantTorqueOde ode(&plant, tau);
+  auto integrator = MakeIntegrator("arkode-erk");
+  IntegratorSettings settings;
+  settings.rtol = 1e-10;
+  settings.atol = 1e-12;
+  settings.max_steps_per_advance = 10000000;
+  integrator->Initialize(&ode, 0.0, x.data(), settings, {});
+  double worst = 0.0;
+  for (int k = 1; k <= 10; ++k) {
+    const AdvanceResult r = integrator->Advance(k * 1.0, k * 1.0);
+    ASSERT_EQ(r.status, AdvanceStatus::kReachedTime) << integrator->error_message();
+    worst = std::max(worst, std::abs(energy(x) - E0));
+  }
+  std::printf("energy over 10 s (arkode-erk, rtol 1e-10): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
+              "%.3e J = %.2e of |E0|, %.2e of the kinetic energy; %lld steps, %lld rhs\n",
+              E0, ke0, worst, worst / std::abs(E0), worst / ke0,
+              static_cast<long long>(integrator->stats().steps), static_cast<long long>(integrator->stats().rhs_evals));
+  // Relative to the total energy (gravity potential referred to z_W = 0, springs, kinetic, -tau . theta_m), and,
+  // stricter, to the kinetic energy that sloshes between the modes.
+  EXPECT_LT(worst / std::abs(E0), 1e-6);
+  EXPECT_LT(worst / ke0, 1e-5);
+}
+
+}  // namespace
+}  // namespace palpate

@@ -1,0 +1,61 @@
+// The WAM/BH8-280/BioTac parameters: sign convention of the inertia tensors, masses, and the tool frames.
+#include "systems/robot/wam_parameters.h"
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+namespace palpate {
+namespace {
+
+const Eigen::Vector3d kE7(4.763e-3, 0, -2.33e-3), kE8(3.031e-3, -1.95e-3, -3.33e-3), kE9(3.031e-3, 1.95e-3, -3.33e-3),
+    kE10(1.299e-3, 0, -4.33e-3);  // electrodes.csv rows 7-10 (mm -> m), frame B
+
+TEST(WamParametersTest, InertiaTensorsArePhysicalAndSignCorrected) {
+  const WamConfig c = DefaultWamConfig();
+  for (int i = 0; i < 7; ++i) {
+    const Eigen::Matrix3d& I = c.links[i].I_com;
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+    EXPECT_GT(ev.minCoeff(), 0.0) << "link " << i + 1;
+    EXPECT_LE(ev.maxCoeff(), ev.sum() - ev.maxCoeff() + 1e-12) << "triangle inequality, link " << i + 1;
+  }
+  // libbarrett prints link 1's Ixy = -0.00213041 (SolidWorks sign); the tensor element is +0.00213041.
+  EXPECT_DOUBLE_EQ(c.links[0].I_com(0, 1), 0.00213041);
+  EXPECT_DOUBLE_EQ(c.links[3].I_com(0, 2), 0.00135557);
+}
+
+TEST(WamParametersTest, HandFingerAndBioTacMasses) {
+  const WamConfig c = DefaultWamConfig();
+  double tool = 0.0;
+  for (const auto& b : WamToolBodies(c)) tool += b.inertia.mass;
+  EXPECT_NEAR(tool, 1.201 + c.biotac.mass, 1e-9);  // 0.664 base + 3 x 0.179 fingers + the BioTac
+  EXPECT_NEAR(c.palm.mass, 1.201 - c.finger.inner_link_mass - c.finger.distal_link_mass, 1e-12);
+  WamConfig bare = c;
+  bare.include_hand = false;
+  EXPECT_TRUE(WamToolBodies(bare).empty());
+  EXPECT_TRUE(WamToolFrames(bare).empty());
+}
+
+TEST(WamParametersTest, FacetFrameSitsOnTheFacetElectrodes) {
+  const WamConfig c = DefaultWamConfig();
+  const Eigen::Isometry3d X_BP = FacetInBioTac(c);
+  EXPECT_LT((X_BP.linear().transpose() * X_BP.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+  EXPECT_NEAR(X_BP.linear().determinant(), 1.0, 1e-15);
+  EXPECT_LT((X_BP.translation() - 0.25 * (kE7 + kE8 + kE9 + kE10)).norm(), 1e-6);
+  const Eigen::Vector3d z = X_BP.linear().col(2), y = X_BP.linear().col(1), x = X_BP.linear().col(0);
+  for (const auto& e : {kE7, kE8, kE9, kE10}) EXPECT_NEAR((e - X_BP.translation()).dot(z), 0.0, 2e-6);
+  EXPECT_GT((kE7 - kE10).dot(y), 3.9e-3);  // y_P from E10 toward E7
+  EXPECT_GT((kE9 - kE8).dot(x), 3.8e-3);   // x_P from E8 toward E9
+}
+
+TEST(WamParametersTest, BioTacContinuesTheDistalLinkWithThePadOnTheGraspSide) {
+  const WamConfig c = DefaultWamConfig();
+  const Eigen::Isometry3d X_DB = BioTacInDistal(c);
+  EXPECT_LT((X_DB.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-15);  // +x_B along the link
+  EXPECT_LT((X_DB.linear().col(2) + Eigen::Vector3d::UnitY()).norm(), 1e-15);  // pad (-z_B) toward +y_D
+  EXPECT_NEAR(X_DB.translation().x(), c.finger.A3 + c.biotac.offset_along_link, 1e-15);
+  // The fingertip tip-frame offset D3 points to the same (pad) side.
+  EXPECT_GT(FingerTipInDistal(c.finger).translation().y(), 0.0);
+}
+
+}  // namespace
+}  // namespace palpate

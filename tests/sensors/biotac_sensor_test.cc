@@ -1,0 +1,143 @@
+#include "systems/sensors/biotac_sensor.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "systems/framework/compiled_model.h"
+#include "systems/framework/diagram_builder.h"
+#include "systems/sensors/biotac_geometry.h"
+#include "systems/sensors/force_estimator_system.h"
+#include "tests/sensors/synthetic_skin.h"
+#include "tests/support/alloc_counter.h"
+
+namespace palpate {
+namespace {
+
+// Steps a context by hand the way the Simulator does for a diagram without continuous state: at t = k / 2200 s
+// run every periodic update whose t_k = offset + n period equals t, all together.
+class ManualStepper {
+ public:
+  explicit ManualStepper(Context* context) : context_(context) {
+    const CompiledModel& m = context->model();
+    for (const EventRef& r : m.periodic_events) {
+      const EventDeclaration& ev = m.leaves[r.leaf].system->events()[r.event];
+      refs_.push_back(r);
+      periods_.push_back(ev.period);
+    }
+    due_.reserve(refs_.size());
+  }
+  void Step(std::int64_t k) {
+    const double t = static_cast<double>(k) / 2200.0;
+    due_.clear();
+    for (std::size_t i = 0; i < refs_.size(); ++i) {
+      const double n = std::round(t / periods_[i]);
+      if (std::abs(n * periods_[i] - t) < 1e-9) due_.push_back(refs_[i]);
+    }
+    context_->SetTime(t);
+    context_->RunUpdates(due_.data(), static_cast<int>(due_.size()));
+  }
+
+ private:
+  Context* context_;
+  std::vector<EventRef> refs_, due_;
+  std::vector<double> periods_;
+};
+
+struct Rig {
+  test::SyntheticSkin skin = test::MakeSyntheticSkin();
+  std::unique_ptr<Diagram> diagram;
+  BioTacSensor* sensor = nullptr;
+  std::unique_ptr<Context> context;
+  int skin_in = -1, frame_out = -1, force_B_out = -1, force_P_out = -1;
+
+  Rig() {
+    DiagramBuilder builder;
+    BioTacSensorModelConfig model;
+    model.seed = 3;
+    sensor = &builder.AddSystem<BioTacSensor>("biotac", model, skin.mesh);
+    ForceEstimatorConfig est;
+    est.calibration.S = Eigen::Vector3d(0.0026, 0.0094, 0.0026);
+    est.tare_frames = 20;
+    auto& estimator = builder.AddSystem<ForceEstimatorSystem>("force", est);
+    builder.Connect(sensor->frame(), estimator.frame());
+    skin_in = builder.ExportInput(sensor->skin_state(), "skin_state");
+    frame_out = builder.ExportOutput(sensor->frame(), "frame");
+    force_B_out = builder.ExportOutput(estimator.force_B(), "force_B");
+    force_P_out = builder.ExportOutput(estimator.force_P(), "force_P");
+    diagram = builder.Build("sensing");
+    context = diagram->CreateDefaultContext();
+  }
+};
+
+TEST(BioTacSensorTest, FramesAt100HzWith22PacSamplesAndForcesAfterTheTare) {
+  Rig rig;
+  SkinState skin = test::RestingState(rig.skin);
+  rig.context->FixInputPort(rig.skin_in, skin);
+  ManualStepper stepper(rig.context.get());
+
+  // 0.5 s at rest: frames every 10 ms, sequence counting up, forces zero until tared and then near zero.
+  std::int64_t k = 0;
+  for (; k < 1100; ++k) {
+    stepper.Step(k);
+    if (k % 22 == 0) {
+      const BioTacFrame& f = rig.context->EvalOutput<BioTacFrame>(rig.frame_out);
+      EXPECT_EQ(f.sequence, static_cast<std::uint32_t>(k / 22));
+      EXPECT_NEAR(f.t, k / 2200.0, 1e-12);
+    }
+  }
+  EXPECT_LT(Eigen::Vector3d(rig.context->EvalVectorOutput(rig.force_B_out)).norm(), 0.1);
+
+  // Press the facet and raise the fluid pressure: counts fall, PDC rises, the estimator reads a push along +z_P.
+  for (int j : rig.skin.facet) {
+    skin.compression[j] = 0.6e-3;
+    skin.contact_pressure[j] = 40e3;
+  }
+  skin.fluid_pressure = 8e3;
+  rig.context->FixInputPort(rig.skin_in, skin);
+  // PAC samples between two frames see the pressure step: the first frame after it shows it in PAC.
+  for (; k <= 1122; ++k) stepper.Step(k);
+  const BioTacFrame& f = rig.context->EvalOutput<BioTacFrame>(rig.frame_out);
+  const BioTacSensorModel& m = rig.context->get_mutable_abstract_state<BioTacSensor::SensorState>(*rig.sensor, 0).model;
+  EXPECT_LT(f.E(8), m.electrode_rest()[BioTacGeometry::Index(8)] - 100);
+  EXPECT_GT(f.pdc, m.pdc_rest() + 300);
+  int pac_low = 0;
+  for (auto v : f.pac) pac_low += v < m.pac_rest() - 100;
+  EXPECT_GT(pac_low, 0);
+  const Eigen::Vector3d F_P = rig.context->EvalVectorOutput(rig.force_P_out);
+  const Eigen::Vector3d F_B = rig.context->EvalVectorOutput(rig.force_B_out);
+  EXPECT_GT(F_P.z(), 1.0);
+  EXPECT_LT(std::abs(F_P.x()), 0.1 * F_P.z());
+  EXPECT_TRUE(F_P.isApprox(BioTacGeometry::R_BP().transpose() * F_B, 1e-12));
+}
+
+TEST(BioTacSensorTest, StepsAllocateNothing) {
+  Rig rig;
+  SkinState skin = test::RestingState(rig.skin);
+  for (int j : rig.skin.facet) skin.compression[j] = 0.3e-3;
+  rig.context->FixInputPort(rig.skin_in, skin);
+  ManualStepper stepper(rig.context.get());
+  for (std::int64_t k = 0; k < 100; ++k) stepper.Step(k);  // warm up (first evaluation of every output)
+  rig.context->EvalVectorOutput(rig.force_B_out);
+  test::AllocationCounter counter;
+  for (std::int64_t k = 100; k < 1200; ++k) {
+    stepper.Step(k);
+    rig.context->EvalVectorOutput(rig.force_B_out);
+    rig.context->EvalVectorOutput(rig.force_P_out);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(BioTacSensorTest, PortsAreTyped) {
+  BioTacSensor sensor;
+  EXPECT_EQ(sensor.skin_state().description().type_name, TypeName<SkinState>());
+  EXPECT_EQ(sensor.frame().description().type_name, TypeName<BioTacFrame>());
+  BioTacSensorModelConfig bad;
+  bad.pac_rate_hz = 1000;
+  bad.pac_lowpass_hz = 400;
+  EXPECT_THROW(BioTacSensor s(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace palpate
