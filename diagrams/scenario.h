@@ -51,7 +51,12 @@ struct Scenario {
   double control_rate_hz = 500.0;
   double servo_step_deg = 0.01;
   double servo_deadband_counts = 4.0;
-  double force_ki = 10.0;
+  /// K_I of equation 5 (1/s). With the windowed integral (0.5 s) and the feedforward, the static loop gain is
+  /// 1 + K_F + K_I window: at 10 it was 6, so on polyurethane_30oo, whose true force the rigid-plate estimator reads
+  /// about 45% low, a press held 9.0 N estimated (17 N true needed 7 N of correction). 20 (gain 11) holds 9.4 N
+  /// there; 28 and 40 reach 9.55-9.7 N but overshoot on aluminium tilted 10,-5 deg (the facet edge touches first and
+  /// reads low, the loop drives 25 N true and the press is lost). Measured with palpate press, 2026-12-14.
+  double force_ki = 20.0;
 
   std::string source;  ///< where it came from (file name or "defaults"), for messages
 };

@@ -16,15 +16,16 @@
 //   less stiff than it would be on the rotors. Coulomb is smoothed as fc tanh(u / v_c), v_c = 0.01 rad/s
 //   (WamConfig.coulomb_velocity_scale): 99% of fc above 0.026 rad/s.
 // - The J2/J3 and J5/J6 cable differentials are ignored: each drive is one reflected inertia on its own joint.
-// - Cable stiffness rule: k_j = s * tau_cont,j (stiffness proportional to each joint's continuous torque: the
-//   cables and capstans are sized by the torque they carry). s is fitted by FitCableStiffness (cable_drive_fit.h)
-//   so that, in the pressing pose with the drives locked, 10 N along the facet normal at the facet deflects the
-//   fingertip 13.5 mm (the paper's ~15 mm encoder-measured indentation on aluminium, minus ~1.4 mm of skin).
-//   Result s = 6.582 1/rad: k = 412.0 554.2 329.8 176.4 45.4 45.4 9.0 N m/rad (WamConfig.cable_stiffness).
-//   The arm is that soft because the pressing pose reaches 0.5 m forward: J2 alone sees a ~0.6 m lever.
+// - Cable stiffness rule: k_j = s * tau_cont,j^2 / (1 N m) (CableStiffnessRule in wam_parameters.h: stiffness grows
+//   with the square of what a drive is sized for, so the 10 N deflection is dominated by the wrist cables, as the
+//   seed paper says, while gravity sags the arm by only millimetres). s is fitted by FitCableStiffness
+//   (cable_drive_fit.h) so that, in the pressing pose with the drives locked, 10 N along the facet normal at the
+//   facet deflects the fingertip 13.5 mm (the paper's ~15 mm encoder-measured indentation on aluminium, minus
+//   ~1.4 mm of skin). Result s = 0.6631 1/(N m rad): k = 2599 4701 1664 476 31.6 31.6 1.23 N m/rad
+//   (WamConfig.cable_stiffness). Gravity in the pressing pose stretches J2 by 7 mrad and J4 by 11 mrad: the true
+//   fingertip sits about 8 mm below where the encoders put it.
 // - Damping: d_j = 2 zeta sqrt(k_j I_m,j), zeta = WamConfig.cable_damping_ratio = 0.3, the damping ratio of the
-//   rotor oscillating against a link held still (the drive mode); d = 5.51 4.33 3.34 1.48 0.162 0.162 0.031
-//   N m s/rad.
+//   rotor oscillating against a link held still (the drive mode).
 // - Drive modes: sqrt(k/I_m) = 45 77 59 71 168 168 173 rad/s. The linearized 28-state system at rest in the pressing
 //   pose (wam_multibody_test, FastestEigenvalueOfTheDriveModes): fastest eigenvalue -81 +/- 190i 1/s (|.| = 207)
 //   with friction off; with friction on the smoothed Coulomb slope fc/v_c at u = 0 adds a real one at -1920 1/s,

@@ -80,11 +80,11 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   const fs::path script = fs::path(dir) / "figures.gp";
   std::ofstream gp(script);
   gp << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset key outside right\n";
-  gp << "set terminal pngcairo size 1400,900 font ',10'\n";
-  auto multi = [&](const std::string& file, const std::string& y, const std::string& ylabel,
-                   const std::string& x = "t_s", const std::string& xlabel = "time (s)") {
+  gp << "set terminal pngcairo size 1400,900 font ',10' noenhanced\n";
+  auto multi = [&](const std::string& file, const std::string& title, const std::string& y,
+                   const std::string& ylabel, const std::string& x = "t_s", const std::string& xlabel = "time (s)") {
     gp << fmt::format("set output '{}/{}'\nset xlabel '{}'\nset ylabel '{}'\nset title '{}'\nplot ", dir, file,
-                      xlabel, ylabel, file);
+                      xlabel, ylabel, title);
     bool first = true;
     for (const auto& m : materials) {
       const fs::path t = fs::path(dir) / m / "trace.csv";
@@ -113,12 +113,14 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
                     "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
                     "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
                     dir, example, ex);
-  multi("fig07_normal_force.png", "column('F_est_Pz')", "estimated normal force (N)");
-  multi("fig08_indentation.png", "column('indentation_encoder_mm')", "encoder indentation (mm)");
-  multi("fig09_force_vs_indentation.png", "column('F_est_Pz')", "estimated normal force (N)",
-        "indentation_encoder_mm", "encoder indentation (mm)");
-  multi("fig10_pdc.png", "column('PDC')", "PDC (counts)");
-  multi("fig11_e17.png", "column('E17')", "E17 (counts)");
+  multi("fig07_normal_force.png", "Figure 7: normal force from the BioTac, five materials", "column('F_est_Pz')",
+        "estimated normal force (N)");
+  multi("fig08_indentation.png", "Figure 8: indentation from the joint encoders", "column('indentation_encoder_mm')",
+        "encoder indentation (mm)");
+  multi("fig09_force_vs_indentation.png", "Figure 9: force vs indentation", "column('F_est_Pz')",
+        "estimated normal force (N)", "indentation_encoder_mm", "encoder indentation (mm)");
+  multi("fig10_pdc.png", "Figure 10: fluid pressure PDC", "column('PDC')", "PDC (counts)");
+  multi("fig11_e17.png", "Figure 11: lateral electrode E17", "column('E17')", "E17 (counts)");
   gp.close();
   const std::string cmd = fmt::format("gnuplot '{}' 2>&1", script.string());
   FILE* pipe = popen(cmd.c_str(), "r");

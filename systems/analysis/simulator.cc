@@ -135,19 +135,24 @@ void Simulator::Initialize() {
   stamp_after_step_ = c.stamp();
 }
 
-void Simulator::RunDueUpdates(double t) {
-  Context& c = *context_;
-  const CompiledModel& m = c.model();
+void Simulator::CollectDuePeriodic(double t, bool publishes) {
+  const CompiledModel& m = context_->model();
   due_.clear();
   const double eps = TimeEpsilon(t);
   for (std::size_t i = 0; i < m.periodic_events.size(); ++i) {
     const EventDeclaration& e = Declaration(m, m.periodic_events[i]);
-    if (e.action == EventAction::kPublish) continue;
+    if ((e.action == EventAction::kPublish) != publishes) continue;
     if (EventTime(e, next_k_[i]) <= t + eps) {
       due_.push_back(m.periodic_events[i]);
       ++next_k_[i];
     }
   }
+}
+
+void Simulator::RunDueUpdates(double t) {
+  Context& c = *context_;
+  const CompiledModel& m = c.model();
+  CollectDuePeriodic(t, false);
   stats_.discrete_updates += static_cast<std::int64_t>(due_.size());
   const std::size_t periodic = due_.size();
   for (const EventRef& r : m.per_step_events)
@@ -161,16 +166,7 @@ void Simulator::RunDueUpdates(double t) {
 void Simulator::RunDuePublishes(double t) {
   Context& c = *context_;
   const CompiledModel& m = c.model();
-  due_.clear();
-  const double eps = TimeEpsilon(t);
-  for (std::size_t i = 0; i < m.periodic_events.size(); ++i) {
-    const EventDeclaration& e = Declaration(m, m.periodic_events[i]);
-    if (e.action != EventAction::kPublish) continue;
-    if (EventTime(e, next_k_[i]) <= t + eps) {
-      due_.push_back(m.periodic_events[i]);
-      ++next_k_[i];
-    }
-  }
+  CollectDuePeriodic(t, true);
   stats_.periodic_publishes += static_cast<std::int64_t>(due_.size());
   for (const EventRef& r : m.per_step_events)
     if (Declaration(m, r).action == EventAction::kPublish) due_.push_back(r);

@@ -90,6 +90,8 @@ class Simulator {
  private:
   class DiagramOde;
   void ScheduleEvents();
+  // Fills due_ with the periodic updates (or publishes) due at t and advances their k.
+  void CollectDuePeriodic(double t, bool publishes);
   void RunDueUpdates(double t);
   void RunDuePublishes(double t);
   void PaceToRealTime();

@@ -143,7 +143,10 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
     } else if (F.norm() > k.max_force_N) {
       stop(SupervisorStopReason::kForceOverLimit);
     } else if (phase == Phase::kPress || phase == Phase::kHold) {
-      x[kLostTimer] = F.z() < k.lost_contact_force_N ? x[kLostTimer] + dt_ : 0.0;
+      // Lost only if the fluid pressure agrees: a contact found by PDC (soft objects) starts with an electrode
+      // estimate still below lost_contact_force_N, which must not end the press before it has loaded the skin.
+      const bool pdc_contact = frame_valid && x[kPdcRest] >= 0 && frame.pdc - x[kPdcRest] >= k.contact_pdc_counts;
+      x[kLostTimer] = F.z() < k.lost_contact_force_N && !pdc_contact ? x[kLostTimer] + dt_ : 0.0;
       if (x[kLostTimer] >= k.lost_contact_time_s) stop(SupervisorStopReason::kLostContact);
     }
     phase = static_cast<Phase>(static_cast<int>(x[kPhase]));

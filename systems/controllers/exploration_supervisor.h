@@ -45,7 +45,7 @@ struct ExplorationSupervisorConfig {
   double retract_distance = 0.05;       ///< m along -z_P after unloading
   double retract_duration_s = 1.5;      ///< minimum-jerk
   double max_force_N = 25.0;            ///< |F| above this -> stop (kForceOverLimit)
-  double lost_contact_force_N = 0.2;    ///< F_P.z below this during press/hold ...
+  double lost_contact_force_N = 0.2;    ///< F_P.z below this (and PDC back below contact_pdc_counts) in press/hold
   double lost_contact_time_s = 0.1;     ///< ... for this long -> stop (kLostContact)
   int electrode_min_count = 0;          ///< an electrode at or below this is saturated (12-bit ADC rails)
   int electrode_max_count = 4095;       ///< ... or at or above this

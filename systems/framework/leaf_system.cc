@@ -12,9 +12,15 @@ LeafSystem::~LeafSystem() = default;
 
 int LeafSystem::DeclareVectorInputPort(std::string name, int size, std::vector<std::string> component_names,
                                        std::string quantity) {
-  if (size < 0) throw std::logic_error(fmt::format("input port '{}' of '{}': negative size {}", name, this->name(), size));
+  return AddInputPort(VectorPort("input", std::move(name), size, std::move(component_names), std::move(quantity)));
+}
+
+PortDescription LeafSystem::VectorPort(const char* direction, std::string name, int size,
+                                       std::vector<std::string> component_names, std::string quantity) const {
+  if (size < 0)
+    throw std::logic_error(fmt::format("{} port '{}' of '{}': negative size {}", direction, name, this->name(), size));
   if (!component_names.empty() && static_cast<int>(component_names.size()) != size)
-    throw std::logic_error(fmt::format("input port '{}' of '{}': {} component names for size {}", name,
+    throw std::logic_error(fmt::format("{} port '{}' of '{}': {} component names for size {}", direction, name,
                                        this->name(), component_names.size(), size));
   PortDescription d;
   d.name = std::move(name);
@@ -22,7 +28,7 @@ int LeafSystem::DeclareVectorInputPort(std::string name, int size, std::vector<s
   d.size = size;
   d.component_names = std::move(component_names);
   d.quantity = std::move(quantity);
-  return AddInputPort(std::move(d));
+  return d;
 }
 
 int LeafSystem::AddOutput(PortDescription d, Dependencies deps) {
@@ -40,16 +46,9 @@ int LeafSystem::DeclareVectorOutputPort(std::string name, int size,
                                         std::function<void(const LeafContext&, VectorRef)> calc, Dependencies deps,
                                         std::vector<std::string> component_names, std::string quantity) {
   if (!calc) throw std::logic_error(fmt::format("output port '{}' of '{}': no calc function", name, this->name()));
-  if (!component_names.empty() && static_cast<int>(component_names.size()) != size)
-    throw std::logic_error(fmt::format("output port '{}' of '{}': {} component names for size {}", name,
-                                       this->name(), component_names.size(), size));
-  PortDescription d;
-  d.name = std::move(name);
-  d.kind = PortKind::kVector;
-  d.size = size;
-  d.component_names = std::move(component_names);
-  d.quantity = std::move(quantity);
-  const int index = AddOutput(std::move(d), std::move(deps));
+  const int index = AddOutput(VectorPort("output", std::move(name), size, std::move(component_names),
+                                         std::move(quantity)),
+                              std::move(deps));
   vector_calcs_[index] = std::move(calc);
   return index;
 }

@@ -127,6 +127,8 @@ class LeafSystem : public System {
   friend class Context;
   friend struct CompiledModel;
   int AddOutput(PortDescription d, Dependencies deps);
+  PortDescription VectorPort(const char* direction, std::string name, int size,
+                             std::vector<std::string> component_names, std::string quantity) const;
   void CheckDependencies(const Dependencies& deps, const std::string& what) const;
   [[noreturn]] void ThrowBadPort(const char* what, int port) const;
 

@@ -235,11 +235,13 @@ void BioTacSensorModel::ElectrodeValues(const SkinState& skin, std::array<double
         const int j = kernels_->index[k];
         const double s = skin.compression[j];
         const double gap = std::clamp(g0 - s, 0.0, g0);
-        // The asperities carry load only as the skin reaches the core: (s / g0)^8 switches that on smoothly.
+        // The asperities carry load as the skin approaches the core.
         double load = 0.0;
         if (have_pressure && s > 0.0) {
-          const double r = std::min(s / g0, 1.0), r2 = r * r, r4 = r2 * r2;
-          load = skin.contact_pressure[j] * r4 * r4;
+          // (s / g0)^2, not a sharp ^8: the asperities share load gradually as the gap closes, which keeps the
+          // drops about linear in force below the knee too (^8 read 1 N as 0.4 N with the estimator fitted to 12 N).
+          const double r = std::min(s / g0, 1.0);
+          load = skin.contact_pressure[j] * r * r;
         }
         // Channels close about linearly with load up to asperity_pressure, then smoothly to zero (the same knee
         // form as the skin law, SKIN-MODEL.md): depth = h (1 - x / (1 + x^8)^(1/8)), x = load / p_a. A hyperbolic

@@ -27,23 +27,26 @@ struct BioTacSensorModelConfig {
   /// counts nearly flat for small compressions and drop sharply as the gap closes (impedance ~ 1/gap).
   /// Approximation, chosen (with the asperity values below) so the facet electrodes' drops stay about proportional
   /// to normal force from 0 to ~16 N on the simulated force plate, as the paper's linear estimator assumes: E7-E10
-  /// fall 50-70 counts at 1 N and 270-350 at 4 N (the recordings: 70-530 at a few newtons), and the estimator
+  /// fall 32-43 counts at 1 N and 270-350 at 4 N (the recordings: 70-530 at a few newtons), and the estimator
   /// fitted to 12 N reads the plate within 3% RMS (it was 0.1 before: the counts flattened above ~6 N, 12-14% RMS,
   /// and a press could not reach 10 N estimated).
   double fluid_impedance_share = 1.0;
   /// The skin's inner asperities (the paper, "prevent saturation"): once the skin reaches the core, fluid still
   /// flows in channels between them, of depth asperity_channel x g0, which close about linearly with the load on
   /// the asperities up to asperity_pressure and then smoothly to zero (biotac_sensor_model.cc). Approximation of
-  /// their geometry; deep channels (8 g0) put about three quarters of the electrodes' range after bottoming, so
-  /// they keep responding to force after the skin bottoms out (~3.9 N on aluminium) with about the slope they had
-  /// before.
-  double asperity_channel = 8.0;
-  double asperity_pressure = 0.6e6;  ///< Pa: load at which the channels are nearly closed (~18 N on a hard plate)
+  /// their geometry; deep channels (20 g0) put most of the electrodes' range after bottoming, so they keep
+  /// responding to force after the skin bottoms out (~3.9 N on aluminium) with about the slope they had before
+  /// (8 g0 and 0.6 MPa read the SkinContact plate within 3% but the Hertzian plate of calibration_test.cc only
+  /// within 7%; 20 g0 and 0.4 MPa: 3.0% and 4.9%).
+  double asperity_channel = 20.0;
+  double asperity_pressure = 0.4e6;  ///< Pa: load at which the channels are nearly closed (~15 N on a hard plate)
   double floor_fraction = 0.35;  ///< count when the skin touches the core, as a fraction of the resting count
   double rest_min = 3093, rest_max = 3663;  ///< resting counts are drawn uniformly here (medians per electrode)
   /// Gap change per metre of lumped shear displacement projected on an electrode's normal (dimensionless), for
   /// electrodes near the contact; see biotac_sensor_model.cc for the sign.
-  double shear_gap_gain = 0.4;
+  /// 0.04: with fluid_impedance_share 1 the counts follow G one to one, where at 0.1 they moved 0.1 per unit of G
+  /// at rest; 0.04 keeps the former shear response (0.4 at share 0.1) instead of driving counts to the ADC rail.
+  double shear_gap_gain = 0.04;
   double shear_spread = 8.0e-3;  ///< distance from the contact centre over which shear moves fluid (m)
 
   // Pressure.

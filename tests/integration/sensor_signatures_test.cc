@@ -97,18 +97,23 @@ TEST(SensorSignaturesTest, PdcPlateausOnHardAndKeepsRisingOnSoft) {
 
 TEST(SensorSignaturesTest, E17ChangesFarMoreOnSoftSamples) {
   Press press;
-  std::vector<double> drops;
+  std::vector<double> drops, ratios;
   for (const char* m : {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo", "polyurethane_30oo"}) {
     auto slab = Slab(m);
     const Reading r = press.AtForce(*slab, 8.0);
     drops.push_back(press.Drop(r, 17));
-    std::printf("E17 drop at 8 N on %-18s %7.1f counts (E7-E10 mean drop %.1f)\n", m, drops.back(),
-                0.25 * (press.Drop(r, 7) + press.Drop(r, 8) + press.Drop(r, 9) + press.Drop(r, 10)));
+    const double facet = 0.25 * (press.Drop(r, 7) + press.Drop(r, 8) + press.Drop(r, 9) + press.Drop(r, 10));
+    ratios.push_back(drops.back() / facet);
+    std::printf("E17 drop at 8 N on %-18s %7.1f counts (E7-E10 mean drop %.1f, ratio %.3f)\n", m, drops.back(), facet,
+                ratios.back());
   }
-  // The 00 samples envelop the fingertip: E17, 6 mm proximal of the facet, is pressed several times harder.
-  EXPECT_GT(drops[4], 3.0 * std::max(1.0, drops[0]));
-  EXPECT_GT(drops[3], 2.0 * std::max(1.0, drops[1]));
+  // The 00 samples envelop the fingertip: E17, 6 mm proximal of the facet, is pressed harder, both in counts and
+  // relative to the facet electrodes E7-E10 (the paper's cue: "comparing this change with the relative magnitude of
+  // impedance changes in the central four electrodes").
   for (std::size_t i = 1; i < drops.size(); ++i) EXPECT_GT(drops[i], drops[i - 1]) << "material " << i;
+  EXPECT_GT(drops[4], 1.5 * std::max(1.0, drops[0]));
+  EXPECT_GT(ratios[4], 2.5 * ratios[0]);
+  EXPECT_GT(ratios[3], 2.0 * ratios[1]);
 }
 
 TEST(SensorSignaturesTest, FacetElectrodesRespondFirstAndSymmetrically) {

@@ -77,10 +77,13 @@ TEST(BioTacSensorModelTest, CountsFallUnderCompressionAndReachTheFloorOnTheCore)
   state.contact_pressure.setConstant(1e10);
   model.ElectrodeValues(state, &v4);
   for (int i = kE7; i <= kE10; ++i) {
-    EXPECT_DOUBLE_EQ(v0[i], model.electrode_rest()[i]);
-    EXPECT_LT(v1[i], v0[i] - 20.0) << BioTacGeometry::ElectrodeName(i);
-    EXPECT_LT(v2[i], v1[i] - 80.0) << BioTacGeometry::ElectrodeName(i);
-    EXPECT_LT(v3[i], v2[i] - 300.0) << BioTacGeometry::ElectrodeName(i);
+    EXPECT_NEAR(v0[i], model.electrode_rest()[i], 1e-9);
+    // The gap carries only 1/(1 + asperity_channel) of the range (the asperity channels keep the rest for the
+    // loads after bottoming, so the drops stay about linear in force to ~15 N): tens of counts per 0.2-0.4 g0.
+    EXPECT_LT(v1[i], v0[i] - 10.0) << BioTacGeometry::ElectrodeName(i);
+    EXPECT_LT(v2[i], v1[i] - 20.0) << BioTacGeometry::ElectrodeName(i);
+    EXPECT_LT(v3[i], v2[i] - 20.0) << BioTacGeometry::ElectrodeName(i);
+    EXPECT_GT(v3[i], v4[i] + 1000.0) << BioTacGeometry::ElectrodeName(i);  // most of the range is left on the core
     EXPECT_NEAR(v4[i], model.electrode_floor()[i], 1.0) << BioTacGeometry::ElectrodeName(i);
   }
   // Compress only the facet again for the comparisons below.
@@ -153,14 +156,16 @@ TEST(BioTacSensorModelTest, FacetPairsAreSymmetricWhenNormalAndDifferWhenTilted)
     return v;
   };
   const auto flat = press(0, 0);
-  EXPECT_GT(relative(flat, E7), 0.02);
+  // 0.5 mm of a 1 mm gap is about 2% of the range: the gap holds 1/(1 + asperity_channel) of it (config).
+  EXPECT_GT(relative(flat, E7), 0.015);
+  const double margin = 0.1 * relative(flat, E7);  // a tilt of 0.1 mm/mm moves the pair apart by more than this
   EXPECT_NEAR(relative(flat, E7), relative(flat, E10), 1e-9);
   EXPECT_NEAR(relative(flat, E8), relative(flat, E9), 1e-9);
   const auto pitched = press(0.1, 0);  // deeper toward +x_P (E9): 0.1 mm per mm
-  EXPECT_GT(relative(pitched, E9), relative(pitched, E8) + 0.01);
+  EXPECT_GT(relative(pitched, E9), relative(pitched, E8) + margin);
   EXPECT_NEAR(relative(pitched, E7), relative(pitched, E10), 1e-9);
   const auto rolled = press(0, 0.1);  // deeper toward +y_P (E7)
-  EXPECT_GT(relative(rolled, E7), relative(rolled, E10) + 0.01);
+  EXPECT_GT(relative(rolled, E7), relative(rolled, E10) + margin);
   EXPECT_NEAR(relative(rolled, E8), relative(rolled, E9), 1e-9);
 }
 
