@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--integrator", experiment.integrator, "integrator for every press");
   exp_cmd->add_option("--materials", experiment.materials, "comma-separated subset of the five materials")
       ->delimiter(',');
+  exp_cmd->add_option("--jobs", experiment.jobs, "presses run in parallel (default: one per core)");
 
   PressOptions graph;
   auto* graph_cmd = app.add_subcommand("graph", "print the exploration diagram as Graphviz DOT");
