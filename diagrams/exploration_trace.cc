@@ -94,8 +94,8 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   const auto indentation = EvalVectorInput(c, in_indent_);
   r.object_indentation_max = indentation[0];
   r.object_indentation_mean = indentation[1];
-  // Tilt error: the true facet normal (from the link angles' pose would be the truth; the encoders' differs by the
-  // cable stretch) against the surface normal under the contact. Uses the encoders' normal: what the robot believes.
+  // Tilt error: the facet normal the robot believes (forward kinematics of the drive-side encoders) against the true
+  // surface normal under the contact. The links' true pose differs from it by the cable stretch.
   const Eigen::Vector3d n_W = EvalVectorInput(c, in_normal_);
   const double cosine = std::clamp(-r.z_P_encoders.dot(n_W.normalized()), -1.0, 1.0);
   r.tilt_error_deg = std::acos(cosine) * 180.0 / M_PI;

@@ -39,7 +39,7 @@ struct TraceRow {
   double beta = 0, gamma = 0;           ///< the servo's pitch and roll corrections (rad)
   Eigen::Vector3d p_WP_encoders = Eigen::Vector3d::Zero();  ///< facet position from the drive-side encoders
   Eigen::Vector3d z_P_encoders = Eigen::Vector3d::Zero();   ///< facet normal from the encoders
-  double tilt_error_deg = 0;            ///< true angle between the facet normal and the surface normal
+  double tilt_error_deg = 0;            ///< facet normal from the encoders vs the true surface normal (deg)
   double indentation_encoder = 0;       ///< facet travel along its normal since the press began (m, encoders)
   double object_indentation_max = 0, object_indentation_mean = 0;  ///< truth (m)
   Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();

@@ -29,14 +29,14 @@ struct PressSummary {
   double contact_time_s = -1;
   struct Hold {
     double normal_force_true_N = 0, normal_force_est_N = 0, lateral_force_true_N = 0, axial_tangential_true_N = 0;
-    double facet_tilt_error_deg = 0;
+    double facet_tilt_error_deg = 0;  ///< encoders' facet normal vs the true surface normal under the contact
     double duration_s = 0;
   } hold;
   double indentation_encoder_mm = 0;     ///< facet travel along its normal since contact, from the encoders
   double indentation_encoder_at_5N_mm = 0;  ///< the same when the estimated force first reached 5 N
   double object_indentation_true_mm = 0;
   double pdc_rise_counts = 0, e17_drop_counts = 0, e7_10_drop_counts = 0;
-  double compliance_index = 0;  ///< see CompliancIndexFromSummary in press.cc
+  double compliance_index = 0;  ///< first index: (E17 drop / E7-E10 drop) x (indentation per newton), Summarize()
   std::string final_phase, stop_reason;
   struct Sim {
     double simulated_s = 0, wall_s = 0, realtime_factor = 0;
