@@ -200,6 +200,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   b.Connect(plant.contact_wrench_B(), trace.input("contact_wrench_B"));
   b.Connect(plant.object_indentation(), trace.input("object_indentation"));
   b.Connect(normal.output("normal_W"), trace.input("contact_normal_W"));
+  b.Connect(plant.biotac_pose(), trace.input("biotac_pose"));
 
   e.plant = &plant;
   e.sensor = &sensor;

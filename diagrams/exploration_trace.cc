@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "systems/framework/context.h"
+#include "systems/sensors/biotac_geometry.h"
 
 namespace palpate {
 
@@ -31,6 +32,7 @@ ExplorationTrace::ExplorationTrace(ExplorationTraceOptions options, std::shared_
   in_wrench_ = DeclareVectorInputPort("contact_wrench_B", 6);
   in_indent_ = DeclareVectorInputPort("object_indentation", 2);
   in_normal_ = DeclareVectorInputPort("contact_normal_W", 3);
+  in_pose_ = DeclareAbstractInputPort<Eigen::Isometry3d>("biotac_pose");
   Storage storage;
   storage.rows.reserve(static_cast<std::size_t>(options_.reserve_rows));
   storage.path = options_.csv_path;
@@ -55,7 +57,7 @@ std::string ExplorationTrace::CsvHeader() {
   h += ",PDC,PAC,TDC,TAC,Fx_ref,Fy_ref,Fz_ref";
   h += ",phase,stop_reason,F_normal_true,F_lateral_true,F_axial_true,F_est_Px,F_est_Py,F_est_Pz,F_est_Bx,F_est_By,"
        "F_est_Bz,pitch_beta_deg,roll_gamma_deg,E8_minus_E9,E7_minus_E10,facet_x,facet_y,facet_z,facet_nx,facet_ny,"
-       "facet_nz,tilt_error_deg,indentation_encoder_mm,object_indentation_max_mm,object_indentation_mean_mm";
+       "facet_nz,tilt_error_deg,tilt_error_encoders_deg,indentation_encoder_mm,object_indentation_max_mm,object_indentation_mean_mm";
   for (int i = 1; i <= 7; ++i) h += fmt::format(",q{}", i);
   return h;
 }
@@ -94,11 +96,12 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   const auto indentation = EvalVectorInput(c, in_indent_);
   r.object_indentation_max = indentation[0];
   r.object_indentation_mean = indentation[1];
-  // Tilt error: the facet normal the robot believes (forward kinematics of the drive-side encoders) against the true
-  // surface normal under the contact. The links' true pose differs from it by the cable stretch.
-  const Eigen::Vector3d n_W = EvalVectorInput(c, in_normal_);
-  const double cosine = std::clamp(-r.z_P_encoders.dot(n_W.normalized()), -1.0, 1.0);
-  r.tilt_error_deg = std::acos(cosine) * 180.0 / M_PI;
+  // Tilt errors against the true surface normal under the contact: of the true facet (the links' pose), and of the
+  // facet the robot believes (forward kinematics of the drive-side encoders), which the cable stretch turns away.
+  const Eigen::Vector3d n_W = EvalVectorInput(c, in_normal_).normalized();
+  const Eigen::Vector3d z_P_true = EvalAbstractInput<Eigen::Isometry3d>(c, in_pose_).linear() * BioTacGeometry::R_BP().col(2);
+  r.tilt_error_deg = std::acos(std::clamp(-z_P_true.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
+  r.tilt_error_encoders_deg = std::acos(std::clamp(-r.z_P_encoders.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
   s.rows.push_back(r);
 
   if (s.path.empty()) return;
@@ -137,6 +140,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   for (int i = 0; i < 3; ++i) put(r.p_WP_encoders[i], ",{:.7f}");
   for (int i = 0; i < 3; ++i) put(r.z_P_encoders[i], ",{:.6f}");
   put(r.tilt_error_deg, ",{:.4f}");
+  put(r.tilt_error_encoders_deg, ",{:.4f}");
   put(r.indentation_encoder * 1e3, ",{:.5f}");
   put(r.object_indentation_max * 1e3, ",{:.5f}");
   put(r.object_indentation_mean * 1e3, ",{:.5f}");

@@ -13,6 +13,7 @@
 //   contact_wrench_B (6: truth) ----+
 //   object_indentation (2: truth) --+
 //   contact_normal_W (3: truth) ----+
+//   biotac_pose (X_WB: truth) ------+
 
 #include <array>
 #include <cstdio>
@@ -39,7 +40,12 @@ struct TraceRow {
   double beta = 0, gamma = 0;           ///< the servo's pitch and roll corrections (rad)
   Eigen::Vector3d p_WP_encoders = Eigen::Vector3d::Zero();  ///< facet position from the drive-side encoders
   Eigen::Vector3d z_P_encoders = Eigen::Vector3d::Zero();   ///< facet normal from the encoders
-  double tilt_error_deg = 0;            ///< facet normal from the encoders vs the true surface normal (deg)
+  /// The true facet normal (the links' pose, X_WB R_BP) vs the true surface normal under the contact (deg): what the
+  /// orientation servo, which sees only the skin, aligns.
+  double tilt_error_deg = 0;
+  /// The facet normal the robot believes (drive-side encoders) vs the true surface normal (deg). It differs from
+  /// tilt_error_deg by the cable stretch under the press (the wrist cables turn the facet ~3 deg at 10 N).
+  double tilt_error_encoders_deg = 0;
   double indentation_encoder = 0;       ///< facet travel along its normal since the press began (m, encoders)
   double object_indentation_max = 0, object_indentation_mean = 0;  ///< truth (m)
   Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
@@ -68,7 +74,7 @@ class ExplorationTrace final : public LeafSystem {
   ExplorationTraceOptions options_;
   RobotModelAccess model_;
   int storage_ = -1;
-  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_angles_, in_wrench_, in_indent_, in_normal_;
+  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_angles_, in_wrench_, in_indent_, in_normal_, in_pose_;
 };
 
 }  // namespace palpate

@@ -37,6 +37,7 @@ nlohmann::json ToJson(const PressSummary& s) {
                {"lateral_force_true_N", s.hold.lateral_force_true_N},
                {"axial_tangential_true_N", s.hold.axial_tangential_true_N},
                {"facet_tilt_error_deg", s.hold.facet_tilt_error_deg},
+               {"facet_tilt_error_encoders_deg", s.hold.facet_tilt_error_encoders_deg},
                {"duration_s", s.hold.duration_s}};
   j["indentation_encoder_mm"] = s.indentation_encoder_mm;
   j["indentation_encoder_at_5N_mm"] = s.indentation_encoder_at_5N_mm;
@@ -123,6 +124,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     p.hold.lateral_force_true_N += r.F_true_P.x() / n;
     p.hold.axial_tangential_true_N += r.F_ref_B.x() / n;
     p.hold.facet_tilt_error_deg += r.tilt_error_deg / n;
+    p.hold.facet_tilt_error_encoders_deg += r.tilt_error_encoders_deg / n;
     p.object_indentation_true_mm += r.object_indentation_max * 1e3 / n;
     pos += r.p_WP_encoders / n;
     pdc += static_cast<double>(r.frame.pdc) / n;

@@ -29,7 +29,8 @@ struct PressSummary {
   double contact_time_s = -1;
   struct Hold {
     double normal_force_true_N = 0, normal_force_est_N = 0, lateral_force_true_N = 0, axial_tangential_true_N = 0;
-    double facet_tilt_error_deg = 0;  ///< encoders' facet normal vs the true surface normal under the contact
+    double facet_tilt_error_deg = 0;  ///< true facet normal (link side) vs the true surface normal under the contact
+    double facet_tilt_error_encoders_deg = 0;  ///< the encoders' facet normal vs the same (adds the cable stretch)
     double duration_s = 0;
   } hold;
   double indentation_encoder_mm = 0;     ///< facet travel along its normal since contact, from the encoders

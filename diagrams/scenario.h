@@ -61,11 +61,13 @@ struct Scenario {
   double servo_step_deg = 0.01;
   double servo_deadband_counts = 4.0;
   /// K_I of equation 5 (1/s). With the windowed integral (0.5 s) and the feedforward, the static loop gain is
-  /// 1 + K_F + K_I window: at 10 it was 6, so on polyurethane_30oo, whose true force the rigid-plate estimator reads
-  /// about 45% low, a press held 9.0 N estimated (17 N true needed 7 N of correction). 20 (gain 11) holds 9.4 N
-  /// there; 28 and 40 reach 9.55-9.7 N but overshoot on aluminium tilted 10,-5 deg (the facet edge touches first and
-  /// reads low, the loop drives 25 N true and the press is lost). Measured with palpate press, 2026-12-14.
-  double force_ki = 20.0;
+  /// 1 + K_F + K_I window, and the static error (F_needed - F_des) / (that gain) where the estimate reads below the
+  /// force the arm must apply (the soft samples). At 20 (gain 11) a press on polyurethane_30oo held 8.95 N estimated;
+  /// at 40 (gain 21) 9.39 N, at 50 9.50 N. 28-40 used to overshoot on aluminium tilted (10, -5) deg (the facet's
+  /// edge touches first and reads low, the loop drove 30 N true and the press was lost); since the press waits for
+  /// the facet to align (ExplorationSupervisorConfig::align_imbalance), 40 holds 9.92 N there and 9.91 N at (20, 0).
+  /// Measured with palpate press, 2026-12-17.
+  double force_ki = 40.0;
   /// Delta t of equation 5's windowed integral (s). The windowed PI leaves a static error of
   /// (F_needed - F_des) / (1 + K_F + K_I Delta t) where the estimate reads below the force the arm must apply (the
   /// soft samples): on 30 00 2 s held 9.66 N estimated and 1 s 9.46 N where 0.5 s holds 9.0 N, but both 1 s and 2 s

@@ -62,6 +62,7 @@ const SummaryColumn kSummaryColumns[] = {
     {"hold_lateral_force_true_N", "/hold/lateral_force_true_N"},
     {"hold_axial_tangential_true_N", "/hold/axial_tangential_true_N"},
     {"hold_facet_tilt_error_deg", "/hold/facet_tilt_error_deg"},
+    {"hold_facet_tilt_error_encoders_deg", "/hold/facet_tilt_error_encoders_deg"},
     {"hold_duration_s", "/hold/duration_s"},
     {"indentation_encoder_mm", "/indentation_encoder_mm"},
     {"indentation_encoder_at_5N_mm", "/indentation_encoder_at_5N_mm"},

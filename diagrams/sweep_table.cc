@@ -107,7 +107,7 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
   const int fref = col("Fx_ref"), phase = col("phase"), reason = col("stop_reason"), fn = col("F_normal_true"),
             fl = col("F_lateral_true"), fest_p = col("F_est_Px"), fest_b = col("F_est_Bx"),
             beta = col("pitch_beta_deg"), gamma = col("roll_gamma_deg"), facet = col("facet_x"),
-            normal = col("facet_nx"), tilt = col("tilt_error_deg"), indent = col("indentation_encoder_mm"),
+            normal = col("facet_nx"), tilt = col("tilt_error_deg"), tilt_enc = col("tilt_error_encoders_deg"), indent = col("indentation_encoder_mm"),
             imax = col("object_indentation_max_mm"), imean = col("object_indentation_mean_mm"), q = col("q1");
   std::vector<TraceRow> rows;
   std::vector<double> v(header.size());
@@ -145,6 +145,7 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
     r.p_WP_encoders = Eigen::Vector3d(v[facet], v[facet + 1], v[facet + 2]);
     r.z_P_encoders = Eigen::Vector3d(v[normal], v[normal + 1], v[normal + 2]);
     r.tilt_error_deg = v[tilt];
+    r.tilt_error_encoders_deg = v[tilt_enc];
     r.indentation_encoder = v[indent] * 1e-3;
     r.object_indentation_max = v[imax] * 1e-3;
     r.object_indentation_mean = v[imean] * 1e-3;

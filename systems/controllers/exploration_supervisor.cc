@@ -11,6 +11,19 @@
 namespace palpate {
 namespace {
 
+// The larger imbalance of the facet's electrode pairs E8/E9 and E7/E10: |r_a - r_b| / max(mean(r_a, r_b), min_drop),
+// r = (rest - E) / rest the drop as a fraction of the electrode's resting count (rest: E7..E10).
+double PairImbalance(const BioTacFrame& frame, const Eigen::Ref<const Eigen::Vector4d>& rest, double min_drop) {
+  const auto r = [&](int e) { return std::max(0.0, (rest[e - 7] - frame.E(e)) / rest[e - 7]); };
+  const auto pair = [&](int a, int b) {
+    return std::abs(r(a) - r(b)) / std::max(0.5 * (r(a) + r(b)), min_drop);
+  };
+  return std::max(pair(8, 9), pair(7, 10));
+}
+
+}  // namespace
+namespace {
+
 using Phase = ExplorationPhase;
 
 // Minimum jerk: s(tau) and ds/dt for duration T.
@@ -72,6 +85,12 @@ ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& 
         "ExplorationSupervisorConfig: contact_force_N ({}) must exceed lost_contact_force_N ({}), else a contact "
         "could be lost on the tick it is found",
         k.contact_force_N, k.lost_contact_force_N));
+  if (!(k.align_imbalance >= 0) || !(k.align_min_force_N >= 0) || !(k.align_min_drop > 0) ||
+      !(k.align_max_wait_s >= 0))
+    throw std::invalid_argument(fmt::format(
+        "ExplorationSupervisorConfig: align_imbalance ({}), align_min_force_N ({}), align_max_wait_s ({}) must be "
+        ">= 0 and align_min_drop ({}) > 0",
+        k.align_imbalance, k.align_min_force_N, k.align_max_wait_s, k.align_min_drop));
   dt_ = 1.0 / k.rate_hz;
   in_enc_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_f_ = DeclareVectorInputPort("force", 3);
@@ -118,6 +137,10 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
   auto latch_measured = [&]() {
     x.segment<3>(kP0) = p;
     WriteQuat(x, kQ0, q_WP);
+  };
+  auto latch_electrode_rest = [&]() {
+    for (int e = 7; e <= 10; ++e) x[kERest + (e - 7)] = frame.E(e);
+    x[kWaited] = 0.0;
   };
   auto stop = [&](SupervisorStopReason reason) {
     enter(Phase::kStopped);
@@ -185,6 +208,7 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
         x.segment<3>(kP0) = p_app;
         WriteQuat(x, kQ0, q_app);
         x[kPdcRest] = frame_valid ? frame.pdc : -1.0;  // -1: latch from the first real frame
+        if (frame_valid) latch_electrode_rest();
       }
       break;
     }
@@ -193,7 +217,10 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
       pos_d = p_app + n_app * d;
       vel_d = n_app * k.approach_speed;
       ori_d = q_app;
-      if (x[kPdcRest] < 0 && frame_valid) x[kPdcRest] = frame.pdc;
+      if (x[kPdcRest] < 0 && frame_valid) {
+        x[kPdcRest] = frame.pdc;
+        latch_electrode_rest();
+      }
       const bool pdc_contact = frame_valid && x[kPdcRest] >= 0 && frame.pdc - x[kPdcRest] >= k.contact_pdc_counts;
       const bool contact = F.z() >= k.contact_force_N || pdc_contact;
       if (contact) {
@@ -207,11 +234,20 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
       }
       break;
     }
-    case Phase::kPress:
-      x[kFdes] = std::min(k.target_force_N, x[kFdes] + k.force_rate_N_per_s * dt_);
+    case Phase::kPress: {
+      // Wait for the facet to come normal to the surface before pressing harder (align_imbalance).
+      const bool wait = k.align_imbalance > 0 && x[kFdes] >= k.align_min_force_N &&
+                        x[kWaited] < k.align_max_wait_s && frame_valid && x[kERest] > 0 &&
+                        PairImbalance(frame, x.segment<4>(kERest), k.align_min_drop) > k.align_imbalance;
+      if (wait) {
+        x[kWaited] += dt_;
+      } else {
+        x[kFdes] = std::min(k.target_force_N, x[kFdes] + k.force_rate_N_per_s * dt_);
+      }
       pressing();
       if (x[kFdes] >= k.target_force_N) enter(Phase::kHold);
       break;
+    }
     case Phase::kHold:
       x[kFdes] = k.target_force_N;
       pressing();

@@ -41,6 +41,16 @@ struct ExplorationSupervisorConfig {
   double contact_pdc_counts = 30.0;     ///< ... or PDC this far above its level at the approach start (or first frame)
   double target_force_N = 10.0;         ///< the press's normal force
   double force_rate_N_per_s = 4.0;      ///< ramp of F_des (press up, unload down)
+  /// Press: F_des stops rising while the facet is not yet normal to the surface, i.e. while an electrode pair
+  /// (E8/E9, E7/E10) is out of balance by more than this: |r_a - r_b| / mean(r_a, r_b), r the drop from rest as a
+  /// fraction of the resting count. The paper: the robot "took longer to reach 10 N on soft materials because it
+  /// needed to constantly adjust its fingertip orientation". Without the wait, from a surface tilted 10 deg the force
+  /// loop pressed the facet's edge to 30 N (the edge reads low) before the servo, at 5 deg/s, had turned the facet,
+  /// and the press was lost. 0 disables the wait.
+  double align_imbalance = 0.25;
+  double align_min_force_N = 1.0;       ///< ... once F_des has reached this (drops at the first touch are noise)
+  double align_min_drop = 0.02;         ///< ... with mean(r_a, r_b) floored here (2% of rest)
+  double align_max_wait_s = 3.0;        ///< total wait per press, after which the ramp goes on regardless
   double hold_duration_s = 3.0;
   double retract_distance = 0.05;       ///< m along -z_P after unloading
   double retract_duration_s = 1.5;      ///< minimum-jerk
@@ -60,7 +70,8 @@ struct ExplorationSupervisorConfig {
 ///   reach:    minimum-jerk path (s = 10 tau^3 - 15 tau^4 + 6 tau^5) from the first tick's facet pose to approach_pose
 ///             (position linear, orientation slerp, both along s).
 ///   approach: p_d moves along the approach normal at approach_speed until contact (force or PDC threshold).
-///   press:    F_des = (0, 0, F_n) in P ramps from the contact force to the target at force_rate; servo and force
+///   press:    F_des = (0, 0, F_n) in P ramps from the contact force to the target at force_rate (pausing while the
+///             E8/E9 or E7/E10 pair is out of balance, align_imbalance, for at most align_max_wait_s); servo and force
 ///             loop on. The OSC must not fight the force loop along the facet normal n (z_P in W, current FK):
 ///             compliant_axis = n makes the OSC drop its position stiffness along n, and p_d's component along n
 ///             is set to the measured one (p_d = p_c + n n^T (p - p_c), p_c the contact point), so the force loop
@@ -80,7 +91,8 @@ class ExplorationSupervisor final : public LeafSystem {
   // Discrete-state layout.
   static constexpr int kPhase = 0, kReason = 1, kT0 = 2, kP0 = 3, kQ0 = 6, kFdes = 10, kPdcRest = 11,
                        kLostTimer = 12, kInit = 13, kPosD = 14, kVelD = 17, kOriD = 20, kOmegaD = 24,
-                       kForceD = 27, kForceEn = 30, kServoEn = 31, kAxis = 32, kUnloaded = 35, kSize = 36;
+                       kForceD = 27, kForceEn = 30, kServoEn = 31, kAxis = 32, kUnloaded = 35,
+                       kERest = 36 /* 4: E7..E10 at the approach start */, kWaited = 40, kSize = 41;
 
  private:
   void Update(const LeafContext& c, State& next) const;

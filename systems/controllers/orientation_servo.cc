@@ -16,10 +16,11 @@ OrientationServo::OrientationServo(const OrientationServoConfig& config, std::sh
   if (!(config_.rate_hz > 0.0))
     throw std::invalid_argument(fmt::format("OrientationServo: rate_hz = {} must be positive", config_.rate_hz));
   if (config_.rest_frames < 1 || config_.deadband_counts < 0 || config_.pitch_step < 0 || config_.roll_step < 0 ||
-      config_.proportional_gain < 0 || !(config_.max_angle > 0) || (config_.K_o.array() < 0).any())
+      config_.proportional_gain < 0 || !(config_.max_angle > 0) || (config_.K_o.array() < 0).any() ||
+      !(config_.pitch_balance > 0) || !(config_.roll_balance > 0))
     throw std::invalid_argument(
         "OrientationServo: deadband_counts, pitch_step, roll_step, proportional_gain and K_o must be >= 0 and "
-        "max_angle > 0");
+        "max_angle, pitch_balance, roll_balance > 0");
 
   in_encoders_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_frame_ = DeclareAbstractInputPort<BioTacFrame>("frame");
@@ -52,6 +53,14 @@ double OrientationServo::Step(double e_deeper_side, double e_other_side, double 
   return std::clamp(config_.proportional_gain * beyond, -step, step);
 }
 
+double OrientationServo::PairDifference(double dE_a, double rest_a, double dE_b, double rest_b,
+                                        double balance) const {
+  // Without resting counts (no frame seen while off) the changes are the raw counts: compare them as Table 1 does.
+  if (!(rest_a > 1.0) || !(rest_b > 1.0)) return dE_a - dE_b;
+  if (!config_.normalize_by_rest) return dE_a - balance * dE_b;
+  return (dE_a / rest_a - balance * dE_b / rest_b) * 0.5 * (rest_a + rest_b);
+}
+
 void OrientationServo::Update(const LeafContext& c, State& next) const {
   const auto enc = EvalVectorInput(c, in_encoders_);
   const BioTacFrame& frame = EvalAbstractInput<BioTacFrame>(c, in_frame_);
@@ -77,9 +86,12 @@ void OrientationServo::Update(const LeafContext& c, State& next) const {
       q_ref = Eigen::Quaterniond(x[kRef], x[kRef + 1], x[kRef + 2], x[kRef + 3]);
     }
     // Table 1: pitch from E8 vs E9, roll from E7 vs E10, on the changes from rest (see rest_frames).
-    const auto dE = [&](int k) { return frame.E(k) - x[kRest + (k - 7)]; };
-    beta = std::clamp(beta + Step(dE(8), dE(9), config_.pitch_step), -config_.max_angle, config_.max_angle);
-    gamma = std::clamp(gamma + Step(dE(7), dE(10), config_.roll_step), -config_.max_angle, config_.max_angle);
+    const auto rest = [&](int k) { return x[kRest + (k - 7)]; };
+    const auto dE = [&](int k) { return frame.E(k) - rest(k); };
+    const double pitch_diff = PairDifference(dE(8), rest(8), dE(9), rest(9), config_.pitch_balance);
+    const double roll_diff = PairDifference(dE(7), rest(7), dE(10), rest(10), config_.roll_balance);
+    beta = std::clamp(beta + Step(pitch_diff, 0.0, config_.pitch_step), -config_.max_angle, config_.max_angle);
+    gamma = std::clamp(gamma + Step(roll_diff, 0.0, config_.roll_step), -config_.max_angle, config_.max_angle);
     q_d = CanonicalQuaternion(Eigen::Quaterniond(q_ref.toRotationMatrix() * LocalPitchRoll(beta, gamma)));
     xn[kBeta] = beta;
     xn[kGamma] = gamma;

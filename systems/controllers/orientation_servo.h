@@ -23,6 +23,20 @@ struct OrientationServoConfig {
   /// hundreds between electrodes of one sensor (shared/data/biotac/README.md), so raw counts would turn the
   /// facet before any contact.
   int rest_frames = 50;
+  /// Compare each electrode's change relative to its own resting count (then scaled back to counts by the pair's
+  /// mean resting count, so deadband_counts keeps its meaning). An electrode's counts fall from rest toward a floor
+  /// that is a fixed fraction of rest (BioTacSensorModelConfig::floor_fraction), so the same compression moves an
+  /// electrode resting at 3620 counts 16% more than one resting at 3119: raw changes (Table 1 as printed) balance
+  /// the pair with the facet turned ~2.5 deg in roll on the rubbers (tests/controllers/servo_null_study_test.cc).
+  bool normalize_by_rest = true;
+  /// Weight of E9's (pitch) and E10's (roll) normalized change against E8's and E7's: the pair balances where
+  /// dE8/r8 = pitch_balance dE9/r9. The facet's electrodes are not placed symmetrically about the contact (E7 lies
+  /// nearer the shaft, E10 nearer the tip), so on a flat surface E7 reads 10% more than E10 on hard materials and 7%
+  /// less on the 00 rubbers (the skin wraps the shaft). 0.95 splits the difference: at 10 N the roll null lies within
+  /// 1.3 deg of flat on all five materials (1.0: +2.6 deg on 30 00). Approximation tuned on the model's quasi-static
+  /// contact (servo_null_study_test.cc measures it); on a real sensor, balance the pairs on a flat plate.
+  double pitch_balance = 1.0;
+  double roll_balance = 0.95;
   double pitch_step = 0.01 * M_PI / 180.0;  ///< Delta beta per tick (rad): 5 deg/s at 500 Hz
   double roll_step = 0.01 * M_PI / 180.0;   ///< Delta gamma per tick (rad)
   double proportional_gain = 0.002 * M_PI / 180.0;  ///< rad per count per tick (kProportional)
@@ -41,6 +55,7 @@ struct OrientationServoConfig {
 ///
 /// Each tick, while enabled: if E8 > E9 (E8 less compressed: counts fall under compression), beta += step, if
 /// E8 < E9, beta -= step; E7 vs E10 steps gamma the same way; a difference within the deadband leaves the angle.
+/// The comparison is on changes from rest, normalized per electrode and balanced (PairDifference; the config says why).
 /// R_WPd = R_WP0 R_local(beta, gamma) (Table 1's B_F R * R_local), converted to a unit quaternion with w >= 0.
 /// R_WP0 is the forward kinematics of the facet frame latched on the tick the servo is enabled, and beta, gamma
 /// accumulate from zero relative to it: composing the accumulated angles with the *current* FK every tick would add
@@ -57,6 +72,11 @@ class OrientationServo final : public LeafSystem {
   /// The step of one angle for one electrode pair (E_minus is the electrode on the side the positive angle moves
   /// deeper: E8 for pitch, E7 for roll). Public for tests.
   double Step(double e_deeper_side, double e_other_side, double step) const;
+  /// The balanced difference of one pair's changes from rest (counts): dE_a - balance dE_b, each normalized by its
+  /// resting count when normalize_by_rest (see the config). Positive: electrode a is the less compressed. Without
+  /// resting counts (rest <= 1: no frame was seen while the servo was off) it is the raw dE_a - dE_b. Public for
+  /// tests.
+  double PairDifference(double dE_a, double rest_a, double dE_b, double rest_b, double balance) const;
 
   // Discrete-state layout.
   static constexpr int kBeta = 0, kGamma = 1, kEnabled = 2, kRef = 3 /* 4: w x y z */, kQd = 7 /* 4 */,

@@ -31,6 +31,10 @@ ExplorationControllerConfig WamControllerConfig() {
   c.supervisor.force_rate_N_per_s = 5.0;
   c.supervisor.hold_duration_s = 3.0;
   c.servo.deadband_counts = 3.0;
+  c.servo.roll_balance = 1.0;  // the rigid test plant's electrode pairs are symmetric (rigid_arm_contact_plant.h)
+  // The test plant's electrodes are a linear stand-in whose pair ratios do not settle as the BioTac model's do, so
+  // the alignment wait (measured on the real plant: tests/integration/servo_null_test.cc, palpate press) is off here.
+  c.supervisor.align_imbalance = 0.0;
   c.osc.q_post = WamPressingPose();
   return c;
 }

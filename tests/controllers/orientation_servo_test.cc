@@ -85,6 +85,39 @@ TEST(OrientationServo, Deadband) {
   EXPECT_DOUBLE_EQ(rig.angles()[1], kStep);
 }
 
+// Electrodes rest at different counts (their gains differ): the pairs are compared on changes relative to rest.
+TEST(OrientationServo, ComparesChangesRelativeToEachElectrodesRest) {
+  OrientationServoConfig config;
+  config.roll_balance = 1.0;
+  ServoRig rig(config);
+  rig.SetEnable(false);
+  BioTacFrame f;
+  f.electrodes.fill(3000);
+  f.electrodes[6] = 3600;  // E7 rests 500 counts above E10
+  f.electrodes[9] = 3100;
+  for (std::uint32_t k = 1; k <= 60; ++k) {  // the servo learns the resting counts while off
+    f.sequence = k;
+    rig.ctx->FixInputPort(rig.servo.input("frame").index, f);
+    rig.Tick();
+  }
+  // Both compressed by 10% of rest: raw changes differ by 50 counts (-360 vs -310), relative ones not at all.
+  f.electrodes[6] = 3240;
+  f.electrodes[9] = 2790;
+  f.sequence = 61;
+  rig.ctx->FixInputPort(rig.servo.input("frame").index, f);
+  rig.SetEnable(true);
+  for (int i = 0; i < 5; ++i) rig.Tick();
+  EXPECT_EQ(rig.angles()[1], 0.0);
+  EXPECT_NEAR(rig.servo.PairDifference(-360, 3600, -310, 3100, 1.0), 0.0, 1e-9);
+  // A balance below 1 weighs E10 less: equal relative drops then read as E7 the more compressed (negative).
+  EXPECT_NEAR(rig.servo.PairDifference(-360, 3600, -310, 3100, 0.95), (-0.1 + 0.095) * 3350.0, 1e-9);
+  // Raw comparison (Table 1 as printed) when normalization is off.
+  OrientationServoConfig raw = config;
+  raw.normalize_by_rest = false;
+  ServoRig raw_rig(raw);
+  EXPECT_DOUBLE_EQ(raw_rig.servo.PairDifference(-360, 3600, -310, 3100, 1.0), -50.0);
+}
+
 // The servo's purpose (ARCHITECTURE.md): the less compressed electrode of a pair (the higher count) is pressed
 // deeper, i.e. moved along +z_P of the current facet frame, by the desired orientation. Checked in a rotated pose.
 TEST(OrientationServo, PressesTheLessCompressedSideDeeper) {
