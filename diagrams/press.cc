@@ -97,7 +97,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   const Eigen::Vector3d p0 = rows[contact].p_WP_encoders;
   const Eigen::Vector3d n0 = rows[contact].z_P_encoders;
   for (int i = contact; i < static_cast<int>(rows.size()); ++i) {
-    if (p.time_to_target_s < 0 && rows[i].F_est_P.z() >= 0.98 * s.target_force_N)
+    if (p.time_to_target_s < 0 && rows[i].F_est_P.z() >= 0.95 * s.target_force_N)
       p.time_to_target_s = rows[i].t - p.contact_time_s;
     if (p.indentation_encoder_at_5N_mm == 0 && rows[i].F_est_P.z() >= 5.0)
       p.indentation_encoder_at_5N_mm = (rows[i].p_WP_encoders - p0).dot(n0) * 1e3;

@@ -25,7 +25,9 @@ struct PressSummary {
   double offset_mm[2] = {0, 0};
   double target_force_N = 0;
   bool reached_target = false;
-  double time_to_target_s = -1;  ///< from contact to 98% of the target (estimated force); -1 if never
+  /// From contact to 95% of the target (estimated force; the band of reached_target at 10 N and PressFeatures'
+  /// target_tolerance); -1 if never.
+  double time_to_target_s = -1;
   double contact_time_s = -1;
   struct Hold {
     double normal_force_true_N = 0, normal_force_est_N = 0, lateral_force_true_N = 0, axial_tangential_true_N = 0;

@@ -86,11 +86,12 @@ ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& 
         "could be lost on the tick it is found",
         k.contact_force_N, k.lost_contact_force_N));
   if (!(k.align_imbalance >= 0) || !(k.align_min_force_N >= 0) || !(k.align_min_drop > 0) ||
-      !(k.align_max_wait_s >= 0))
+      !(k.align_max_wait_s >= 0) || !(k.tangential_admittance >= 0) || !(k.tangential_max_speed >= 0))
     throw std::invalid_argument(fmt::format(
-        "ExplorationSupervisorConfig: align_imbalance ({}), align_min_force_N ({}), align_max_wait_s ({}) must be "
-        ">= 0 and align_min_drop ({}) > 0",
-        k.align_imbalance, k.align_min_force_N, k.align_max_wait_s, k.align_min_drop));
+        "ExplorationSupervisorConfig: align_imbalance ({}), align_min_force_N ({}), align_max_wait_s ({}), "
+        "tangential_admittance ({}), tangential_max_speed ({}) must be >= 0 and align_min_drop ({}) > 0",
+        k.align_imbalance, k.align_min_force_N, k.align_max_wait_s, k.tangential_admittance, k.tangential_max_speed,
+        k.align_min_drop));
   dt_ = 1.0 / k.rate_hz;
   in_enc_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_f_ = DeclareVectorInputPort("force", 3);
@@ -186,6 +187,13 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
 
   // The pressing outputs (press, hold, unloading): see the class comment for why p_d follows p along n.
   auto pressing = [&]() {
+    if (k.tangential_admittance > 0 && F.allFinite()) {
+      // F is the fingertip's force on the object: move the contact point the other way, in the facet's plane.
+      Eigen::Vector3d v_t = -k.tangential_admittance * (X_WP.rotation() * Eigen::Vector3d(F.x(), F.y(), 0.0));
+      const double speed = v_t.norm();
+      if (speed > k.tangential_max_speed) v_t *= k.tangential_max_speed / speed;
+      x.segment<3>(kP0) += v_t * dt_;
+    }
     const Eigen::Vector3d p_c = x.segment<3>(kP0);
     pos_d = p_c + n * n.dot(p - p_c);
     force_on = servo_on = true;

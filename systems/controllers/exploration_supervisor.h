@@ -51,6 +51,13 @@ struct ExplorationSupervisorConfig {
   double align_min_force_N = 1.0;       ///< ... once F_des has reached this (drops at the first touch are noise)
   double align_min_drop = 0.02;         ///< ... with mean(r_a, r_b) floored here (2% of rest)
   double align_max_wait_s = 3.0;        ///< total wait per press, after which the ramp goes on regardless
+  /// Press and hold: the tangential setpoint (the contact point p_c) moves against the estimated tangential force,
+  /// v = -tangential_admittance F_t (m/s per N), at most tangential_max_speed: the paper's force controller
+  /// "gradually decreased the tangential force to close to zero". The cable stretch under the press (invisible to
+  /// the encoders) slides the fingertip along its long axis; with the setpoint held the skin's drag grew to ~0.55 N
+  /// per newton of normal force and unloaded the electrodes. 0 holds the setpoint.
+  double tangential_admittance = 0.01;
+  double tangential_max_speed = 0.02;   ///< m/s
   double hold_duration_s = 3.0;
   double retract_distance = 0.05;       ///< m along -z_P after unloading
   double retract_duration_s = 1.5;      ///< minimum-jerk
@@ -75,7 +82,8 @@ struct ExplorationSupervisorConfig {
 ///             loop on. The OSC must not fight the force loop along the facet normal n (z_P in W, current FK):
 ///             compliant_axis = n makes the OSC drop its position stiffness along n, and p_d's component along n
 ///             is set to the measured one (p_d = p_c + n n^T (p - p_c), p_c the contact point), so the force loop
-///             alone moves the finger along n while the OSC holds the tangential position and the orientation.
+///             alone moves the finger along n while the OSC holds the tangential position and the orientation;
+///             p_c itself moves slowly against the estimated tangential force (tangential_admittance).
 ///   hold:     F_des at the target for hold_duration.
 ///   retract:  unload (F_des ramps down to 0), then servo and force loop off and a minimum-jerk retreat of
 ///             retract_distance along -n from the measured pose; then done (holds the final pose).

@@ -108,8 +108,10 @@ TEST(SafetyInExecutor, TorqueLimitStops) {
   const ExecutorStats s = exec.Run(1.0);
   EXPECT_EQ(s.stop_reason, StopReason::kTorqueLimit);
   EXPECT_NE(s.stop_detail.find("above its limit"), std::string::npos) << s.stop_detail;
-  // The first command reaches the controller's output one tick after the first update; 20 ms = 10 ticks later.
-  EXPECT_GE(s.ticks, 11);
+  // The first command reaches the controller's output one tick after the first update; 20 ms = 10 periods later.
+  // Under kSkip a loaded machine drops periods (diagram time jumps to the wall clock), so count those too: on a
+  // machine busy with a build and two simulations CI saw 9 ticks run.
+  EXPECT_GE(s.ticks + s.skipped_ticks, 11) << s.ticks << " ticks, " << s.skipped_ticks << " skipped";
   EXPECT_LE(s.ticks, 14);
   EXPECT_GT(s.hold_ticks, 5);  // 20 ms of PD hold about the last position
   EXPECT_LE(arm.tau_.cwiseAbs().maxCoeff(), 10.0);
