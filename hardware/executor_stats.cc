@@ -22,6 +22,7 @@ nlohmann::json ExecutorStats::ToJson() const {
   j["log_rows_dropped"] = log_rows_dropped;
   j["jitter_us"] = palpate::ToJson(jitter);
   j["tick_compute_us"] = palpate::ToJson(tick_compute);
+  j["controller_compute_us"] = palpate::ToJson(controller_compute);
   j["stop_reason"] = StopReasonName(stop_reason);
   j["stop_detail"] = stop_detail;
   j["run_wall_s"] = run_wall_s;

@@ -30,6 +30,9 @@ struct ExecutorStats {
   TimingSummary jitter;
   /// Wall time of the tick body: device reads, diagram, safety, device writes (us).
   TimingSummary tick_compute;
+  /// Wall time of the diagram (updates, outputs) and the safety checks in the ticks that ran it: the controller
+  /// chain without the devices (us).
+  TimingSummary controller_compute;
   StopReason stop_reason = StopReason::kNone;
   std::string stop_detail;
   double run_wall_s = 0.0;

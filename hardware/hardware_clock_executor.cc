@@ -147,7 +147,55 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
   arm_reading_.qdot = Eigen::VectorXd::Zero(n);
   tau_ = Eigen::VectorXd::Zero(n);
   q_hold_ = Eigen::VectorXd::Zero(n);
-  row_.assign(static_cast<std::size_t>(8 + 3 * n), 0.0);
+
+  // Trace columns: the executor's, the traced outputs, the trace source's.
+  trace_columns_ = {"t_s", "tick", "period_us", "compute_us", "stopping", "frame_seq", "frame_age_ms", "force_N"};
+  for (int i = 1; i <= n; ++i) trace_columns_.push_back(fmt::format("q{}", i));
+  for (int i = 1; i <= n; ++i) trace_columns_.push_back(fmt::format("qdot{}", i));
+  for (int i = 1; i <= n; ++i) trace_columns_.push_back(fmt::format("tau{}", i));
+  trace_labels_.assign(trace_columns_.size(), nullptr);
+  for (const TraceOutput& t : options_.trace_outputs) {
+    int port = -1;
+    for (int i = 0; i < diagram.num_output_ports(); ++i)
+      if (diagram.output_description(i).name == t.port) port = i;
+    if (port < 0)
+      throw std::invalid_argument(fmt::format("HardwareClockExecutor: ExecutorOptions.trace_outputs '{}' is not an "
+                                              "output port of '{}'",
+                                              t.port, diagram.name()));
+    const PortDescription& d = diagram.output_description(port);
+    if (d.kind != PortKind::kVector)
+      throw std::invalid_argument(fmt::format("HardwareClockExecutor: trace output '{}' is {}; only vector outputs "
+                                              "can be traced",
+                                              t.port, d.Describe()));
+    if (t.label != nullptr && d.size != 1)
+      throw std::invalid_argument(fmt::format("HardwareClockExecutor: trace output '{}' has a label but {} values; "
+                                              "labels are for size-1 outputs",
+                                              t.port, d.size));
+    trace_ports_.push_back(port);
+    trace_port_size_.push_back(d.size);
+    for (int i = 0; i < d.size; ++i) {
+      trace_columns_.push_back(d.size == 1 ? t.port : fmt::format("{}_{}", t.port, i + 1));
+      trace_labels_.push_back(nullptr);
+    }
+    if (t.label != nullptr) {
+      trace_columns_.push_back(t.port + "_name");
+      trace_labels_.push_back(t.label);
+    }
+  }
+  trace_values_.assign(trace_columns_.size() - static_cast<std::size_t>(8 + 3 * n), std::nan(""));
+  if (devices_.trace_source != nullptr) {
+    std::vector<std::string> extra = devices_.trace_source->trace_columns();
+    trace_source_columns_ = static_cast<int>(extra.size());
+    for (auto& c : extra) {
+      trace_columns_.push_back(std::move(c));
+      trace_labels_.push_back(nullptr);
+    }
+  }
+  if (!options_.trace_csv_path.empty() && static_cast<int>(trace_columns_.size()) > TraceWriter::kMaxColumns)
+    throw std::invalid_argument(fmt::format("HardwareClockExecutor: the trace would have {} columns, at most {} are "
+                                            "supported (trace fewer outputs)",
+                                            trace_columns_.size(), TraceWriter::kMaxColumns));
+  row_.assign(trace_columns_.size(), 0.0);
 
   if (arm != nullptr) lifecycle_.push_back(arm);
   if (devices_.tactile != nullptr) {
@@ -172,7 +220,22 @@ void HardwareClockExecutor::Note(std::string text) {
   notes_.push_back(std::move(text));
 }
 
-void HardwareClockExecutor::Start(double duration_s) {
+void HardwareClockExecutor::Start(double duration_s) { StartImpl(duration_s, /*activate=*/true); }
+
+void HardwareClockExecutor::ActivateDevices() {
+  std::size_t up = 0;
+  try {
+    for (Device* d : lifecycle_) {
+      d->Activate();
+      ++up;
+    }
+  } catch (...) {
+    for (std::size_t i = 0; i < up; ++i) lifecycle_[i]->Deactivate();
+    throw;
+  }
+}
+
+void HardwareClockExecutor::StartImpl(double duration_s, bool activate) {
   if (started_) throw std::logic_error("HardwareClockExecutor::Start: already started; call Finish() first");
   const double T = options_.period_s;
   duration_ticks_ = duration_s > 0.0 ? std::max<std::int64_t>(1, std::llround(duration_s / T)) : 0;
@@ -183,18 +246,20 @@ void HardwareClockExecutor::Start(double duration_s) {
   latch_.Reset();
   jitter_.Clear();
   compute_.Clear();
+  controller_.Clear();
   stats_ = ExecutorStats{};
   stats_.period_s = T;
   StopSignals::Clear();
 
-  // Devices: configure then activate each once; on failure deactivate what was brought up.
+  // Devices: configure each once, then activate them (here for manual ticks; Run() activates them in its
+  // real-time thread just before the first release); on failure deactivate what was brought up.
   std::size_t up = 0;
   try {
     for (Device* d : lifecycle_) {
       d->Configure();
-      d->Activate();
       ++up;
     }
+    if (activate) ActivateDevices();
   } catch (...) {
     for (std::size_t i = 0; i < up; ++i) lifecycle_[i]->Deactivate();
     throw;
@@ -208,15 +273,9 @@ void HardwareClockExecutor::Start(double duration_s) {
   }
   if (safety_) safety_->Reset(0.0);
 
-  if (!options_.trace_csv_path.empty()) {
-    std::vector<std::string> cols{"t_s", "tick", "period_us", "compute_us", "stopping", "frame_seq", "frame_age_ms",
-                                  "force_N"};
-    const int n = static_cast<int>(tau_.size());
-    for (int i = 1; i <= n; ++i) cols.push_back(fmt::format("q{}", i));
-    for (int i = 1; i <= n; ++i) cols.push_back(fmt::format("qdot{}", i));
-    for (int i = 1; i <= n; ++i) cols.push_back(fmt::format("tau{}", i));
-    trace_ = std::make_unique<TraceWriter>(options_.trace_csv_path, std::move(cols));
-  }
+  std::fill(trace_values_.begin(), trace_values_.end(), std::nan(""));
+  if (!options_.trace_csv_path.empty())
+    trace_ = std::make_unique<TraceWriter>(options_.trace_csv_path, trace_columns_, 8192, trace_labels_);
   started_ = true;
 }
 
@@ -269,6 +328,12 @@ void HardwareClockExecutor::RunDiagram(std::int64_t k, double t) {
     auto f = c.EvalVectorOutput(force_output_);
     force_ = f.size() == 3 ? f.norm() : f[0];
   }
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < trace_ports_.size(); ++i) {
+    auto y = c.EvalVectorOutput(trace_ports_[i]);
+    for (int e = 0; e < trace_port_size_[i]; ++e) trace_values_[j++] = y[e];
+    if (options_.trace_outputs[i].label != nullptr) trace_values_[j++] = y[0];  // the name column
+  }
 }
 
 void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
@@ -297,6 +362,7 @@ void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
     if (!stopping_ && latch_.triggered()) BeginSafeStop(t);
 
     if (!stopping_) {
+      const std::int64_t c0 = MonotonicNs();
       RunDiagram(k, t);
       ++ticks_run_;
       if (safety_) {
@@ -313,6 +379,7 @@ void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
           BeginSafeStop(t);
         }
       }
+      controller_.Record(static_cast<double>(MonotonicNs() - c0) * 1e-3);
       if (!stopping_ && duration_ticks_ > 0 && k + 1 >= duration_ticks_) {
         char text[64];
         std::snprintf(text, sizeof(text), "%lld ticks", static_cast<long long>(duration_ticks_));
@@ -361,6 +428,9 @@ void HardwareClockExecutor::LogRow(std::int64_t k, double period_us, double comp
     r[8 + n + i] = arm_reading_.qdot[i];
     r[8 + 2 * n + i] = tau_[i];
   }
+  double* extra = r + 8 + 3 * n;
+  for (std::size_t i = 0; i < trace_values_.size(); ++i) *extra++ = trace_values_[i];
+  if (devices_.trace_source != nullptr) devices_.trace_source->FillTraceRow(extra);
   trace_->Push(r);
 }
 
@@ -385,6 +455,32 @@ bool HardwareClockExecutor::Tick() noexcept {
 
 void HardwareClockExecutor::RealTimeLoop() noexcept {
   // Platform requests: try, and where refused say so once and go on (notes are written before the first tick).
+  if (options_.lock_memory) {
+    const std::string why = realtime::TryLockMemory();
+    stats_.memory_locked = why.empty();
+    if (!why.empty()) {
+      const std::string text = fmt::format("mlockall refused ({}): memory may page", why);
+      if (!g_said_mlock.exchange(true) && !options_.quiet) std::fprintf(stderr, "palpate hardware: %s\n", text.c_str());
+      notes_.push_back(text);
+    }
+  }
+  // Activate the devices only now: after mlockall, which faults in the whole address space and can stall a
+  // device's threads for several milliseconds (it held up the emulated world's first step by ~11 ms), and just
+  // before the first release, so a device that starts streaming (the emulated world's clock, a driver's) does not
+  // run ahead of the loop by the set-up time (~18 ms). Before SCHED_FIFO, so threads a device starts do not
+  // inherit the loop's priority (the emulated world sets its own).
+  try {
+    ActivateDevices();
+  } catch (const std::exception& e) {
+    activate_error_ = e.what();
+  } catch (...) {
+    activate_error_ = "unknown exception";
+  }
+  if (!activate_error_.empty()) {
+    done_ = true;
+    if (stats_.memory_locked) realtime::UnlockMemory();
+    return;
+  }
   if (options_.sched_fifo_priority > 0) {
     const std::string why = realtime::TrySchedFifo(options_.sched_fifo_priority);
     stats_.sched_fifo = why.empty();
@@ -392,15 +488,6 @@ void HardwareClockExecutor::RealTimeLoop() noexcept {
       const std::string text = fmt::format("SCHED_FIFO priority {} refused ({}): the loop runs at normal priority",
                                            options_.sched_fifo_priority, why);
       if (!g_said_fifo.exchange(true) && !options_.quiet) std::fprintf(stderr, "palpate hardware: %s\n", text.c_str());
-      notes_.push_back(text);
-    }
-  }
-  if (options_.lock_memory) {
-    const std::string why = realtime::TryLockMemory();
-    stats_.memory_locked = why.empty();
-    if (!why.empty()) {
-      const std::string text = fmt::format("mlockall refused ({}): memory may page", why);
-      if (!g_said_mlock.exchange(true) && !options_.quiet) std::fprintf(stderr, "palpate hardware: %s\n", text.c_str());
       notes_.push_back(text);
     }
   }
@@ -492,7 +579,8 @@ void HardwareClockExecutor::WatchdogLoop() noexcept {
 }
 
 ExecutorStats HardwareClockExecutor::Run(double duration_s) {
-  Start(duration_s);
+  StartImpl(duration_s, /*activate=*/false);
+  activate_error_.clear();
   if (options_.handle_signals) StopSignals::Install();
   const auto wall0 = std::chrono::steady_clock::now();
   watchdog_quit_.store(false);
@@ -505,6 +593,12 @@ ExecutorStats HardwareClockExecutor::Run(double duration_s) {
   if (watchdog.joinable()) watchdog.join();
   stats_.run_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   StopSignals::Restore();
+  if (!activate_error_.empty()) {
+    const std::string why = activate_error_;
+    latch_.Trigger(StopReason::kDeviceFault, "device activation failed");
+    Finish();
+    throw std::runtime_error("HardwareClockExecutor: activating the devices failed: " + why);
+  }
   return Finish();
 }
 
@@ -523,6 +617,7 @@ ExecutorStats HardwareClockExecutor::Finish() {
   stats_.ticks = ticks_run_;
   stats_.jitter = jitter_.Summary();
   stats_.tick_compute = compute_.Summary();
+  stats_.controller_compute = controller_.Summary();
   stats_.stop_reason = latch_.reason();
   stats_.stop_detail = latch_.detail();
   for (const auto& n : notes_)

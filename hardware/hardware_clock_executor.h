@@ -6,6 +6,8 @@
 // The loop (a dedicated thread; libbarrett's real-time manager is only a clock around the manual one):
 //
 //   Start():  Configure + Activate each device, run the diagram's initialization events, open the trace
+//             (Run() activates the devices in the real-time thread, after mlockall, before SCHED_FIFO and just
+//             before the first release, so that a device's clock starts with the loop's)
 //   for k = 0, 1, ...:                                   release time r_k = r_0 + k T (CLOCK_MONOTONIC)
 //     clock_nanosleep(TIMER_ABSTIME, r_k)               absolute deadlines: no drift
 //     Tick(k):
@@ -16,7 +18,9 @@
 //       evaluate outputs    ArmTorqueSink's input (the controller's torque), the force output if configured
 //       safety              SafetyMonitor: torque limit (before saturation), force limit, stale frames
 //       write devices       ArmDevice::WriteTorque(saturated command)
-//       hand the trace row to the writer thread (lock-free ring)
+//       hand the trace row to the writer thread (lock-free ring): the executor's columns, then the diagram outputs
+//       named in ExecutorOptions.trace_outputs (e.g. the supervisor's phase and its name), then a TraceSource's
+//       columns (e.g. the emulated world's ground truth and lag)
 //     if the tick ended after r_(k+1): an overrun; policy kSkip drops the releases that passed (time jumps to the
 //     wall clock), kCatchUp runs them back to back (diagram time stays exact), kStop stops safely
 //   Finish(): hand the arm to its own hold (ArmDevice::SafeStop), Deactivate devices, drain and close the trace
@@ -35,8 +39,11 @@
 // are tried where enabled; where refused the run says so once (stderr and stats.notes) and goes on.
 // SIGINT and SIGTERM (while Run() is running) stop the run cleanly with reason "signal".
 //
-// Statistics: period jitter |t_start(k) - t_start(k-1) - T| and tick compute time, in preallocated histograms
-// (min, mean, p50, p99, max); overruns, missed deadlines, skipped ticks (hardware/executor_stats.h).
+// Statistics: period jitter |t_start(k) - t_start(k-1) - T|, tick compute time (the whole tick body, device reads
+// and writes included) and controller compute time (the diagram's updates and outputs and the safety checks: the
+// controller chain alone, without the devices, e.g. without an emulated world that a lockstep device steps in its
+// ReadArm), in preallocated histograms (min, mean, p50, p99, max); overruns, missed deadlines, skipped ticks
+// (hardware/executor_stats.h).
 
 #include <atomic>
 #include <cstdint>
@@ -54,6 +61,7 @@
 #include "hardware/stop_reason.h"
 #include "hardware/tactile_device.h"
 #include "hardware/timing_histogram.h"
+#include "hardware/trace_source.h"
 #include "hardware/trace_writer.h"
 #include "systems/framework/context.h"
 #include "systems/framework/system.h"
@@ -74,6 +82,16 @@ struct ExecutorDevices {
   ArmDevice* arm = nullptr;          ///< needs an ArmDeviceSource and an ArmTorqueSink in the diagram
   TactileDevice* tactile = nullptr;  ///< feeds a TactileDeviceSource if the diagram has one
   RobotModel* gravity_model = nullptr;  ///< optional: gravity compensation of the safe-stop hold (allocation-free)
+  TraceSource* trace_source = nullptr;  ///< optional: more trace columns (a device's own timing, ground truth)
+};
+
+/// A root output port of the diagram recorded in every trace row: one column per element ("<port>" for a size-1
+/// port, "<port>_1" .. otherwise), and for a size-1 port with a label also a text column "<port>_name"
+/// (e.g. {"phase", &PhaseName}: the supervisor's phase number and name). Evaluated every tick the diagram runs;
+/// during the safe stop the row keeps the values of the last such tick.
+struct TraceOutput {
+  std::string port;
+  ColumnLabel label = nullptr;
 };
 
 /// A hook called in the real-time thread at the start (phase 0) and end (phase 1) of every tick body: lets a
@@ -89,6 +107,8 @@ struct ExecutorOptions {
   double hold_s = 0.1;                ///< safe-stop PD hold before ArmDevice::SafeStop (s)
   std::string trace_csv_path;         ///< empty: no trace
   int trace_every = 1;                ///< a trace row every n ticks
+  /// Diagram outputs added to the trace (see TraceOutput). A missing or non-vector port is an error at construction.
+  std::vector<TraceOutput> trace_outputs;
   bool handle_signals = true;         ///< SIGINT/SIGTERM stop Run() cleanly
   /// A root output port (vector, size 3: its norm; size 1: its value, N) checked against the force limit. Empty:
   /// no force check.
@@ -115,7 +135,7 @@ class HardwareClockExecutor {
   HardwareClockExecutor& operator=(const HardwareClockExecutor&) = delete;
 
   /// Runs for duration_s (<= 0: until stopped) on a real-time thread, then returns the statistics. Throws only
-  /// before the loop starts (device configuration, initialization events, trace file).
+  /// before the loop starts (device configuration or activation, initialization events, trace file).
   ExecutorStats Run(double duration_s);
 
   // --- Manual execution (tests, offline stepping): the same ticks without the clock -------------------------------
@@ -140,6 +160,8 @@ class HardwareClockExecutor {
   const std::vector<std::string>& notes() const { return notes_; }
 
  private:
+  void StartImpl(double duration_s, bool activate);
+  void ActivateDevices();
   bool RunTick(std::int64_t k, double period_us) noexcept;
   void TickBody(std::int64_t k) noexcept;
   void RunDiagram(std::int64_t k, double t);
@@ -159,6 +181,12 @@ class HardwareClockExecutor {
   const ArmTorqueSink* torque_sink_ = nullptr;
   int force_output_ = -1;
   int saturation_output_ = -1;
+  std::vector<int> trace_ports_;          // output port per TraceOutput
+  std::vector<int> trace_port_size_;
+  std::vector<double> trace_values_;      // their latest values, one per value column
+  std::vector<std::string> trace_columns_;
+  std::vector<ColumnLabel> trace_labels_;
+  int trace_source_columns_ = 0;
   std::unique_ptr<SafetyMonitor> safety_;
   std::vector<std::string> notes_;
 
@@ -186,10 +214,11 @@ class HardwareClockExecutor {
   std::atomic<std::int64_t> heartbeat_{0};
   std::atomic<bool> loop_running_{false};
   std::atomic<bool> watchdog_quit_{false};
-  TimingHistogram jitter_, compute_;
+  TimingHistogram jitter_, compute_, controller_;
   ExecutorStats stats_;
   std::unique_ptr<TraceWriter> trace_;
   std::vector<Device*> lifecycle_;  // distinct devices, in activation order
+  std::string activate_error_;      // Run(): why activation in the real-time thread failed
 };
 
 }  // namespace palpate

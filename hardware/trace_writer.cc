@@ -7,8 +7,13 @@
 
 namespace palpate {
 
-TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> columns, std::size_t ring_rows)
-    : path_(path), columns_(std::move(columns)), ring_(ring_rows) {
+TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> columns, std::size_t ring_rows,
+                         std::vector<ColumnLabel> labels)
+    : path_(path), columns_(std::move(columns)), labels_(std::move(labels)), ring_(ring_rows) {
+  if (!labels_.empty() && labels_.size() != columns_.size())
+    throw std::runtime_error(fmt::format("TraceWriter '{}': {} labels for {} columns (give one per column, or none)",
+                                         path, labels_.size(), columns_.size()));
+  labels_.resize(columns_.size(), nullptr);
   if (static_cast<int>(columns_.size()) > kMaxColumns)
     throw std::runtime_error(fmt::format("TraceWriter '{}': {} columns, at most {} are supported", path,
                                          columns_.size(), kMaxColumns));
@@ -43,7 +48,14 @@ void TraceWriter::Drain() {
   Row row;
   bool any = false;
   while (ring_.TryPop(&row)) {
-    for (int i = 0; i < row.n; ++i) std::fprintf(file_, i ? ",%.10g" : "%.10g", row.v[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < row.n; ++i) {
+      const double v = row.v[static_cast<std::size_t>(i)];
+      if (i) std::fputc(',', file_);
+      if (const ColumnLabel label = labels_[static_cast<std::size_t>(i)])
+        std::fputs(label(v), file_);
+      else
+        std::fprintf(file_, "%.10g", v);
+    }
     std::fputc('\n', file_);
     written_.fetch_add(1, std::memory_order_release);
     any = true;

@@ -4,6 +4,9 @@
 // copies at most kMaxColumns doubles and never blocks, waits or allocates; if the writer falls behind and the ring
 // is full, the row is dropped and counted. Flush() and Stop() drain the ring to disk, so a run that ends for any
 // reason leaves its trace up to the last tick on disk.
+//
+// A column may have a label function (ColumnLabel): the writer thread then writes label(value) as text instead of
+// the number, e.g. the supervisor's phase name next to its number. The real-time side still pushes only doubles.
 
 #include <array>
 #include <atomic>
@@ -17,6 +20,10 @@
 
 namespace palpate {
 
+/// Text for a column's value (called in the writer thread; must return a string that outlives the call, e.g. a
+/// literal, and must not throw).
+using ColumnLabel = const char* (*)(double value);
+
 class TraceWriter {
  public:
   static constexpr int kMaxColumns = 64;
@@ -26,8 +33,10 @@ class TraceWriter {
   };
 
   /// Opens path (truncates), writes the header line and starts the writer thread. Throws std::runtime_error if
-  /// the file cannot be opened or there are more than kMaxColumns columns.
-  TraceWriter(const std::string& path, std::vector<std::string> columns, std::size_t ring_rows = 8192);
+  /// the file cannot be opened or there are more than kMaxColumns columns. labels: empty, or one per column
+  /// (nullptr: the number).
+  TraceWriter(const std::string& path, std::vector<std::string> columns, std::size_t ring_rows = 8192,
+              std::vector<ColumnLabel> labels = {});
   ~TraceWriter();
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
@@ -51,6 +60,7 @@ class TraceWriter {
 
   std::string path_;
   std::vector<std::string> columns_;
+  std::vector<ColumnLabel> labels_;
   std::FILE* file_ = nullptr;
   SpscRing<Row> ring_;
   std::atomic<bool> done_{false};

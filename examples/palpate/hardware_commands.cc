@@ -1,11 +1,15 @@
 // `palpate deploy` (the exploration controller on the hardware-clock executor, against the emulated robot or a
 // driver over the bridge socket) and `palpate emulator` (a stand-in driver: palpate's plant and sensor model served
 // over that socket; the world, object and pose, belongs to the emulator, as it would to the real world).
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,11 +18,13 @@
 #include "examples/palpate/commands.h"
 #include "hardware/bridge_device.h"
 #include "hardware/bridge_server.h"
+#include "hardware/deploy_trace.h"
 #include "hardware/deployment_diagram.h"
 #include "hardware/emulated/emulated_wam_biotac.h"
 #include "hardware/emulated/emulator_session.h"
 #include "hardware/hardware_clock_executor.h"
 #include "plant/wam_biotac_plant.h"
+#include "systems/controllers/exploration_supervisor.h"
 #include "systems/robot/dh_robot_model.h"
 
 namespace palpate {
@@ -27,6 +33,7 @@ namespace {
 struct WorldOptions {
   std::string material = "polyurethane_30a";
   std::vector<double> tilt, offset;
+  std::string integrator;  ///< empty: the scenario's (as the simulated press)
 };
 
 struct DeployOptions {
@@ -35,6 +42,7 @@ struct DeployOptions {
   std::string out;
   double period_ms = 2.0;
   bool lockstep = false;
+  double max_lag_ms = EmulatedWamBioTacConfig{}.max_lag_s * 1e3;
   WorldOptions world;
 };
 
@@ -50,12 +58,15 @@ Scenario WorldScenario(const WorldOptions& w) {
   s.material = w.material;
   if (w.tilt.size() == 2) s.tilt_deg[0] = w.tilt[0], s.tilt_deg[1] = w.tilt[1];
   if (w.offset.size() == 2) s.offset_mm[0] = w.offset[0], s.offset_mm[1] = w.offset[1];
+  if (!w.integrator.empty()) s.integrator = w.integrator;
   ValidateScenario(s);
   return s;
 }
 
 // The emulated world of a scenario: the same plant the simulated press uses, started at the same pose.
-std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep) {
+std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep,
+                                                double max_lag_s = EmulatedWamBioTacConfig{}.max_lag_s,
+                                                double arm_period_s = EmulatedWamBioTacConfig{}.arm_period_s) {
   const ExplorationDiagram sim = BuildExplorationDiagram(s);  // for its plant configuration
   EmulatedWamBioTacConfig c;
   c.plant = std::make_shared<WamBioTacPlantConfig>(sim.plant->config());
@@ -64,6 +75,8 @@ std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep
   c.simulator.rtol = s.rtol;
   c.simulator.atol = s.atol;
   c.lockstep = lockstep;
+  c.max_lag_s = max_lag_s;
+  c.arm_period_s = arm_period_s;
   return std::make_unique<EmulatedWamBioTac>(std::move(c));
 }
 
@@ -71,6 +84,8 @@ void AddWorldOptions(CLI::App* cmd, WorldOptions* w) {
   cmd->add_option("--material", w->material, "the emulated object's material");
   cmd->add_option("--tilt-deg", w->tilt, "A,B: the emulated surface's tilt")->delimiter(',')->expected(2);
   cmd->add_option("--offset-mm", w->offset, "X,Y: the emulated object's offset")->delimiter(',')->expected(2);
+  cmd->add_option("--integrator", w->integrator,
+                  "the emulated world's integrator (default: the scenario's, as `palpate press` uses)");
 }
 
 int Deploy(const DeployOptions& o) {
@@ -89,7 +104,10 @@ int Deploy(const DeployOptions& o) {
   ArmDevice* arm = nullptr;
   TactileDevice* tactile = nullptr;
   if (o.device == "emulated") {
-    emulated = MakeEmulated(s, o.lockstep);
+    // The emulated WAM runs at the control period, as libbarrett's loop clocks the real one: in lockstep each tick
+    // then advances the world by exactly its own period (a 2 ms arm under a 1 ms loop ran the world at twice the
+    // controller's time), and in real time each command starts one step.
+    emulated = MakeEmulated(s, o.lockstep, o.max_lag_ms * 1e-3, o.period_ms * 1e-3);
     arm = emulated.get();
     tactile = emulated.get();
   } else if (o.device.rfind("bridge:", 0) == 0) {
@@ -107,13 +125,18 @@ int Deploy(const DeployOptions& o) {
   options.period_s = o.period_ms * 1e-3;
   options.trace_csv_path = (std::filesystem::path(o.out) / "trace.csv").string();
   options.force_output = "force_P";
+  // The supervisor's phase and stop reason, numbers and names, as `palpate press` traces them: the hold is taken
+  // from the hold phase below.
+  options.trace_outputs = {{"phase", &PhaseName},
+                           {"stop_reason", static_cast<const char* (*)(double)>(&StopReasonName)}};
   if (o.lockstep) {
     options.overrun_policy = OverrunPolicy::kCatchUp;
     options.watchdog_timeout_s = 2.0;
   }
-  HardwareClockExecutor executor(*diagram, {arm, tactile, &gravity}, options);
+  HardwareClockExecutor executor(*diagram, {arm, tactile, &gravity, emulated.get()}, options);
   fmt::print("palpate deploy: {} at {} ms for {} s{}\n", o.device, o.period_ms, o.duration,
              o.lockstep ? " (lockstep)" : "");
+  std::fflush(stdout);
   const ExecutorStats stats = executor.Run(o.duration);
 
   nlohmann::json j;
@@ -122,38 +145,58 @@ int Deploy(const DeployOptions& o) {
   j["tilt_deg"] = {s.tilt_deg[0], s.tilt_deg[1]};
   j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
   j["target_force_N"] = s.target_force_N;
-  // The press fields a robot can know, from the estimated force in the executor's trace. The trace does not carry
-  // the supervisor's phase, so the hold is taken as the press's plateau: the one-second window of highest mean
-  // estimated force (a press ramps up to its target, holds it and unloads, so that window lies in the hold; the
-  // last second of a run that went on to retract would read ~0 N).
-  std::ifstream trace(options.trace_csv_path);
-  std::string header, line;
-  std::getline(trace, header);
-  std::vector<std::pair<double, double>> force;  // t, force_N
-  while (std::getline(trace, line)) {
-    double t = 0, tick = 0, p = 0, c = 0, stopping = 0, seq = 0, age = 0, f = 0;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &tick, &p, &c, &stopping, &seq, &age, &f) ==
-        8)
-      force.emplace_back(t, f);
+  const DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
+  const DeployPress press = AnalyzeDeployTrace(trace, s.target_force_N);
+  j["final_phase"] = press.final_phase;
+  j["supervisor_stop_reason"] = press.supervisor_stop_reason;
+  j["contact_time_s"] = press.contact_time_s;
+  nlohmann::json hold = {{"from", press.hold_from},
+                         {"normal_force_est_N", press.normal_force_est_N},
+                         {"window_start_s", press.window_start_s},
+                         {"window_s", press.window_s}};
+  if (press.has_truth) {
+    hold["normal_force_true_N"] = press.normal_force_true_N;
+    hold["facet_tilt_error_deg"] = press.facet_tilt_error_deg;
+    hold["facet_tilt_error_encoders_deg"] = press.facet_tilt_error_encoders_deg;
   }
-  double hold = 0.0, hold_t0 = 0.0, window_sum = 0.0;
-  std::size_t begin = 0;
-  for (std::size_t end = 0; end < force.size(); ++end) {
-    window_sum += force[end].second;
-    while (force[end].first - force[begin].first > 1.0) window_sum -= force[begin++].second;
-    const double mean = window_sum / static_cast<double>(end - begin + 1);
-    if (force[end].first - force[begin].first >= 0.99 && mean > hold) {
-      hold = mean;
-      hold_t0 = force[begin].first;
-    }
-  }
-  j["hold"] = {{"normal_force_est_N", hold}, {"window_start_s", hold_t0}, {"window_s", 1.0}};
-  j["reached_target"] = std::abs(hold - s.target_force_N) <= 0.5;
+  j["hold"] = hold;
+  j["reached_target"] = press.reached_target;
+  // The must-show: the hold phase reached and held the target (within 0.5 N) with the facet tilt error below 2
+  // degrees where the truth is known, and the run ended normally.
+  j["held_target"] = press.reached_target && press.hold_from == "hold_phase" && !IsFault(stats.stop_reason) &&
+                     (!press.has_truth || press.facet_tilt_error_deg < 2.0);
   j["executor"] = stats.ToJson();
+  if (emulated) {
+    const EmulationStats e = emulated->stats();
+    j["emulation"] = {{"lockstep", e.lockstep},
+                      {"steps", e.steps},
+                      {"late_steps", e.late_steps},
+                      {"commanded_steps", e.commanded_steps},
+                      {"sync_to_commands", emulated->config().sync_to_commands},
+                      {"max_lag_ms", e.max_lag_ms},
+                      {"max_lag_at_s", e.max_lag_at_s},
+                      {"final_lag_ms", e.final_lag_ms},
+                      {"max_lag_limit_ms", e.lockstep ? 0.0 : emulated->config().max_lag_s * 1e3},
+                      {"sim_time_s", e.sim_time_s},
+                      {"step_compute_us", ToJson(e.step_compute)},
+                      {"sched_fifo", emulated->sched_note().empty()},
+                      {"sched_note", emulated->sched_note()}};
+  }
   std::ofstream((std::filesystem::path(o.out) / "summary.json").string()) << j.dump(2) << "\n";
-  fmt::print("  stop: {}; ticks {}; hold (the 1 s plateau from t = {:.2f} s) {:.2f} N estimated; wrote {}/trace.csv "
-             "and summary.json\n",
-             j["executor"].value("stop_reason", std::string("?")), stats.ticks, hold_t0, hold, o.out);
+  std::string truth;
+  if (press.has_truth)
+    truth = fmt::format(" ({:.2f} N true, facet tilt error {:.2f} deg)", press.normal_force_true_N,
+                        press.facet_tilt_error_deg);
+  std::string lag;
+  if (emulated && !o.lockstep)
+    lag = fmt::format("; emulation lag max {:.1f} ms, {} late steps", emulated->stats().max_lag_ms,
+                      emulated->stats().late_steps);
+  fmt::print("  stop: {}{}; ticks {}; final phase {}; hold ({} from t = {:.2f} s) {:.2f} N estimated{}{}; {}\n"
+             "  wrote {}/trace.csv and summary.json\n",
+             j["executor"].value("stop_reason", std::string("?")),
+             IsFault(stats.stop_reason) ? " (" + stats.stop_detail + ")" : std::string(), stats.ticks,
+             press.final_phase, press.hold_from, press.window_start_s, press.normal_force_est_N, truth, lag,
+             press.reached_target ? "REACHED the target" : "MISSED the target", o.out);
   return 0;
 }
 
@@ -184,6 +227,9 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   d->add_flag("--lockstep", deploy.lockstep,
               "emulated: advance the world one period per tick instead of in real time (for machines too slow to "
               "simulate the contact in real time)");
+  d->add_option("--max-lag-ms", deploy.max_lag_ms,
+                 "emulated, real time: stop (device_fault) when the emulated world falls this far behind the wall "
+                 "clock; <= 0: no limit (the lag is still reported)");
   AddWorldOptions(d, &deploy.world);
   registry->Add(d, [] { return Deploy(deploy); });
 

@@ -17,6 +17,7 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant.h"
 #include "systems/robot/dh_robot_model.h"
+#include "tests/support/alloc_counter.h"
 
 namespace palpate {
 namespace {
@@ -123,6 +124,123 @@ TEST(EmulatedWamBioTac, ServedOverTheBridge) {
   EXPECT_GT(session.arm_states_sent, 20);
   EXPECT_GT(session.frames_sent, 2);
   EXPECT_EQ(session.torque_commands, s.ticks_executed);
+}
+
+
+// Synchronised to the commands (the default): a torque command makes the world take its next step at once (the
+// WAM applies a torque when it arrives), so the state read after command k is that of world time (k + 1) T
+// whatever the phase of the caller's loop; without commands the world keeps time with the wall clock. A 50 ms arm
+// period leaves the command tens of milliseconds before the step's deadline; nothing here asserts how long a step
+// takes.
+TEST(EmulatedWamBioTac, StepsOnEachCommand) {
+  EmulatedWamBioTacConfig c = FreeSpaceWorld();
+  c.arm_period_s = 0.05;
+  c.max_lag_s = 0.0;
+  EmulatedWamBioTac device(c);
+  device.Configure();
+  ArmReading a;
+  a.q = Eigen::VectorXd::Zero(7);
+  a.qdot = Eigen::VectorXd::Zero(7);
+  ASSERT_TRUE(device.ReadArm(&a));
+  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
+  Eigen::VectorXd g(7);
+  model.SetState(a.q, Eigen::VectorXd::Zero(7));
+  model.CalcGravityTorques(g);
+  device.Activate();
+  auto wait_for_step = [&](long before) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (device.steps() == before && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    return device.steps() > before;
+  };
+  ASSERT_TRUE(wait_for_step(0));  // the first step, on the wall clock: no command yet
+  for (int i = 0; i < 10; ++i) {
+    const long before = device.steps();
+    ASSERT_TRUE(device.WriteTorque(g));
+    ASSERT_TRUE(wait_for_step(before)) << "no step within 5 s of a command";
+  }
+  device.Deactivate();
+  const EmulationStats st = device.stats();
+  EXPECT_GE(st.commanded_steps, 10);
+  EXPECT_EQ(st.step_compute.count, st.steps);
+  EXPECT_NEAR(st.sim_time_s, 0.05 * static_cast<double>(st.steps), 1e-9);
+}
+
+// A world that cannot keep the wall clock faults and says so, instead of feeding the controller old states: with
+// a lag limit below any step's compute time the first step already trips it.
+TEST(EmulatedWamBioTac, FallingBehindRealTimeIsAFault) {
+  EmulatedWamBioTacConfig c = FreeSpaceWorld();
+  c.max_lag_s = 1e-7;
+  c.sync_to_commands = false;
+  EmulatedWamBioTac device(c);
+  device.Configure();
+  device.Activate();
+  ArmReading a;
+  a.q = Eigen::VectorXd::Zero(7);
+  a.qdot = Eigen::VectorXd::Zero(7);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (device.fault() == nullptr && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_NE(device.fault(), nullptr);
+  EXPECT_NE(std::string(device.fault()).find("fell behind real time"), std::string::npos) << device.fault();
+  EXPECT_NE(std::string(device.fault()).find("--lockstep"), std::string::npos) << device.fault();
+  EXPECT_FALSE(device.ReadArm(&a));
+  device.Deactivate();
+  EXPECT_GT(device.stats().max_lag_ms, 0.0);
+  EXPECT_GE(device.stats().steps, 1);
+}
+
+// The device's trace columns: the world's time and lag, and in free space no contact force.
+TEST(EmulatedWamBioTac, FillsItsTraceColumns) {
+  EmulatedWamBioTacConfig c = FreeSpaceWorld();
+  c.lockstep = true;
+  EmulatedWamBioTac device(c);
+  const std::vector<std::string> cols = device.trace_columns();
+  ASSERT_EQ(cols.size(), 10u);
+  EXPECT_EQ(cols[0], "emu_t_s");
+  EXPECT_EQ(cols[3], "true_normal_force_N");
+  device.Configure();
+  device.Activate();
+  ArmReading a;
+  a.q = Eigen::VectorXd::Zero(7);
+  a.qdot = Eigen::VectorXd::Zero(7);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(device.ReadArm(&a));
+  std::vector<double> row(cols.size(), -1.0);
+  device.FillTraceRow(row.data());
+  EXPECT_NEAR(row[0], 0.010, 1e-9);  // five lockstep periods
+  EXPECT_EQ(row[1], 0.0);            // lockstep: no wall clock to lag behind
+  EXPECT_GT(row[2], 0.0);
+  EXPECT_EQ(row[3], 0.0);
+  // The true facet normal points about straight down at the pressing pose.
+  EXPECT_LT(row[9], -0.9);
+  device.Deactivate();
+}
+
+// What the real-time loop calls on the emulated device every tick (real time: the world steps on its own thread)
+// allocates nothing in the caller's thread.
+TEST(EmulatedWamBioTac, PerTickCallsAllocateNothing) {
+  EmulatedWamBioTac device(FreeSpaceWorld());
+  device.Configure();
+  ArmReading a;
+  a.q = Eigen::VectorXd::Zero(7);
+  a.qdot = Eigen::VectorXd::Zero(7);
+  TactileReading f;
+  ASSERT_TRUE(device.ReadArm(&a));
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+  std::vector<double> row(device.trace_columns().size());
+  device.Activate();
+  {
+    test::AllocationCounter counter;
+    for (int i = 0; i < 200; ++i) {
+      ASSERT_TRUE(device.ReadArm(&a)) << device.fault();
+      ASSERT_TRUE(device.ReadFrame(&f));
+      device.FillTraceRow(row.data());
+      // Zero torque: the arm may sag during the few steps these commands start; nothing here looks at it.
+      ASSERT_TRUE(device.WriteTorque(tau));
+    }
+    EXPECT_EQ(counter.count(), 0);
+  }
+  device.Deactivate();
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hardware/arm_device_source.h"
+#include "hardware/arm_torque_sink.h"
 #include "hardware/deployment_diagram.h"
 #include "systems/primitives/constant.h"
 #include "systems/primitives/integrator_block.h"
@@ -280,6 +282,144 @@ TEST(HardwareClockExecutor, ParsesOverrunPolicies) {
   EXPECT_EQ(ParseOverrunPolicy("catch_up"), OverrunPolicy::kCatchUp);
   EXPECT_EQ(ParseOverrunPolicy("stop"), OverrunPolicy::kStop);
   EXPECT_THROW(ParseOverrunPolicy("retry"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace palpate
+
+namespace palpate {
+namespace {
+
+const char* ParityName(double v) { return static_cast<long>(v) % 2 == 0 ? "even" : "odd"; }
+
+// A TraceSource with two columns: the number of rows filled and a constant.
+class CountingSource final : public TraceSource {
+ public:
+  std::vector<std::string> trace_columns() const override { return {"src_rows", "src_const"}; }
+  void FillTraceRow(double* out) const noexcept override {
+    out[0] = static_cast<double>(++rows);
+    out[1] = 42.0;
+  }
+  mutable long rows = 0;
+};
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::size_t pos = 0;
+    for (;;) {
+      const std::size_t comma = line.find(',', pos);
+      fields.push_back(line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    rows.push_back(std::move(fields));
+  }
+  return rows;
+}
+
+// Diagram outputs in the trace (with a text label column) and a trace source's columns after them, from manual
+// ticks: the values of each row are those of its tick, and the ticks stay allocation-free.
+TEST(HardwareClockExecutor, TracesDiagramOutputsWithLabelsAndSourceColumns) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(0.002);
+  o.trace_csv_path = ::testing::TempDir() + "/outputs_trace.csv";
+  o.trace_outputs = {{"count", &ParityName}, {"slow", nullptr}};
+  CountingSource source;
+  ExecutorDevices devices;
+  devices.trace_source = &source;
+  HardwareClockExecutor exec(*d, devices, o);
+  exec.Start(0.0);
+  ASSERT_TRUE(exec.Tick());
+  {
+    test::AllocationCounter counter;
+    for (int i = 0; i < 20; ++i) ASSERT_TRUE(exec.Tick());
+    EXPECT_EQ(counter.count(), 0);
+  }
+  exec.RequestStop();
+  while (exec.Tick()) {
+  }
+  const ExecutorStats s = exec.Finish();
+  const auto rows = ReadCsv(o.trace_csv_path);
+  ASSERT_GE(rows.size(), 22u);
+  const auto& h = rows[0];
+  auto col = [&](const std::string& name) {
+    for (std::size_t i = 0; i < h.size(); ++i)
+      if (h[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  };
+  const int count = col("count"), name = col("count_name"), slow = col("slow"), src = col("src_rows"),
+            cst = col("src_const");
+  EXPECT_EQ(name, count + 1);
+  EXPECT_EQ(src, static_cast<int>(h.size()) - 2);  // the source's columns come last
+  for (std::size_t r = 1; r <= 21; ++r) {
+    ASSERT_EQ(rows[r].size(), h.size());
+    // Tick k (row k + 1) evaluates the counter after its k + 1 updates (0 .. k).
+    const long expected = static_cast<long>(r);
+    EXPECT_EQ(std::stol(rows[r][static_cast<std::size_t>(count)]), expected) << "row " << r;
+    EXPECT_EQ(rows[r][static_cast<std::size_t>(name)], expected % 2 == 0 ? "even" : "odd") << "row " << r;
+    EXPECT_EQ(std::stol(rows[r][static_cast<std::size_t>(src)]), static_cast<long>(r));
+    EXPECT_EQ(rows[r][static_cast<std::size_t>(cst)], "42");
+  }
+  // The slow (100 Hz) counter: 1 + floor(k / 5) updates at tick k.
+  EXPECT_EQ(std::stol(rows[6][static_cast<std::size_t>(slow)]), 2);
+  EXPECT_EQ(s.log_rows_written, static_cast<std::int64_t>(rows.size()) - 1);
+  // The controller compute time is recorded for every tick that ran the diagram.
+  EXPECT_EQ(s.controller_compute.count, s.ticks);
+  EXPECT_TRUE(s.ToJson().contains("controller_compute_us"));
+}
+
+TEST(HardwareClockExecutor, RefusesUnknownOrLabelledVectorTraceOutputs) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(0.002);
+  o.trace_outputs = {{"phase", nullptr}};
+  try {
+    HardwareClockExecutor exec(*d, {}, o);
+    FAIL() << "accepted a trace output the diagram lacks";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'phase'"), std::string::npos) << e.what();
+  }
+}
+
+// Run() activates the devices in its real-time thread; an activation that throws ends Run() with that error,
+// and every device is deactivated.
+class ThrowingActivateArm final : public ArmDevice {
+ public:
+  std::string name() const override { return "bad_arm"; }
+  void Configure() override { set_state(DeviceState::kConfigured); }
+  void Activate() override { throw std::runtime_error("no power on the arm"); }
+  void Deactivate() override { ++deactivates; }
+  const char* fault() const noexcept override { return nullptr; }
+  int num_joints() const override { return 7; }
+  bool ReadArm(ArmReading*) noexcept override { return true; }
+  bool WriteTorque(const Eigen::Ref<const Eigen::VectorXd>&) noexcept override { return true; }
+  void SafeStop(const char*) noexcept override {}
+  int deactivates = 0;
+};
+
+TEST(HardwareClockExecutor, RunReportsAFailedActivation) {
+  DiagramBuilder b;
+  b.AddSystem<ArmDeviceSource>("arm", 7);
+  auto& hold = b.AddSystem<Constant>("hold", Eigen::VectorXd::Zero(7));
+  auto& sink = b.AddSystem<ArmTorqueSink>("arm_command", 7);
+  b.Connect(hold.output("y"), sink.input("torque"));
+  auto d = b.Build("arm_only");
+  ThrowingActivateArm arm;
+  ExecutorOptions o = QuietOptions(0.002);
+  o.safety = SafetyLimits::Uniform(7, 10.0, 10.0, 1.0);
+  o.safety->require_tactile = false;
+  HardwareClockExecutor exec(*d, {&arm, nullptr, nullptr}, o);
+  try {
+    exec.Run(0.1);
+    FAIL() << "Run() hid the failed activation";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no power on the arm"), std::string::npos) << e.what();
+  }
+  EXPECT_GE(arm.deactivates, 1);
+  EXPECT_EQ(exec.ticks_run(), 0);
 }
 
 }  // namespace
