@@ -98,8 +98,8 @@ ForceCalibration SensorCalibration(const Scenario& s) {
   // runs outside it, so sensors of different seeds calibrate concurrently and a seed is calibrated once (later
   // callers wait on its future).
   static std::mutex mutex;
-  static std::map<std::tuple<std::uint64_t, int, std::string>, std::shared_future<ForceCalibration>> cache;
-  const auto key = std::make_tuple(s.seed, s.patches, s.estimator_frame);
+  static std::map<std::tuple<std::uint64_t, int, std::string, bool>, std::shared_future<ForceCalibration>> cache;
+  const auto key = std::make_tuple(s.seed, s.patches, s.estimator_frame, s.estimator_pdc_fusion);
   std::promise<ForceCalibration> promise;
   std::shared_future<ForceCalibration> future;
   {
@@ -118,6 +118,7 @@ ForceCalibration SensorCalibration(const Scenario& s) {
     setup.mesh.num_patches = s.patches;
     ForceCalibration cal = CalibrateOnSimulatedForcePlate(
         setup, s.estimator_frame == "P" ? ForceCalibration::Frame::kFacet : ForceCalibration::Frame::kSensor);
+    if (s.estimator_pdc_fusion) cal = AddPdcFusion(setup, cal);
     promise.set_value(cal);
     return cal;
   } catch (...) {

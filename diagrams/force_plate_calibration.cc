@@ -1,6 +1,9 @@
 #include "diagrams/force_plate_calibration.h"
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "plant/compliant_object.h"
 #include "plant/materials.h"
@@ -30,7 +33,14 @@ BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const For
   BioTacCoreGeometry core;
   auto mesh = core.MakeSkinMesh(setup.mesh);
   SkinContact contact(mesh, setup.contact);
-  AluminumPlate plate;
+  std::unique_ptr<CompliantObject> plate_ptr;
+  if (protocol.pad_modulus_MPa > 0) {
+    plate_ptr = std::make_unique<CompliantSlab>(MaterialFromModulus(protocol.pad_modulus_MPa, "calibration pad"));
+  } else {
+    plate_ptr = std::make_unique<AluminumPlate>();
+  }
+  const CompliantObject& plate = *plate_ptr;
+  const double max_depth = protocol.pad_modulus_MPa > 0 ? 25.0e-3 : 3.0e-3;
   SkinState skin;
   skin.Resize(mesh);
   SkinContactResult result;
@@ -45,8 +55,8 @@ BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const For
     return result.normal_force;
   };
   auto depth_for = [&](double force) {
-    double lo = 0.0, hi = 3.0e-3;
-    for (int i = 0; i < 40; ++i) {
+    double lo = 0.0, hi = max_depth;
+    for (int i = 0; i < 45; ++i) {
       const double mid = 0.5 * (lo + hi);
       (force_at(mid) < force ? lo : hi) = mid;
     }
@@ -127,6 +137,24 @@ ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, Fo
                     std::to_string(setup.sensor.seed);
   cal.notes = "press-slide along x_P and along y_P, 3 cycles each to 7.2-12 N, slides to 0.6 mu N";
   return cal;
+}
+
+ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa) {
+  if (!(pad_modulus_MPa > 0)) {
+    throw std::invalid_argument("AddPdcFusion: pad_modulus_MPa = " + std::to_string(pad_modulus_MPa) +
+                                " must be > 0");
+  }
+  ForcePlateProtocol pad;
+  pad.pad_modulus_MPa = pad_modulus_MPa;
+  pad.slide_fraction = 0.0;  // presses only
+  pad.max_force_N = 16.0;
+  pad.name = "soft pad";
+  calibration = ForceCalibrationFit::FitPdcFusion(calibration, SimulateCalibrationRecording(setup),
+                                                  SimulateForcePlate(pad, setup));
+  calibration.notes += (calibration.notes.empty() ? "" : "; ") +
+                       std::string("PDC fusion: knee from the rigid plate, scale from presses into a ") +
+                       std::to_string(pad_modulus_MPa) + " MPa pad";
+  return calibration;
 }
 
 }  // namespace palpate

@@ -25,6 +25,9 @@ struct ForcePlateProtocol {
   Eigen::Vector2d slide_direction_P{1.0, 0.0};
   double rest_s = 0.6;                       ///< out of contact at the start (the tare)
   bool staircase = false;                    ///< hold the depth in steps instead of a smooth press
+  /// > 0: the plate is covered by a 25.4 mm pad of this Young's modulus (MPa), pressed in up to 25 mm; 0: the rigid
+  /// aluminium plate. The soft pad's recording fits the estimator's PDC fusion (ForceCalibration::pdc_scale).
+  double pad_modulus_MPa = 0.0;
   std::string name = "press-slide";
 };
 
@@ -46,5 +49,11 @@ BioTacRecording SimulateCalibrationRecording(const ForcePlateSetup& setup);
 /// force_plate_calibration.cc says why and what it costs); Frame::kSensor gives the paper's sensor-frame scales.
 ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup,
                                                 ForceCalibration::Frame frame = ForceCalibration::Frame::kFacet);
+
+/// Adds the PDC fusion to a calibration fitted on the rigid plate (ForceCalibration::pdc_knee, pdc_scale): the knee
+/// is the largest PDC rise of the rigid plate's recording (SimulateCalibrationRecording), the scale the least-squares
+/// fit of the normal force the electrodes miss, against the PDC rise beyond the knee, on presses (no slide) into a
+/// pad of pad_modulus_MPa (0.2 MPa by default: softer than Shore 30A, stiffer than 50 00; none of the paper's five).
+ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa = 0.2);
 
 }  // namespace palpate

@@ -60,7 +60,7 @@ Scenario LoadScenario(const std::string& path) {
                                             path));
   static const std::set<std::string> known = {
       "material", "modulus_MPa", "object", "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
-      "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "dynamics_patches", "integrator", "rtol",
+      "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "integrator", "rtol",
       "atol", "max_step", "trace_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
       "force_ki", "force_window_s"};
   for (const auto& kv : root) {
@@ -86,6 +86,7 @@ Scenario LoadScenario(const std::string& path) {
     else if (key == "seed") s.seed = Read<std::uint64_t>(path, key, v, "a non-negative integer");
     else if (key == "patches") s.patches = Read<int>(path, key, v, "an integer");
     else if (key == "estimator_frame") s.estimator_frame = Read<std::string>(path, key, v, "B or P");
+    else if (key == "estimator_pdc_fusion") s.estimator_pdc_fusion = Read<bool>(path, key, v, "true or false");
     else if (key == "dynamics_patches") s.dynamics_patches = Read<int>(path, key, v, "an integer");
     else if (key == "integrator") s.integrator = Read<std::string>(path, key, v, "an integrator name");
     else if (key == "rtol") s.rtol = Read<double>(path, key, v, "a number");

@@ -45,6 +45,11 @@ struct Scenario {
   /// loop then servoes away: from a tilted hard surface (10, -5 deg) that pushed the finger off and lost the press.
   /// So the controller's estimator uses B by default.
   std::string estimator_frame = "B";
+  /// Add the fluid-pressure term to the estimator's normal force (ForceCalibration::pdc_knee, AddPdcFusion): the
+  /// electrodes alone, calibrated on a rigid plate, read the soft samples' load low (true / estimated at hold: 1.03
+  /// aluminium, 1.14 neoprene, 1.3 30A, 1.6 50 00, 1.8 30 00); with it 1.03-1.16 on all five (palpate experiment,
+  /// 2026-12-17). false: the seed paper's estimator alone.
+  bool estimator_pdc_fusion = true;
   /// Patches of the coarser mesh the mechanics use (WamBioTacPlantConfig::dynamics_patches); 0: the sensor's mesh.
   /// 200 keeps the press's forces within about 1% of the fine mesh's at a quarter of the cost per right-hand side.
   int dynamics_patches = 200;
@@ -62,12 +67,11 @@ struct Scenario {
   double servo_deadband_counts = 4.0;
   /// K_I of equation 5 (1/s). With the windowed integral (0.5 s) and the feedforward, the static loop gain is
   /// 1 + K_F + K_I window, and the static error (F_needed - F_des) / (that gain) where the estimate reads below the
-  /// force the arm must apply (the soft samples). At 20 (gain 11) a press on polyurethane_30oo held 8.95 N estimated;
-  /// at 40 (gain 21) 9.39 N, at 50 9.50 N. 28-40 used to overshoot on aluminium tilted (10, -5) deg (the facet's
-  /// edge touches first and reads low, the loop drove 30 N true and the press was lost); since the press waits for
-  /// the facet to align (ExplorationSupervisorConfig::align_imbalance), 40 holds 9.92 N there and 9.91 N at (20, 0).
-  /// Measured with palpate press, 2026-12-17.
-  double force_ki = 40.0;
+  /// force the arm must apply. With the electrodes alone (estimator_pdc_fusion false) the soft samples need more: at
+  /// 20 a press on polyurethane_30oo held 8.95 N estimated, at 40 9.39 N. With the PDC fusion the estimate reads
+  /// them within ~15% and 20 holds 9.95 N, while 40 made the same press oscillate between 6.4 and 19.8 N estimated
+  /// (the fused estimate's slope on soft samples is twice the electrodes'). Measured with palpate press, 2026-12-17.
+  double force_ki = 20.0;
   /// Delta t of equation 5's windowed integral (s). The windowed PI leaves a static error of
   /// (F_needed - F_des) / (1 + K_F + K_I Delta t) where the estimate reads below the force the arm must apply (the
   /// soft samples): on 30 00 2 s held 9.66 N estimated and 1 s 9.46 N where 0.5 s holds 9.0 N, but both 1 s and 2 s

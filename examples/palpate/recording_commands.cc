@@ -19,7 +19,7 @@ namespace palpate {
 namespace {
 
 struct CalibrateOptions {
-  std::string recording, evaluate, out;
+  std::string recording, evaluate, pad, out;
 };
 struct FeaturesOptions {
   std::string recording;
@@ -40,13 +40,19 @@ int Calibrate(const CalibrateOptions& o) {
   cal.rms_error_N = on_a.rms_N;
   cal.rms_error_percent = on_a.percent;
   cal.fitted_from = o.recording;
+  if (!o.pad.empty()) {
+    cal = ForceCalibrationFit::FitPdcFusion(cal, a, BioTacRecording::Read(o.pad));
+    fmt::print("  PDC fusion: knee {:.0f} counts above rest, scale {:.4g} N per count (fitted on {})\n", cal.pdc_knee,
+               cal.pdc_scale, o.pad);
+    cal.notes = "PDC fusion fitted on " + o.pad;
+  }
   if (!o.evaluate.empty()) {
     const BioTacRecording b = BioTacRecording::Read(o.evaluate);
     const CalibrationErrors on_b = ForceCalibrationFit::Evaluate(b, cal);
     PrintErrors("evaluate", on_b);
     cal.rms_error_N = on_b.rms_N;
     cal.rms_error_percent = on_b.percent;
-    cal.notes = "rms errors are those on " + o.evaluate;
+    cal.notes += (cal.notes.empty() ? "" : "; ") + std::string("rms errors are those on ") + o.evaluate;
   }
   cal.Save(o.out);
   fmt::print("wrote {}\n", o.out);
@@ -83,6 +89,10 @@ void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry) {
       ->required()
       ->check(CLI::ExistingFile);
   cal->add_option("--evaluate", calibrate.evaluate, "a second recording to evaluate the fit on")
+      ->check(CLI::ExistingFile);
+  cal->add_option("--pad-recording", calibrate.pad,
+                  "a recording of presses into a soft pad on the plate: adds the PDC fusion (the knee from "
+                  "--recording, which must be on the rigid plate)")
       ->check(CLI::ExistingFile);
   cal->add_option("--out", calibrate.out, "calibration JSON to write")->required();
   registry->Add(cal, [] { return Calibrate(calibrate); });

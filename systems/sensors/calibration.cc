@@ -83,8 +83,13 @@ CalibrationErrors ForceCalibrationFit::Evaluate(const BioTacRecording& rec, cons
   for (int k = rest.tare_end; k < rec.size(); ++k) {
     const auto& row = rec.rows[k];
     if (!row.F_ref.allFinite()) continue;
-    const Eigen::Vector3d err =
-        ForceEstimator::ForceFromWeightedSum_B(Raw(row, rest), calibration.S, calibration.frame) - row.F_ref;
+    Eigen::Vector3d F_B = ForceEstimator::ForceFromWeightedSum_B(Raw(row, rest), calibration.S, calibration.frame);
+    if (calibration.has_pdc_fusion()) {  // as ForceEstimator::Evaluate adds it
+      Eigen::Vector3d F_P = ForceEstimator::ToFacetFrame(F_B);
+      F_P.z() += calibration.pdc_scale * std::max(0.0, row.pdc - rest.pdc_rest - calibration.pdc_knee);
+      F_B = BioTacGeometry::R_BP() * F_P;
+    }
+    const Eigen::Vector3d err = F_B - row.F_ref;
     sq += err.cwiseProduct(err);
     lo = lo.cwiseMin(row.F_ref);
     hi = hi.cwiseMax(row.F_ref);
@@ -100,6 +105,40 @@ CalibrationErrors ForceCalibrationFit::Evaluate(const BioTacRecording& rec, cons
     e.percent[a] = e.range_N[a] > 0 ? 100.0 * e.rms_N[a] / e.range_N[a] : std::numeric_limits<double>::quiet_NaN();
   }
   return e;
+}
+
+ForceCalibration ForceCalibrationFit::FitPdcFusion(ForceCalibration calibration, const BioTacRecording& rigid,
+                                                   const BioTacRecording& pad, const ContactDetectionConfig& tare) {
+  RequireForces(rigid, "ForceCalibrationFit::FitPdcFusion (rigid plate)");
+  RequireForces(pad, "ForceCalibrationFit::FitPdcFusion (soft pad)");
+  if (!calibration.valid()) throw std::invalid_argument("ForceCalibrationFit::FitPdcFusion: calibration S is not set");
+  const RecordingRest rigid_rest = RecordingRest::Find(rigid, tare);
+  double knee = 0.0;
+  for (int k = rigid_rest.tare_end; k < rigid.size(); ++k) knee = std::max(knee, rigid.rows[k].pdc - rigid_rest.pdc_rest);
+  const RecordingRest pad_rest = RecordingRest::Find(pad, tare);
+  double sxx = 0.0, sxr = 0.0;
+  int n = 0;
+  for (int k = pad_rest.tare_end; k < pad.size(); ++k) {
+    const auto& row = pad.rows[k];
+    if (!row.F_ref.allFinite()) continue;
+    const double x = row.pdc - pad_rest.pdc_rest - knee;
+    if (x <= 0.0) continue;
+    const Eigen::Vector3d F_B = ForceEstimator::ForceFromWeightedSum_B(Raw(row, pad_rest), calibration.S,
+                                                                      calibration.frame);
+    const double missed = ForceEstimator::ToFacetFrame(row.F_ref).z() - ForceEstimator::ToFacetFrame(F_B).z();
+    sxx += x * x;
+    sxr += x * missed;
+    ++n;
+  }
+  if (n < 10 || !(sxx > 0)) {
+    throw std::invalid_argument(fmt::format(
+        "ForceCalibrationFit::FitPdcFusion: in '{}' the PDC rises beyond the rigid plate's largest rise ({:.0f} "
+        "counts, '{}') in only {} frames; press the pad harder or use a softer pad",
+        pad.source, knee, rigid.source, n));
+  }
+  calibration.pdc_knee = knee;
+  calibration.pdc_scale = std::max(0.0, sxr / sxx);
+  return calibration;
 }
 
 }  // namespace palpate

@@ -31,6 +31,13 @@ class ForceCalibrationFit {
   /// Errors of calibration on rec (tared from its own pre-contact frames), per axis of the sensor frame B.
   static CalibrationErrors Evaluate(const BioTacRecording& rec, const ForceCalibration& calibration,
                                     const ContactDetectionConfig& tare = {});
+  /// Adds the PDC fusion (ForceCalibration::pdc_knee, pdc_scale) to a calibration whose S is fitted: the knee is the
+  /// largest PDC rise above rest in `rigid` (presses on the rigid plate), the scale the least-squares fit of the
+  /// normal force (z_P) the electrodes miss in `pad` (presses into a soft pad on the plate) against the PDC rise
+  /// beyond the knee. Throws std::invalid_argument naming the recording if either has no reference forces, or the
+  /// pad's PDC never rises beyond the knee.
+  static ForceCalibration FitPdcFusion(ForceCalibration calibration, const BioTacRecording& rigid,
+                                       const BioTacRecording& pad, const ContactDetectionConfig& tare = {});
 };
 
 }  // namespace palpate

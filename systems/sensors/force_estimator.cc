@@ -95,6 +95,24 @@ ForceCalibration ForceCalibration::Load(const std::string& path) {
   c.sensor_id = ReadString(j, "sensor_id", path);
   c.fitted_from = ReadString(j, "fitted_from", path);
   c.notes = ReadString(j, "notes", path);
+  const bool has_knee = j.contains("pdc_knee_counts"), has_scale = j.contains("pdc_scale_N_per_count");
+  if (has_knee != has_scale) {
+    throw std::runtime_error(fmt::format(
+        "calibration file '{}': fields 'pdc_knee_counts' and 'pdc_scale_N_per_count' go together (the PDC fusion); "
+        "found only '{}'",
+        path, has_knee ? "pdc_knee_counts" : "pdc_scale_N_per_count"));
+  }
+  if (has_knee) {
+    for (const char* field : {"pdc_knee_counts", "pdc_scale_N_per_count"}) {
+      const auto& v = j.at(field);
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0) {
+        throw std::runtime_error(fmt::format(
+            "calibration file '{}': field '{}' must be a finite number >= 0, got {}", path, field, v.dump()));
+      }
+    }
+    c.pdc_knee = j.at("pdc_knee_counts").get<double>();
+    c.pdc_scale = j.at("pdc_scale_N_per_count").get<double>();
+  }
   return c;
 }
 
@@ -114,6 +132,10 @@ void ForceCalibration::Save(const std::string& path) const {
   j["notes"] = notes;
   if (rms_error_N.allFinite()) j["rms_error_N"] = VectorJson(rms_error_N);
   if (rms_error_percent.allFinite()) j["rms_error_percent"] = VectorJson(rms_error_percent);
+  if (has_pdc_fusion()) {
+    j["pdc_knee_counts"] = pdc_knee;
+    j["pdc_scale_N_per_count"] = pdc_scale;
+  }
   std::ofstream out(path);
   if (!out) throw std::runtime_error(fmt::format("calibration file '{}': cannot open it for writing", path));
   out << j.dump(2) << "\n";
@@ -206,6 +228,11 @@ ForceEstimate ForceEstimator::Evaluate(const BioTacFrame& frame) const {
   for (int i = 0; i < kNumElectrodes; ++i) drops[i] = e_rest_[i] - frame.electrodes[i];
   e.F_B = ForceFromDrops_B(drops);
   e.F_P = ToFacetFrame(e.F_B);
+  if (config_.calibration.has_pdc_fusion()) {
+    const double excess = std::max(0.0, frame.pdc - pdc_rest_ - config_.calibration.pdc_knee);
+    e.F_P.z() += config_.calibration.pdc_scale * excess;
+    e.F_B = BioTacGeometry::R_BP() * e.F_P;
+  }
   e.in_contact = frame.pdc > contact_threshold();
   return e;
 }

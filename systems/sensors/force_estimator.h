@@ -15,7 +15,8 @@ namespace palpate {
 /// The scales S of F = diag(S) N (E_rest - E) and where they came from; stored as JSON:
 ///   {"format": "palpate.force_calibration", "version": 1, "S": [Sx, Sy, Sz], "frame": "P",
 ///    "sensor_id": "...", "fitted_from": "...", "notes": "...",
-///    "rms_error_N": [..3], "rms_error_percent": [..3]}          (the last two optional)
+///    "rms_error_N": [..3], "rms_error_percent": [..3],           (optional)
+///    "pdc_knee_counts": k, "pdc_scale_N_per_count": s}           (optional, both or neither: the PDC fusion)
 /// S is in newtons per count. Unset S is NaN: an estimator refuses to run without a calibration.
 /// "frame" says along which axes the three scales act (absent: "B", as files written before it existed):
 ///   "B"  F_B = diag(S) N_B (E_rest - E), the seed paper's equation in the sensor frame (x_B the long axis);
@@ -39,8 +40,18 @@ struct ForceCalibration {
   std::string notes;
   Eigen::Vector3d rms_error_N{kNaN, kNaN, kNaN};
   Eigen::Vector3d rms_error_percent{kNaN, kNaN, kNaN};
+  /// Optional fusion with the fluid pressure ("pdc_knee_counts", "pdc_scale_N_per_count"; absent: the paper's
+  /// electrode estimator alone): F_P.z += pdc_scale x max(0, PDC - PDC_rest - pdc_knee). The electrodes see the skin
+  /// pressed onto the core; where a soft object wraps the fingertip much of the load is carried by the fluid instead
+  /// (contact pressure balanced by fluid pressure, no gap change), which only PDC sees. A rigid plate's contact is
+  /// small, and its PDC rise levels off (at ~720 counts above rest for this model, SKIN-MODEL.md's plateau): pressure
+  /// beyond that knee is the wrap's load. The knee comes from the rigid-plate recording, the scale from one on a soft
+  /// pad (CalibrateOnSimulatedForcePlate).
+  double pdc_knee = kNaN;
+  double pdc_scale = kNaN;
 
   bool valid() const { return S.allFinite(); }
+  bool has_pdc_fusion() const { return std::isfinite(pdc_knee) && std::isfinite(pdc_scale); }
   /// Throws std::runtime_error naming the file and the field (or the JSON parse position) on any problem.
   static ForceCalibration Load(const std::string& path);
   /// Throws std::runtime_error if the file cannot be written or S is not finite.

@@ -2,6 +2,9 @@
 // calibrate on one press-and-slide run, evaluate on another with a different motion.
 #include "diagrams/force_plate_calibration.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "systems/sensors/calibration.h"
@@ -42,6 +45,56 @@ TEST(ForcePlateCalibrationTest, CalibrationGeneralizesToAnotherMotion) {
   std::printf("force plate, scales in B: evaluation RMS x %.1f%%, y %.1f%%, z %.1f%% of the range\n", eb.percent.x(),
               eb.percent.y(), eb.percent.z());
   EXPECT_GT(eb.percent.x(), e.percent.x() + 2.0);
+}
+
+// The PDC fusion (AddPdcFusion), fitted on the rigid plate and a 0.2 MPa pad, evaluated on presses into a softer
+// pad it never saw (0.08 MPa, about Shore 30 00): at the largest force the electrodes alone read the normal force far
+// low, the fused estimate close; on the rigid plate the fusion changes (almost) nothing.
+TEST(ForcePlateCalibrationTest, PdcFusionReadsASofterPadItNeverSaw) {
+  ForcePlateSetup setup;
+  const ForceCalibration plain = CalibrateOnSimulatedForcePlate(setup, ForceCalibration::Frame::kSensor);
+  const ForceCalibration fused = AddPdcFusion(setup, plain);
+  ASSERT_TRUE(fused.has_pdc_fusion());
+  std::printf("PDC fusion: knee %.0f counts, scale %.4g N per count\n", fused.pdc_knee, fused.pdc_scale);
+  EXPECT_GT(fused.pdc_knee, 300.0);  // the rigid plate's plateau (SKIN-MODEL.md: ~18 kPa, ~720 counts)
+  EXPECT_GT(fused.pdc_scale, 0.0);
+  const auto peak_errors = [&](double pad_MPa, double* plain_ratio, double* fused_ratio) {
+    ForcePlateProtocol p;
+    p.pad_modulus_MPa = pad_MPa;
+    p.slide_fraction = 0.0;
+    p.cycles = 1;
+    p.max_force_N = 10.0 / 0.6;  // the first cycle peaks at 0.6 x max: 10 N
+    const BioTacRecording rec = SimulateForcePlate(p, setup);
+    ForceEstimatorConfig a, b;
+    a.calibration = plain;
+    b.calibration = fused;
+    ForceEstimator ea(a), eb(b);
+    double best = -1, ra = 0, rb = 0;
+    for (const BioTacRecordingRow& row : rec.rows) {
+      BioTacFrame f;
+      for (int i = 0; i < 19; ++i) f.electrodes[i] = static_cast<std::uint16_t>(std::lround(row.E[i]));
+      f.pdc = static_cast<std::uint16_t>(std::lround(row.pdc));
+      const double za = ea.Update(f).F_P.z(), zb = eb.Update(f).F_P.z();
+      const double truth = ForceEstimator::ToFacetFrame(row.F_ref).z();
+      if (ea.tared() && truth > best) {
+        best = truth;
+        ra = truth / za;
+        rb = truth / zb;
+      }
+    }
+    *plain_ratio = ra;
+    *fused_ratio = rb;
+    return best;
+  };
+  double plain_soft, fused_soft, plain_rigid, fused_rigid;
+  const double soft_peak = peak_errors(0.08, &plain_soft, &fused_soft);
+  peak_errors(0.0, &plain_rigid, &fused_rigid);
+  std::printf("true / estimated normal force at %.1f N: 0.08 MPa pad %.2f (electrodes) vs %.2f (fused); rigid plate "
+              "%.2f vs %.2f\n",
+              soft_peak, plain_soft, fused_soft, plain_rigid, fused_rigid);
+  EXPECT_GT(plain_soft, 1.3);               // the paper's estimator reads the soft pad >30% low ...
+  EXPECT_NEAR(fused_soft, 1.0, 0.15);       // ... the fused one within 15%
+  EXPECT_NEAR(fused_rigid, plain_rigid, 0.03);
 }
 
 }  // namespace

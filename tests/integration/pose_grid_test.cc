@@ -1,18 +1,13 @@
 // Issue 7, "Pressing from unknown poses": the exploration diagram (diagrams/exploration_diagram.h, the default
 // scenario) presses each of the paper's five materials from a fixed grid of nine surface poses the controller is
-// not told, and at hold must keep the estimated normal force at 10 +- 0.5 N, the lateral force below 0.5 N and the
-// facet's true tilt error below 2 degrees.
+// not told, and at hold must keep the estimated normal force at 10 +- 0.5 N, the true normal force within 25% of the
+// target, the lateral force below 0.5 N and the facet's true tilt error below 2 degrees.
 //
 // The grid ("kPoseGrid"): tilt (A about x_W, then B about y_W) of 0; 10 and 20 degrees in each of the four
 // directions +-x, +-y; every pose with the surface moved by (7, -7) mm (9.9 mm) in the horizontal plane.
-// 45 presses, run two at a time (about 3 minutes on 2 cores).
-//
-// Known failure, asserted as such so that a change to it is seen: aluminium tilted 20 degrees about y_W. The surface
-// then meets the BioTac's side before its facet; the electrodes read almost nothing (the estimate stays below 2 N
-// while the true force reaches 26 N), the servo has no pair difference to turn on, and the press ends with
-// lost_contact. Each material's estimator error (true / estimated normal force) is printed: the rigid-plate
-// calibration reads the soft samples low (measured 2026-12-17: 1.02-1.06 aluminium, 1.13-1.16 neoprene, 1.27-1.31
-// 30A, 1.59-1.63 50 00, 1.79-1.85 30 00), and the issue's "true force within 25%" is met only on the first two.
+// 45 presses, run two at a time (about 3 minutes on 2 cores). Each material's estimator error (true / estimated
+// normal force) is printed; measured 2026-12-17 (the same grid by `palpate sweep`): 1.02-1.08 aluminium,
+// 1.08-1.10 neoprene, 1.13-1.16 30A, 1.09-1.11 50 00, 1.07-1.09 30 00 with the PDC fusion; 1.8 on 30 00 without.
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -76,26 +71,17 @@ TEST(PoseGridTest, EveryMaterialHoldsTenNewtonsAlignedFromNinePoses) {
                   m, r.pose.a, r.pose.b, r.summary.stop_reason.c_str(), h.normal_force_est_N, h.normal_force_true_N,
                   h.lateral_force_true_N, h.facet_tilt_error_deg);
       ASSERT_TRUE(r.error.empty()) << m << " " << r.pose.a << "," << r.pose.b << ": " << r.error;
-      const bool known_failure = r.material == "aluminum" && r.pose.a == 0 && r.pose.b == 20;
-      if (known_failure) {
-        EXPECT_EQ(r.summary.stop_reason, "lost_contact") << "aluminium at (0, 20): did the known failure change?";
-        continue;
-      }
       EXPECT_EQ(r.summary.stop_reason, "none") << m << " " << r.pose.a << "," << r.pose.b;
       EXPECT_TRUE(r.summary.reached_target) << m << " " << r.pose.a << "," << r.pose.b;
       EXPECT_NEAR(h.normal_force_est_N, 10.0, 0.5) << m << " " << r.pose.a << "," << r.pose.b;
       EXPECT_LT(std::abs(h.lateral_force_true_N), 0.5) << m << " " << r.pose.a << "," << r.pose.b;
       EXPECT_LT(h.facet_tilt_error_deg, 2.0) << m << " " << r.pose.a << "," << r.pose.b;
+      EXPECT_NEAR(h.normal_force_true_N, 10.0, 2.5) << m << " " << r.pose.a << "," << r.pose.b;
       const double ratio = h.normal_force_true_N / h.normal_force_est_N;
       ratio_min = std::min(ratio_min, ratio);
       ratio_max = std::max(ratio_max, ratio);
     }
     std::printf("%-18s estimator error: true / estimated normal force %.2f-%.2f\n", m, ratio_min, ratio_max);
-    // Met for the hard materials (the issue asks it of all five; the soft ones are reported above).
-    if (std::string(m) == "aluminum" || std::string(m) == "neoprene_50a") {
-      EXPECT_LT(ratio_max, 1.25) << m;
-      EXPECT_GT(ratio_min, 0.75) << m;
-    }
   }
 }
 

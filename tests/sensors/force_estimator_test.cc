@@ -186,6 +186,55 @@ TEST_F(CalibrationFileTest, RoundTrip) {
   EXPECT_EQ(ForceCalibration::Load(Write("old.json", "{\"S\": [1, 2, 3]}")).frame, ForceCalibration::Frame::kSensor);
 }
 
+// The PDC fusion: both fields round-trip; one without the other, or a negative value, is refused by name.
+TEST_F(CalibrationFileTest, PdcFusionFieldsRoundTripAndGoTogether) {
+  ForceCalibration c;
+  c.S = Eigen::Vector3d(0.003, 0.003, 0.003);
+  c.pdc_knee = 724.5;
+  c.pdc_scale = 0.0055;
+  const std::string p = (dir_ / "fused.json").string();
+  c.Save(p);
+  const ForceCalibration r = ForceCalibration::Load(p);
+  EXPECT_TRUE(r.has_pdc_fusion());
+  EXPECT_EQ(r.pdc_knee, 724.5);
+  EXPECT_EQ(r.pdc_scale, 0.0055);
+  EXPECT_FALSE(ForceCalibration::Load(Write("plain.json", "{\"S\": [1, 2, 3]}")).has_pdc_fusion());
+  const std::string half = Write("half.json", "{\"S\": [1, 2, 3], \"pdc_knee_counts\": 700}");
+  EXPECT_NE(LoadError(half).find("go together"), std::string::npos) << LoadError(half);
+  EXPECT_NE(LoadError(half).find(half), std::string::npos);
+  const std::string neg =
+      Write("neg.json", "{\"S\": [1, 2, 3], \"pdc_knee_counts\": 700, \"pdc_scale_N_per_count\": -1}");
+  EXPECT_NE(LoadError(neg).find("'pdc_scale_N_per_count' must be a finite number >= 0"), std::string::npos)
+      << LoadError(neg);
+}
+
+// The fused normal force: the electrodes' estimate plus pdc_scale x the PDC rise beyond the knee (none below it).
+TEST(ForceEstimatorTest, PdcFusionAddsTheRiseBeyondTheKnee) {
+  ForceEstimatorConfig config;
+  config.calibration.S = Eigen::Vector3d(0.003, 0.003, 0.003);
+  config.calibration.pdc_knee = 100.0;
+  config.calibration.pdc_scale = 0.01;
+  config.tare_frames = 1;
+  ForceEstimator fused(config);
+  config.calibration.pdc_knee = config.calibration.pdc_scale = ForceCalibration::kNaN;
+  ForceEstimator plain(config);
+  BioTacFrame rest;
+  rest.electrodes.fill(3000);
+  rest.pdc = 800;
+  fused.Update(rest);
+  plain.Update(rest);
+  BioTacFrame pressed = rest;
+  pressed.electrodes[6] = pressed.electrodes[7] = pressed.electrodes[8] = pressed.electrodes[9] = 2800;
+  pressed.pdc = 850;  // 50 counts: below the knee, nothing added
+  EXPECT_NEAR(fused.Update(pressed).F_P.z(), plain.Update(pressed).F_P.z(), 1e-12);
+  pressed.pdc = 1200;  // 400 counts: 300 beyond the knee, 3 N more along z_P, nothing along x_P, y_P
+  const ForceEstimate f = fused.Update(pressed), e = plain.Update(pressed);
+  EXPECT_NEAR(f.F_P.z() - e.F_P.z(), 3.0, 1e-9);
+  EXPECT_NEAR(f.F_P.x(), e.F_P.x(), 1e-12);
+  EXPECT_NEAR(f.F_P.y(), e.F_P.y(), 1e-12);
+  EXPECT_NEAR((ForceEstimator::ToFacetFrame(f.F_B) - f.F_P).norm(), 0.0, 1e-12);  // F_B is the same force
+}
+
 TEST_F(CalibrationFileTest, BadFilesNameTheFileAndTheProblem) {
   const std::string missing = (dir_ / "nope.json").string();
   EXPECT_NE(LoadError(missing).find(missing), std::string::npos);
