@@ -8,6 +8,7 @@
 
 #include "systems/sensors/biotac_geometry.h"
 
+
 namespace palpate {
 namespace {
 
@@ -83,12 +84,9 @@ CalibrationErrors ForceCalibrationFit::Evaluate(const BioTacRecording& rec, cons
   for (int k = rest.tare_end; k < rec.size(); ++k) {
     const auto& row = rec.rows[k];
     if (!row.F_ref.allFinite()) continue;
-    Eigen::Vector3d F_B = ForceEstimator::ForceFromWeightedSum_B(Raw(row, rest), calibration.S, calibration.frame);
-    if (calibration.has_pdc_fusion()) {  // as ForceEstimator::Evaluate adds it
-      Eigen::Vector3d F_P = ForceEstimator::ToFacetFrame(F_B);
-      F_P.z() += calibration.pdc_scale * std::max(0.0, row.pdc - rest.pdc_rest - calibration.pdc_knee);
-      F_B = BioTacGeometry::R_BP() * F_P;
-    }
+    const Eigen::Vector3d F_B = ForceEstimator::WithPdcFusion_B(
+        calibration, ForceEstimator::ForceFromWeightedSum_B(Raw(row, rest), calibration.S, calibration.frame),
+        row.pdc - rest.pdc_rest);
     const Eigen::Vector3d err = F_B - row.F_ref;
     sq += err.cwiseProduct(err);
     lo = lo.cwiseMin(row.F_ref);

@@ -174,6 +174,13 @@ Eigen::Vector3d ForceEstimator::ForceFromDrops_B(const ElectrodeArray& drops) co
   return ForceFromWeightedSum_B(WeightedNormalSum(drops), config_.calibration.S, config_.calibration.frame);
 }
 
+Eigen::Vector3d ForceEstimator::WithPdcFusion_B(const ForceCalibration& calibration, const Eigen::Vector3d& F_B,
+                                                double pdc_rise) {
+  if (!calibration.has_pdc_fusion()) return F_B;
+  const double excess = std::max(0.0, pdc_rise - calibration.pdc_knee);
+  return F_B + BioTacGeometry::R_BP().col(2) * (calibration.pdc_scale * excess);  // along z_P
+}
+
 Eigen::Vector3d ForceEstimator::ToFacetFrame(const Eigen::Vector3d& v_B) {
   return BioTacGeometry::X_BP().linear().transpose() * v_B;
 }
@@ -226,13 +233,8 @@ ForceEstimate ForceEstimator::Evaluate(const BioTacFrame& frame) const {
   if (!e.tared) return e;
   ElectrodeArray drops;
   for (int i = 0; i < kNumElectrodes; ++i) drops[i] = e_rest_[i] - frame.electrodes[i];
-  e.F_B = ForceFromDrops_B(drops);
+  e.F_B = WithPdcFusion_B(config_.calibration, ForceFromDrops_B(drops), frame.pdc - pdc_rest_);
   e.F_P = ToFacetFrame(e.F_B);
-  if (config_.calibration.has_pdc_fusion()) {
-    const double excess = std::max(0.0, frame.pdc - pdc_rest_ - config_.calibration.pdc_knee);
-    e.F_P.z() += config_.calibration.pdc_scale * excess;
-    e.F_B = BioTacGeometry::R_BP() * e.F_P;
-  }
   e.in_contact = frame.pdc > contact_threshold();
   return e;
 }

@@ -98,6 +98,10 @@ class ForceEstimator {
   /// The same for any calibration scales S acting in `frame` (used by the fit, which has no estimator).
   static Eigen::Vector3d ForceFromWeightedSum_B(const Eigen::Vector3d& weighted_normal_sum_B,
                                                 const Eigen::Vector3d& S, ForceCalibration::Frame frame);
+  /// The calibration's PDC fusion applied to an electrode estimate F_B, for a PDC rise (counts above rest); F_B
+  /// unchanged without a fusion. Shared by Evaluate() and ForceCalibrationFit::Evaluate.
+  static Eigen::Vector3d WithPdcFusion_B(const ForceCalibration& calibration, const Eigen::Vector3d& F_B,
+                                         double pdc_rise);
   /// A vector in B expressed in P (R_PB v).
   static Eigen::Vector3d ToFacetFrame(const Eigen::Vector3d& v_B);
 
