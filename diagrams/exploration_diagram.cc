@@ -116,9 +116,11 @@ ForceCalibration SensorCalibration(const Scenario& s) {
     ForcePlateSetup setup;
     setup.sensor.seed = s.seed;
     setup.mesh.num_patches = s.patches;
+    // The rigid plate's recording is simulated once: the scales and the fusion's knee both come from it.
+    const BioTacRecording rigid = SimulateCalibrationRecording(setup);
     ForceCalibration cal = CalibrateOnSimulatedForcePlate(
-        setup, s.estimator_frame == "P" ? ForceCalibration::Frame::kFacet : ForceCalibration::Frame::kSensor);
-    if (s.estimator_pdc_fusion) cal = AddPdcFusion(setup, cal);
+        setup, rigid, s.estimator_frame == "P" ? ForceCalibration::Frame::kFacet : ForceCalibration::Frame::kSensor);
+    if (s.estimator_pdc_fusion) cal = AddPdcFusion(setup, cal, rigid);
     promise.set_value(cal);
     return cal;
   } catch (...) {

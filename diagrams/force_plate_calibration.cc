@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -49,16 +50,40 @@ BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const For
   const double layer = core.layer_thickness();
   const double mu = plate.material().friction_dynamic;
 
-  // Depth for a given normal force: bisection on the quasi-static contact (monotone in depth).
+  // Depth for a given normal force. The quasi-static contact force is monotone and smooth in depth, so a
+  // bracketed secant search (Illinois' regula falsi, Dowell & Jarratt 1971) started at the previous frame's depth
+  // lands within 1e-7 N in 3-6 evaluations; 45 bisections of [0, max_depth] took 45. The bracket [lo, hi] only
+  // shrinks, so the search cannot leave it, and it ends by bisection's bound if the secant stalls.
   auto force_at = [&](double depth) {
     contact.Evaluate(PoseAtDepth(depth, layer), Vector6d::Zero(), plate, Eigen::Vector3d::Zero(), &ws, &skin, &result);
     return result.normal_force;
   };
+  double depth_prev = 0.0;
+  const double force_max = force_at(max_depth);  // evaluated once: the search's upper end
   auto depth_for = [&](double force) {
-    double lo = 0.0, hi = max_depth;
-    for (int i = 0; i < 45; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (force_at(mid) < force ? lo : hi) = mid;
+    constexpr double kForceTol = 1e-7;  // N
+    constexpr double kDepthTol = 1e-13;  // m
+    double lo = 0.0, f_lo = -force;  // no contact at depth 0
+    double hi = max_depth, f_hi = force_max - force;
+    if (!(f_hi > 0.0)) return max_depth;  // beyond the protocol's range: pressed to its limit
+    // First trial: the previous depth (frames are 10 ms apart), else the middle.
+    double x = depth_prev > lo && depth_prev < hi ? depth_prev : 0.5 * (lo + hi);
+    int side = 0;
+    for (int i = 0; i < 100; ++i) {
+      const double f = force_at(x) - force;
+      if (std::abs(f) <= kForceTol) return x;
+      if (f < 0.0) {
+        lo = x, f_lo = f;
+        if (side == -1) f_hi *= 0.5;  // Illinois: the same end twice, halve the other's weight
+        side = -1;
+      } else {
+        hi = x, f_hi = f;
+        if (side == 1) f_lo *= 0.5;
+        side = 1;
+      }
+      if (hi - lo <= kDepthTol) break;
+      x = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+      if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
     }
     return 0.5 * (lo + hi);
   };
@@ -85,6 +110,7 @@ BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const For
       slide = std::sin(4 * kPi * phase) * protocol.slide_fraction;  // back and forth within each press
     }
     const double depth = force > 0.02 ? depth_for(force) : -1e-3;
+    if (force > 0.02) depth_prev = depth;
     const Eigen::Isometry3d X_WB = PoseAtDepth(depth, layer);
     // Prescribed skin shear: the tangential force is k_t |xi| (below friction by slide_fraction).
     const double N = force > 0.02 ? force_at(depth) : 0.0;
@@ -132,7 +158,12 @@ BioTacRecording SimulateCalibrationRecording(const ForcePlateSetup& setup) {
 // F_P.y to zero pushes the fingertip that much toward the tip. The paper's linear estimator cannot both see the
 // axial drag and ignore the envelopment: they load the same electrodes.
 ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, ForceCalibration::Frame frame) {
-  ForceCalibration cal = ForceCalibrationFit::Fit(SimulateCalibrationRecording(setup), {}, frame);
+  return CalibrateOnSimulatedForcePlate(setup, SimulateCalibrationRecording(setup), frame);
+}
+
+ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, const BioTacRecording& recording,
+                                                ForceCalibration::Frame frame) {
+  ForceCalibration cal = ForceCalibrationFit::Fit(recording, {}, frame);
   cal.fitted_from = "simulated force plate (diagrams/force_plate_calibration.cc), sensor seed " +
                     std::to_string(setup.sensor.seed);
   cal.notes = "press-slide along x_P and along y_P, 3 cycles each to 7.2-12 N, slides to 0.6 mu N";
@@ -140,6 +171,11 @@ ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, Fo
 }
 
 ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa) {
+  return AddPdcFusion(setup, std::move(calibration), SimulateCalibrationRecording(setup), pad_modulus_MPa);
+}
+
+ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration,
+                              const BioTacRecording& rigid_recording, double pad_modulus_MPa) {
   if (!(pad_modulus_MPa > 0)) {
     throw std::invalid_argument("AddPdcFusion: pad_modulus_MPa = " + std::to_string(pad_modulus_MPa) +
                                 " must be > 0");
@@ -149,8 +185,7 @@ ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration cal
   pad.slide_fraction = 0.0;  // presses only
   pad.max_force_N = 16.0;
   pad.name = "soft pad";
-  calibration = ForceCalibrationFit::FitPdcFusion(calibration, SimulateCalibrationRecording(setup),
-                                                  SimulateForcePlate(pad, setup));
+  calibration = ForceCalibrationFit::FitPdcFusion(calibration, rigid_recording, SimulateForcePlate(pad, setup));
   calibration.notes += (calibration.notes.empty() ? "" : "; ") +
                        std::string("PDC fusion: knee from the rigid plate, scale from presses into a ") +
                        std::to_string(pad_modulus_MPa) + " MPa pad";

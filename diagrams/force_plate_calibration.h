@@ -49,11 +49,18 @@ BioTacRecording SimulateCalibrationRecording(const ForcePlateSetup& setup);
 /// force_plate_calibration.cc says why and what it costs); Frame::kSensor gives the paper's sensor-frame scales.
 ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup,
                                                 ForceCalibration::Frame frame = ForceCalibration::Frame::kFacet);
+/// The same fitted on `recording`, which must be SimulateCalibrationRecording(setup) (simulated once, it also feeds
+/// AddPdcFusion below).
+ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, const BioTacRecording& recording,
+                                                ForceCalibration::Frame frame);
 
 /// Adds the PDC fusion to a calibration fitted on the rigid plate (ForceCalibration::pdc_knee, pdc_scale): the knee
 /// is the largest PDC rise of the rigid plate's recording (SimulateCalibrationRecording), the scale the least-squares
 /// fit of the normal force the electrodes miss, against the PDC rise beyond the knee, on presses (no slide) into a
 /// pad of pad_modulus_MPa (0.2 MPa by default: softer than Shore 30A, stiffer than 50 00; none of the paper's five).
 ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa = 0.2);
+/// The same with the rigid plate's recording already simulated (SimulateCalibrationRecording(setup)).
+ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration,
+                              const BioTacRecording& rigid_recording, double pad_modulus_MPa = 0.2);
 
 }  // namespace palpate

@@ -141,8 +141,7 @@ const WamBioTacPlant::Evaluation& WamBioTacPlant::Evaluate(const LeafContext& co
   std::copy(x.data(), x.data() + kNumStates, e.x.begin());
   e.valid = true;
   e.fine_valid = false;
-  e.X_WB = e.multibody->CalcBioTacPose(x.data());
-  e.V_WB = e.multibody->CalcBioTacVelocity(x.data());
+  e.multibody->CalcBioTacKinematics(x.data(), &e.X_WB, &e.V_WB);  // one realization of Simbody's state
   const Eigen::Vector3d shear = x.segment<3>(WamMultibody::kNumStates);
   dynamics_contact_->Evaluate(e.X_WB, e.V_WB, *config_.object, shear, &e.workspace, &e.skin, &e.result);
   return e;

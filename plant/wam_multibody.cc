@@ -1,6 +1,8 @@
 #include "plant/wam_multibody.h"
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "plant/wam_simbody_model.h"
@@ -12,6 +14,11 @@ struct WamMultibody::Impl {
   WamSimbodyModel model;
   SimTK::Vector_<SimTK::SpatialVec> gravity;
   SimTK::Vector tau;
+  // The q and u last written into the Simbody state (valid once set): writing them again, even unchanged, would
+  // invalidate every realized stage, and one right-hand side asks for the pose, the velocity and the accelerations
+  // of the same state.
+  std::array<double, 2 * kNumJoints> qu{};
+  bool qu_valid = false;
 };
 
 WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& options)
@@ -32,6 +39,9 @@ WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& o
 WamMultibody::~WamMultibody() = default;
 
 void WamMultibody::SetSimbodyState(const double* x) {
+  if (impl_->qu_valid && std::memcmp(impl_->qu.data(), x, sizeof(double) * 2 * kNumJoints) == 0) return;
+  std::memcpy(impl_->qu.data(), x, sizeof(double) * 2 * kNumJoints);
+  impl_->qu_valid = true;
   SimTK::State& s = impl_->model.state();
   SimTK::Vector& q = s.updQ();
   for (int j = 0; j < kNumJoints; ++j) q[j] = x[j];
@@ -61,6 +71,8 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
   f.biotac = SimTK::SpatialVec(SimTK::Vec3(F_Bo_W[0], F_Bo_W[1], F_Bo_W[2]),
                                SimTK::Vec3(F_Bo_W[3], F_Bo_W[4], F_Bo_W[5]));
   SetSimbodyState(x);
+  // The applied forces changed whether or not the state did: Dynamics and Acceleration are realized anew.
+  impl_->model.state().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Acceleration);
   const SimTK::Vector& udot = impl_->model.state().getUDot();
   for (int j = 0; j < kNumJoints; ++j) {
@@ -86,9 +98,20 @@ WamMultibody::Vector6d WamMultibody::CalcBioTacVelocity(const double* x) {
   return out;
 }
 
+void WamMultibody::CalcBioTacKinematics(const double* x, Eigen::Isometry3d* X_WB, Vector6d* V_WB) {
+  SetSimbodyState(x);
+  impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Velocity);
+  const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());
+  *X_WB = ToEigen(b.getBodyTransform(impl_->model.state()));
+  const SimTK::SpatialVec V = b.getBodyVelocity(impl_->model.state());
+  *V_WB << V[0][0], V[0][1], V[0][2], V[1][0], V[1][1], V[1][2];
+}
+
 double WamMultibody::CalcTotalEnergy(const double* x) {
   SetSimbodyState(x);
   SimTK::MultibodySystem& system = impl_->model.system();
+  // The applied forces may have changed since the state was last realized.
+  impl_->model.state().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   system.realize(impl_->model.state(), SimTK::Stage::Dynamics);
   double e = system.calcKineticEnergy(impl_->model.state()) + system.calcPotentialEnergy(impl_->model.state());
   for (int j = 0; j < kNumJoints; ++j) {

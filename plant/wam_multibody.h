@@ -75,6 +75,8 @@ class WamMultibody {
   /// X_WB and V_WB = [w; v] of the BioTac frame B.
   Eigen::Isometry3d CalcBioTacPose(const double* x);
   Vector6d CalcBioTacVelocity(const double* x);
+  /// Both at once, from one realization (what a right-hand side needs).
+  void CalcBioTacKinematics(const double* x, Eigen::Isometry3d* X_WB, Vector6d* V_WB);
   /// Kinetic energy of links and rotors + gravity potential + cable spring energy (J).
   double CalcTotalEnergy(const double* x);
   /// A state at rest at link angles q with the drives wound up to hold the arm against gravity; tau_hold receives

@@ -69,6 +69,40 @@ TEST(WamMultibodyTest, LinkAndDriveAccelerationsMatchDhRobotModel) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// One right-hand side realizes Simbody's state once (CalcBioTacKinematics, then CalcDerivatives at the same x), and
+// a controller tick changes only the torque at an unchanged state. Both must give what a fresh WamMultibody gives:
+// the accelerations of the new forces, never those cached from the last ones.
+TEST(WamMultibodyTest, ReusedRealizationSeesNewForcesAndNewStates) {
+  const WamConfig c = DefaultWamConfig();
+  WamMultibody reused(c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  State x;
+  for (int j = 0; j < 7; ++j) {
+    x[j] = 0.5 * (c.q_min[j] + c.q_max[j]) + 0.3 * unit(rng);
+    x[7 + j] = unit(rng);
+    x[14 + j] = x[j] + 0.02 * unit(rng);
+    x[21 + j] = unit(rng);
+  }
+  for (int trial = 0; trial < 6; ++trial) {
+    if (trial % 2 == 0) x[3] += 0.01;  // every other trial a new state; in between only the forces change
+    Eigen::VectorXd tau(7);
+    for (int j = 0; j < 7; ++j) tau[j] = 5.0 * unit(rng);
+    Vector6d F;
+    for (int k = 0; k < 6; ++k) F[k] = 3.0 * unit(rng);
+    Eigen::Isometry3d X_WB;
+    Vector6d V_WB;
+    reused.CalcBioTacKinematics(x.data(), &X_WB, &V_WB);
+    State xdot, xdot_fresh;
+    reused.CalcDerivatives(x.data(), tau, F, xdot.data());
+    WamMultibody fresh(c);
+    fresh.CalcDerivatives(x.data(), tau, F, xdot_fresh.data());
+    EXPECT_LT((xdot - xdot_fresh).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+    EXPECT_LT((X_WB.matrix() - fresh.CalcBioTacPose(x.data()).matrix()).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((V_WB - fresh.CalcBioTacVelocity(x.data())).cwiseAbs().maxCoeff(), 1e-15);
+  }
+}
+
 TEST(WamMultibodyTest, RestStateHoldsTheArmAgainstGravity) {
   WamMultibody plant(DefaultWamConfig());
   State x, xdot;
