@@ -157,8 +157,9 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   auto& plant = b.AddSystem<WamBioTacPlant>("plant", plant_config);
   BioTacSensorModelConfig sensor_config;
   sensor_config.seed = s.seed;
-  // The sensor samples PAC from the plant's fluid pressure and reads the fine skin state only at its frames.
-  auto& sensor = b.AddSystem<BioTacSensor>("biotac", sensor_config, plant.skin_mesh(), true);
+  // The sensor samples PAC from the plant's fluid pressure (interpolated between knots at the controller's ticks,
+  // Scenario::pac_knot_rate_hz) and reads the fine skin state only at its frames.
+  auto& sensor = b.AddSystem<BioTacSensor>("biotac", sensor_config, plant.skin_mesh(), true, s.pac_knot_rate_hz);
   ForceEstimatorConfig estimator_config;
   estimator_config.calibration = e.calibration;
   auto& estimator = b.AddSystem<ForceEstimatorSystem>("force_estimator", estimator_config);
@@ -172,6 +173,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
 
   b.Connect(plant.skin_state(), sensor.skin_state());
   b.Connect(plant.fluid_pressure(), sensor.fluid_pressure());
+  if (s.pac_knot_rate_hz > 0) b.Connect(plant.fluid_pressure_rate(), sensor.fluid_pressure_rate());
   b.Connect(sensor.frame(), estimator.frame());
   b.Connect(sensor.frame(), controller.input("frame"));
   b.Connect(estimator.force_P(), controller.input("force"));

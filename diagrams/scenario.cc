@@ -61,7 +61,7 @@ Scenario LoadScenario(const std::string& path) {
   static const std::set<std::string> known = {
       "material", "modulus_MPa", "object", "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
       "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "integrator", "rtol",
-      "atol", "max_step", "trace_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
+      "atol", "max_step", "trace_rate_hz", "pac_knot_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
       "force_ki", "force_window_s"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -93,6 +93,7 @@ Scenario LoadScenario(const std::string& path) {
     else if (key == "atol") s.atol = Read<double>(path, key, v, "a number");
     else if (key == "max_step") s.max_step = Read<double>(path, key, v, "a number");
     else if (key == "trace_rate_hz") s.trace_rate_hz = Read<double>(path, key, v, "a number");
+    else if (key == "pac_knot_rate_hz") s.pac_knot_rate_hz = Read<double>(path, key, v, "a number");
     else if (key == "control_rate_hz") s.control_rate_hz = Read<double>(path, key, v, "a number");
     else if (key == "servo_step_deg") s.servo_step_deg = Read<double>(path, key, v, "a number");
     else if (key == "servo_deadband_counts") s.servo_deadband_counts = Read<double>(path, key, v, "a number");
@@ -138,6 +139,10 @@ void ValidateScenario(const Scenario& s) {
   require(s.atol > 0, "atol", "must be > 0");
   require(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
   require(s.trace_rate_hz > 0 && s.trace_rate_hz <= 2200, "trace_rate_hz", "must be in (0, 2200]");
+  require(s.pac_knot_rate_hz == 0 ||
+              (s.pac_knot_rate_hz >= 100 && s.pac_knot_rate_hz <= 1600 &&
+               std::abs(s.pac_knot_rate_hz / 100 - std::round(s.pac_knot_rate_hz / 100)) < 1e-9),
+          "pac_knot_rate_hz", "must be 0 (the plant at every PAC sample) or a multiple of 100 Hz up to 1600 Hz");
   require(s.control_rate_hz >= 100 && s.control_rate_hz <= 2000, "control_rate_hz", "must be in [100, 2000] Hz");
   require(s.servo_step_deg > 0 && s.servo_step_deg < 1, "servo_step_deg", "must be in (0, 1) degrees per tick");
   require(s.servo_deadband_counts >= 0, "servo_deadband_counts", "must be >= 0");

@@ -310,7 +310,8 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
                    {"surface_gap_mm", b.surface_gap_mm}, {"patches", b.patches},
                    {"dynamics_patches", b.dynamics_patches}, {"integrator", b.integrator},
                    {"rtol", b.rtol}, {"atol", b.atol}, {"max_step", b.max_step},
-                   {"trace_rate_hz", b.trace_rate_hz}, {"control_rate_hz", b.control_rate_hz},
+                   {"trace_rate_hz", b.trace_rate_hz}, {"pac_knot_rate_hz", b.pac_knot_rate_hz},
+                   {"control_rate_hz", b.control_rate_hz},
                    {"servo_step_deg", b.servo_step_deg}, {"servo_deadband_counts", b.servo_deadband_counts},
                    {"force_ki", b.force_ki}, {"force_window_s", b.force_window_s},
                    {"estimator_frame", b.estimator_frame}};

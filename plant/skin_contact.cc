@@ -375,6 +375,9 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_c = Eigen::Vector3d::Zero(), nu_sum = Eigen::Vector3d::Zero();
   double N = 0.0, area = 0.0, w_max = 0.0, w_area = 0.0;
+  // dP/dt: differentiating the columns' residuals and the fluid equation at the solution, with the penetrations
+  // moving at delta_rate, gives dP (C + sum a ds ck / (ck + ds)) = sum a ds c / (ck + ds) d(delta).
+  double dP_num = 0.0, dP_den = options_.fluid_coupling ? C : 0.0;
   for (int j = 0; j < m; ++j) {
     const int i = ws->patch[j];
     const double k = ws->k[j], c = ws->cosine[j];
@@ -386,6 +389,11 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
     const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
     const double delta_rate = -nu.dot(v_q);
     const double dw_ddelta = c / (c + k * ws->ds[j]);
+    {
+      const double ck = c / k, g = 1.0 / (ck + ws->ds[j]);
+      dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
+      dP_den += ws->a_vol[j] * ws->ds[j] * ck * g;
+    }
     const double p = std::max(0.0, p_el + eta_over_w * k * dw_ddelta * delta_rate);
     const double f = p * ws->a_force[j];
     force += f * nu;
@@ -448,6 +456,8 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
   result->mean_indentation = area > 0.0 ? w_area / area : 0.0;
   result->contact_area = area;
   result->fluid_pressure = P;
+  result->fluid_pressure_rate =
+      options_.fluid_coupling && !options_.rigid_skin && dP_den > 0.0 ? dP_num / dP_den : 0.0;
   result->displaced_volume = V;
   result->num_contact_patches = m;
   result->outer_iterations = outer;

@@ -94,6 +94,10 @@ struct SkinContactResult {
   double mean_indentation = 0.0;    ///< projected-area-weighted mean w over the contact (m)
   double contact_area = 0.0;        ///< projected area of loaded patches (m^2)
   double fluid_pressure = 0.0;      ///< P (Pa)
+  /// dP/dt (Pa/s) at the twist V_WB, from the solved equilibrium's sensitivity to the columns' penetrations (exact for
+  /// motion along the contact normal; the rate of the columns' obliquity under rotation is neglected). A sensor can
+  /// interpolate P between evaluations with it (BioTacSensor's pressure knots).
+  double fluid_pressure_rate = 0.0;
   double displaced_volume = 0.0;    ///< V (m^3)
   int num_contact_patches = 0;
   int outer_iterations = 0;         ///< Newton iterations on P

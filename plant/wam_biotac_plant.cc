@@ -122,6 +122,10 @@ WamBioTacPlant::WamBioTacPlant(WamBioTacPlantConfig config) : config_(std::move(
   pressure_ = DeclareVectorOutputPort(
       "fluid_pressure", 1, [this](const LeafContext& c, VectorRef y) { y[0] = Evaluate(c).result.fluid_pressure; },
       Dependencies::None());
+  pressure_rate_ = DeclareVectorOutputPort(
+      "fluid_pressure_rate", 1,
+      [this](const LeafContext& c, VectorRef y) { y[0] = Evaluate(c).result.fluid_pressure_rate; },
+      Dependencies::None());
   scratch_ = DeclareCacheEntry<Evaluation>(std::move(scratch), nullptr);
 }
 

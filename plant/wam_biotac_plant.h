@@ -13,6 +13,7 @@
 //              |                  |---> object_indentation (2: max, projected-area mean; m: truth)
 //              |                  |---> contact            (SkinContactResult: the whole contact summary, truth)
 //              |                  |---> fluid_pressure     (1: Pa, for the sensor's 2200 Hz PAC samples)
+//              |                  |---> fluid_pressure_rate (1: Pa/s, for the sensor's pressure knots)
 //              +------------------+
 //
 // Continuous state (31): WamMultibody's 28 [q u theta_m omega_m] then the skin shear state (3, frame B).
@@ -83,6 +84,7 @@ class WamBioTacPlant final : public LeafSystem {
   OutputPort object_indentation() const { return output(indentation_); }
   OutputPort contact() const { return output(contact_out_); }
   OutputPort fluid_pressure() const { return output(pressure_); }
+  OutputPort fluid_pressure_rate() const { return output(pressure_rate_); }
 
   /// Puts the plant at rest at link angles q (drives wound up against gravity) in `context` (a root context that
   /// contains this plant); returns the holding drive torques.
@@ -107,7 +109,7 @@ class WamBioTacPlant final : public LeafSystem {
   std::shared_ptr<const SkinContact> contact_, dynamics_contact_;
   Eigen::VectorXd hold_torque_;
   int torque_ = -1, encoders_ = -1, link_angles_ = -1, pose_ = -1, velocity_ = -1, skin_ = -1, wrench_ = -1,
-      indentation_ = -1, contact_out_ = -1, pressure_ = -1;
+      indentation_ = -1, contact_out_ = -1, pressure_ = -1, pressure_rate_ = -1;
   int scratch_ = -1;
 };
 

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 
 struct ClassifyOptions {
   std::string train, test, out;
+  std::string label = "material";  ///< what the classes are: material, or shape (the object's kind)
   ComplianceClassifierOptions model;
 };
 
@@ -81,8 +82,14 @@ bool DrawClassifyFigure(const fs::path& out, const ComplianceEvaluation& e, cons
 }
 
 int Classify(const ClassifyOptions& o) {
-  const FeatureTable train = ReadFeatureTable((fs::path(o.train) / "results.csv").string());
-  const FeatureTable test = ReadFeatureTable((fs::path(o.test) / "results.csv").string());
+  FeatureTable train = ReadFeatureTable((fs::path(o.train) / "results.csv").string());
+  FeatureTable test = ReadFeatureTable((fs::path(o.test) / "results.csv").string());
+  if (o.label == "shape") {
+    // The same features and model, with the object's kind as the class: does what the robot measures tell a
+    // curved object from a flat one, whatever its material? The regression still predicts the modulus.
+    for (FeatureTable* t : {&train, &test})
+      for (int i = 0; i < t->size(); ++i) t->material[i] = ObjectShape(t->object[i]);
+  }
   if (train.size() < 2) {
     throw std::runtime_error(fmt::format("{}: {} usable rows (status ok); training needs at least 2", train.source,
                                          train.size()));
@@ -95,6 +102,7 @@ int Classify(const ClassifyOptions& o) {
   fs::create_directories(out);
   model.Save((out / "classifier.json").string());
   nlohmann::json j = ToJson(e);
+  j["label"] = o.label;
   j["train"] = {{"file", train.source}, {"rows", train.size()}};
   j["test"] = {{"file", test.source}, {"rows", test.size()}};
   j["features"] = model.columns();
@@ -127,6 +135,10 @@ void RegisterPerceptionCommands(CLI::App& app, CommandRegistry* registry) {
                                          "test directory)");
   cmd->add_option("--ridge", classify.model.ridge, "ridge term of the log-modulus regression (standardized units, "
                                                    "per row)");
+  cmd->add_option("--label", classify.label,
+                  "what the classes are: material (default), or shape, the object's kind (slab, sphere, cylinder, "
+                  "lump), to see whether the features tell curvature apart from compliance")
+      ->check(CLI::IsMember({"material", "shape"}));
   registry->Add(cmd, [] { return Classify(classify); });
 }
 

@@ -91,6 +91,7 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
     return j;
   };
   const int c_material = require("material"), c_modulus = require("modulus_MPa"), c_status = find("status");
+  const int c_object = find("object");
   std::vector<int> c_feat;
   for (const auto& name : t.columns) c_feat.push_back(require(name));
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -120,9 +121,12 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
     t.rows.push_back(std::move(values));
     t.material.push_back(f[c_material].empty() ? fmt::format("E={}MPa", modulus) : f[c_material]);
     t.modulus_MPa.push_back(modulus);
+    t.object.push_back(c_object >= 0 && !f[c_object].empty() ? f[c_object] : "slab");
     t.line.push_back(line_no);
   }
   return t;
 }
+
+std::string ObjectShape(const std::string& object) { return object.substr(0, object.find(':')); }
 
 }  // namespace palpate

@@ -14,6 +14,7 @@ struct FeatureTable {
   std::vector<std::vector<double>> rows;  ///< values (NaN allowed: "nan" or empty)
   std::vector<std::string> material;      ///< "material", or "E=<modulus>MPa" where it is empty
   std::vector<double> modulus_MPa;
+  std::vector<std::string> object;        ///< "object" (slab, sphere:R, ...), or "slab" where the file has none
   std::vector<int> line;                  ///< 1-based line of each row in the file
 
   int size() const { return static_cast<int>(rows.size()); }
@@ -24,11 +25,15 @@ struct FeatureTable {
 };
 
 /// Reads a results.csv. Columns `material`, `modulus_MPa` and every PressFeatures::Names() column are required (any
-/// order, other columns ignored); with a `status` column only rows with status "ok" are read. Throws
+/// order, other columns ignored; `object` is read if present); with a `status` column only rows with status "ok" are read. Throws
 /// std::runtime_error naming the file (and line and column) for: a missing file, a missing column, a row with
 /// another number of fields than the header, or a value that is not a number (nan and empty mean NaN for
 /// features; the modulus must be a positive number).
 FeatureTable ReadFeatureTable(const std::string& csv_path);
+
+/// The kind of an object string: "sphere" of "sphere:20", "slab" of "slab" (what `palpate classify --label shape`
+/// trains on).
+std::string ObjectShape(const std::string& object);
 
 /// Splits one CSV line (RFC 4180 quotes: "a,b" and "" inside quotes).
 std::vector<std::string> SplitCsvLine(const std::string& line);

@@ -1,5 +1,6 @@
 #include "systems/sensors/biotac_sensor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,7 +9,7 @@
 namespace palpate {
 
 BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_ptr<const SkinMesh> mesh,
-                           bool fluid_pressure_input)
+                           bool fluid_pressure_input, double pressure_knot_rate_hz)
     : config_(config) {
   SensorState initial{BioTacSensorModel(config, std::move(mesh)), BioTacFrame{}, 0, SkinState{}};
   const BioTacSensorModel& m = initial.model;
@@ -32,26 +33,80 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
   skin_port_ = DeclareAbstractInputPort<SkinState>("skin_state");
   if (fluid_pressure_input) pressure_port_ = DeclareVectorInputPort("fluid_pressure", 1);
   const int state_index = DeclareAbstractState(std::move(initial));
-  DeclarePeriodicDiscreteUpdate(pac_period, 0.0, [this, state_index](const LeafContext& c, State& next) {
-    SensorState& s = next.abstract<SensorState>(state_index);
-    const bool frame_due = s.tick % BioTacFrame::kPacPerFrame == 0;
-    if (pressure_port_ >= 0) {
-      s.pressure_only.fluid_pressure = EvalVectorInput(c, pressure_port_)[0];
-      s.model.SamplePressure(c.time(), s.pressure_only);
-      if (frame_due) s.model.MakeFrame(c.time(), EvalAbstractInput<SkinState>(c, skin_port_), &s.frame);
-    } else {
-      const SkinState& skin = EvalAbstractInput<SkinState>(c, skin_port_);
-      s.model.SamplePressure(c.time(), skin);
-      if (frame_due) s.model.MakeFrame(c.time(), skin, &s.frame);
+  if (pressure_knot_rate_hz != 0.0) {
+    const double per_frame_knots = pressure_knot_rate_hz / 100.0;
+    const int k = static_cast<int>(std::lround(per_frame_knots));
+    if (!fluid_pressure_input || !(std::abs(per_frame_knots - k) < 1e-9) || k < 1 || k > kMaxKnotsPerFrame) {
+      throw std::invalid_argument(fmt::format(
+          "BioTacSensor: pressure_knot_rate_hz = {} must be 0 or a multiple of the 100 Hz frame rate up to {} Hz, "
+          "and needs fluid_pressure_input",
+          pressure_knot_rate_hz, 100 * kMaxKnotsPerFrame));
     }
-    ++s.tick;
-  });
+    pressure_rate_port_ = DeclareVectorInputPort("fluid_pressure_rate", 1);
+    const double pac_dt = pac_period;
+    DeclarePeriodicDiscreteUpdate(1.0 / pressure_knot_rate_hz, 0.0, [this, state_index, k, pac_dt](
+                                                                        const LeafContext& c, State& next) {
+      SensorState& s = next.abstract<SensorState>(state_index);
+      const double t = c.time();
+      const double P = EvalVectorInput(c, pressure_port_)[0], dP = EvalVectorInput(c, pressure_rate_port_)[0];
+      s.knot_t[s.knots] = t;
+      s.knot_p[s.knots] = P;
+      s.knot_dp[s.knots] = dP;
+      ++s.knots;
+      if (s.tick == 0) {  // the first frame, at t = 0: one PAC sample
+        s.pressure_only.fluid_pressure = P;
+        s.model.SamplePressure(t, s.pressure_only);
+      } else if (s.knots == k + 1) {
+        // The 22 samples after the last frame's instant, by cubic Hermite interpolation on the knots.
+        const double t0 = s.knot_t[0];
+        for (int i = 1; i <= BioTacFrame::kPacPerFrame; ++i) {
+          const double ti = t0 + i * pac_dt;
+          const int j = std::clamp(static_cast<int>((ti - t0) / (s.knot_t[1] - t0)), 0, k - 1);
+          const double h = s.knot_t[j + 1] - s.knot_t[j], u = (ti - s.knot_t[j]) / h;
+          const double u2 = u * u, u3 = u2 * u;
+          s.pressure_only.fluid_pressure = (2 * u3 - 3 * u2 + 1) * s.knot_p[j] + (u3 - 2 * u2 + u) * h * s.knot_dp[j] +
+                                           (-2 * u3 + 3 * u2) * s.knot_p[j + 1] + (u3 - u2) * h * s.knot_dp[j + 1];
+          s.model.SamplePressure(ti, s.pressure_only);
+        }
+      } else {
+        return;  // a knot between frames
+      }
+      s.model.MakeFrame(t, EvalAbstractInput<SkinState>(c, skin_port_), &s.frame);
+      s.tick += s.tick == 0 ? 1 : BioTacFrame::kPacPerFrame;
+      s.knot_t[0] = t;
+      s.knot_p[0] = P;
+      s.knot_dp[0] = dP;
+      s.knots = 1;
+    });
+  } else {
+    DeclarePeriodicDiscreteUpdate(pac_period, 0.0, [this, state_index](const LeafContext& c, State& next) {
+      SensorState& s = next.abstract<SensorState>(state_index);
+      const bool frame_due = s.tick % BioTacFrame::kPacPerFrame == 0;
+      if (pressure_port_ >= 0) {
+        s.pressure_only.fluid_pressure = EvalVectorInput(c, pressure_port_)[0];
+        s.model.SamplePressure(c.time(), s.pressure_only);
+        if (frame_due) s.model.MakeFrame(c.time(), EvalAbstractInput<SkinState>(c, skin_port_), &s.frame);
+      } else {
+        const SkinState& skin = EvalAbstractInput<SkinState>(c, skin_port_);
+        s.model.SamplePressure(c.time(), skin);
+        if (frame_due) s.model.MakeFrame(c.time(), skin, &s.frame);
+      }
+      ++s.tick;
+    });
+  }
   frame_port_ = DeclareAbstractOutputPort<BioTacFrame>(
       "frame", BioTacFrame{},
       [state_index](const LeafContext& c, BioTacFrame* out) {
         *out = c.abstract_state<SensorState>(state_index).frame;
       },
       Dependencies::StateOnly());
+}
+
+InputPort BioTacSensor::fluid_pressure_rate() const {
+  if (pressure_rate_port_ < 0)
+    throw std::logic_error(
+        "BioTacSensor: this block has no fluid_pressure_rate input (construct it with pressure_knot_rate_hz > 0)");
+  return input(pressure_rate_port_);
 }
 
 InputPort BioTacSensor::fluid_pressure() const {

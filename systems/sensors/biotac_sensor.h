@@ -1,6 +1,7 @@
 #pragma once
 // The BioTac sensor as a block: the plant's skin state in, 100 Hz BioTac frames out.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -30,14 +31,30 @@ namespace palpate {
 /// read; skin_state is then read only at the 100 Hz frames. A plant whose per-patch skin state is expensive (a fine
 /// sensor mesh over a coarser mechanics mesh, WamBioTacPlantConfig::dynamics_patches) computes it 22 times less
 /// often that way.
+///
+/// Pressure knots (pressure_knot_rate_hz > 0, with fluid_pressure_input): a third input, fluid_pressure_rate (Pa/s),
+/// and the update runs at the knot rate (a multiple of 100 Hz, e.g. 500) instead of 2200 Hz. Each update reads the
+/// pressure and its rate (a knot); at each frame the 22 PAC samples of the last 10 ms, at the same instants as
+/// without knots, are the cubic Hermite interpolant of the knots. A simulated plant then solves its contact at the
+/// knots only, which at 500 Hz are the controller's ticks where it is solved anyway, instead of 2200 times a second
+/// at states its integrator interpolates. The interpolant has the same order as that state interpolation (the
+/// integrators' dense output is cubic Hermite too) over 2 ms: for a 150 Hz pressure oscillation it is within about
+/// 3% (sensors/biotac_sensor_test.cc).
 class BioTacSensor final : public LeafSystem {
  public:
+  /// Most knots per frame (pressure_knot_rate_hz up to 1600 Hz).
+  static constexpr int kMaxKnotsPerFrame = 16;
+
+  /// Throws std::invalid_argument for a knot rate that is not a multiple of 100 Hz up to 1600 Hz or not 0, or
+  /// knots without fluid_pressure_input.
   explicit BioTacSensor(const BioTacSensorModelConfig& config = {}, std::shared_ptr<const SkinMesh> mesh = nullptr,
-                        bool fluid_pressure_input = false);
+                        bool fluid_pressure_input = false, double pressure_knot_rate_hz = 0.0);
 
   InputPort skin_state() const { return input(skin_port_); }
   /// Only with fluid_pressure_input (throws std::logic_error otherwise).
   InputPort fluid_pressure() const;
+  /// Only with pressure knots (throws std::logic_error otherwise).
+  InputPort fluid_pressure_rate() const;
   OutputPort frame() const { return output(frame_port_); }
   const BioTacSensorModelConfig& config() const { return config_; }
 
@@ -47,11 +64,14 @@ class BioTacSensor final : public LeafSystem {
     BioTacFrame frame;
     std::int64_t tick = 0;  ///< PAC samples taken
     SkinState pressure_only;  ///< the fluid_pressure input as a SkinState (no per-patch data), for PAC samples
+    /// Pressure knots since the last frame: time (s), pressure (Pa), rate (Pa/s); [0] is the last frame's.
+    std::array<double, kMaxKnotsPerFrame + 1> knot_t{}, knot_p{}, knot_dp{};
+    int knots = 0;  ///< knots held
   };
 
  private:
   BioTacSensorModelConfig config_;
-  int skin_port_ = -1, pressure_port_ = -1, frame_port_ = -1;
+  int skin_port_ = -1, pressure_port_ = -1, pressure_rate_port_ = -1, frame_port_ = -1;
 };
 
 }  // namespace palpate

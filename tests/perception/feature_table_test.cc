@@ -55,6 +55,24 @@ TEST_F(FeatureTableTest, ReadsOkRowsAndFeatureColumnsOnly) {
   EXPECT_EQ(t.Column("hold_normal_force_true_N"), -1);  // ground truth never becomes a feature column
 }
 
+// The object column is optional: read where the sweep wrote it (`--objects`), "slab" where a file has none.
+TEST_F(FeatureTableTest, ReadsTheObjectColumnAndItsShape) {
+  const std::string path = Write({"a,ok,aluminum,68900,10" + Features(1.0), "b,ok,cork,20,10" + Features(2.0)});
+  EXPECT_EQ(ReadFeatureTable(path).object, (std::vector<std::string>{"slab", "slab"}));
+  std::string header = "run_id,status,material,modulus_MPa,object";
+  for (const auto& n : PressFeatures::Names()) header += "," + n;
+  {
+    std::ofstream f(dir_ / "results.csv");
+    f << header << "\n" << "a,ok,aluminum,68900,sphere:20" << Features(1.0) << "\n"
+      << "b,ok,cork,20,cylinder:35" << Features(2.0) << "\n";
+  }
+  const FeatureTable t = ReadFeatureTable(path);
+  EXPECT_EQ(t.object, (std::vector<std::string>{"sphere:20", "cylinder:35"}));
+  EXPECT_EQ(ObjectShape(t.object[0]), "sphere");
+  EXPECT_EQ(ObjectShape(t.object[1]), "cylinder");
+  EXPECT_EQ(ObjectShape("slab"), "slab");
+}
+
 TEST_F(FeatureTableTest, ErrorsNameFileLineAndColumn) {
   auto message = [](const std::string& path) {
     try {

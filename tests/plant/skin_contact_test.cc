@@ -277,6 +277,50 @@ TEST(SkinContactTest, JointNewtonAgreesWithTheNestedSolveAlongAPress) {
   }
 }
 
+// The fluid pressure's rate (what BioTacSensor's pressure knots interpolate with) against central differences of
+// P along the same motion, on every material, tilted so that the contact edge sweeps over patches: moving along the
+// object's normal (where it is exact to first order) and along a twist with rotation (where the obliquity's rate,
+// which it neglects, enters).
+TEST(SkinContactTest, FluidPressureRateMatchesTheChangeOfPressure) {
+  const auto mesh = BioTacCoreGeometry().MakeSkinMesh();
+  const SkinContact contact(mesh);
+  SkinState skin;
+  skin.Resize(mesh);
+  Eigen::Isometry3d X0 = Eigen::Isometry3d::Identity();
+  X0.linear() = Eigen::AngleAxisd(kPi / 6 + 0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  auto advanced = [](const Eigen::Isometry3d& X, const Vector6d& V, double dt) {
+    Eigen::Isometry3d out = X;
+    const Eigen::Vector3d w = V.head<3>() * dt;
+    if (w.norm() > 0) out.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * X.linear();
+    out.translation() = X.translation() + V.tail<3>() * dt;  // B's origin moves with v
+    return out;
+  };
+  Vector6d along_normal = Vector6d::Zero(), twist = Vector6d::Zero();
+  along_normal(5) = -5e-3;  // 5 mm/s into the slab
+  twist << 0.05, -0.08, 0.0, 1e-3, 0.5e-3, -4e-3;
+  for (const char* name : {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo", "polyurethane_30oo"}) {
+    const CompliantSlab slab(MaterialByName(name));
+    for (double depth : {1.5e-3, 4e-3}) {
+      Eigen::Isometry3d X = X0;
+      X.translation() = Eigen::Vector3d(0, 0, 6.5e-3 - depth);
+      for (const Vector6d& V : {along_normal, twist}) {
+        SkinContactWorkspace ws = contact.MakeWorkspace();
+        SkinContactResult r, r_plus, r_minus;
+        const double dt = 1e-4;
+        contact.Evaluate(advanced(X, V, dt), V, slab, Eigen::Vector3d::Zero(), &ws, &skin, &r_plus);
+        contact.Evaluate(advanced(X, V, -dt), V, slab, Eigen::Vector3d::Zero(), &ws, &skin, &r_minus);
+        contact.Evaluate(X, V, slab, Eigen::Vector3d::Zero(), &ws, &skin, &r);
+        const double fd = (r_plus.fluid_pressure - r_minus.fluid_pressure) / (2 * dt);
+        ASSERT_GT(r.fluid_pressure, 100.0) << name;
+        const double tol = (&V == &along_normal ? 0.002 : 0.03) * std::abs(fd) + 1.0;
+        EXPECT_NEAR(r.fluid_pressure_rate, fd, tol) << name << " depth " << depth;
+        std::printf("%-18s depth %.1f mm %s: dP/dt %.4g Pa/s, central difference %.4g\n", name, depth * 1e3,
+                    V(0) == 0 ? "normal" : "twist ", r.fluid_pressure_rate, fd);
+      }
+    }
+  }
+}
+
 TEST(SkinContactTest, ThrowsOnUnsizedStateAndBadOptions) {
   const auto mesh = FlatPunchMesh(2, 1e-3);
   SkinContactOptions bad;

@@ -1,5 +1,6 @@
 #include "systems/sensors/biotac_sensor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -128,6 +129,91 @@ TEST(BioTacSensorTest, StepsAllocateNothing) {
     rig.context->EvalVectorOutput(rig.force_P_out);
   }
   EXPECT_EQ(counter.count(), 0);
+}
+
+// Pressure knots: a sensor that reads the fluid pressure and its rate at 500 Hz and interpolates its 2200 Hz PAC
+// samples against one that reads the pressure at every sample, both of the same seed (the same noise), on a
+// pressure ramp with a 150 Hz oscillation (the arm's drive modes are near it). Events run in time order at the union
+// of both sensors' instants, as the Simulator runs them.
+TEST(BioTacSensorTest, PressureKnotsReproduceThePacSamples) {
+  const test::SyntheticSkin synthetic = test::MakeSyntheticSkin();
+  const double A = 200.0, w = 2 * 3.14159265358979 * 150.0;  // Pa, rad/s
+  auto P = [&](double t) { return 2000.0 + 3e4 * t + A * std::sin(w * t); };
+  auto dP = [&](double t) { return 3e4 + A * w * std::cos(w * t); };
+  struct Run {
+    std::unique_ptr<Diagram> diagram;
+    std::unique_ptr<Context> context;
+    int skin_in = -1, p_in = -1, dp_in = -1, frame_out = -1;
+  };
+  auto make = [&](double knot_rate) {
+    Run r;
+    DiagramBuilder builder;
+    BioTacSensorModelConfig model;
+    model.seed = 5;
+    auto& sensor = builder.AddSystem<BioTacSensor>("biotac", model, synthetic.mesh, true, knot_rate);
+    r.skin_in = builder.ExportInput(sensor.skin_state(), "skin_state");
+    r.p_in = builder.ExportInput(sensor.fluid_pressure(), "fluid_pressure");
+    if (knot_rate > 0) r.dp_in = builder.ExportInput(sensor.fluid_pressure_rate(), "fluid_pressure_rate");
+    r.frame_out = builder.ExportOutput(sensor.frame(), "frame");
+    r.diagram = builder.Build("sensing");
+    r.context = r.diagram->CreateDefaultContext();
+    r.context->FixInputPort(r.skin_in, test::RestingState(synthetic));
+    return r;
+  };
+  // Runs every periodic event of `r` due at t (the events of a sensor are at multiples of their periods).
+  auto step = [](Run& r, double t, bool with_rate, double p, double dp) {
+    const CompiledModel& m = r.context->model();
+    std::vector<EventRef> due;
+    for (const EventRef& e : m.periodic_events) {
+      const double period = m.leaves[e.leaf].system->events()[e.event].period;
+      if (std::abs(std::round(t / period) * period - t) < 1e-9) due.push_back(e);
+    }
+    Eigen::VectorXd v(1);
+    v[0] = p;
+    r.context->FixInputPort(r.p_in, v);
+    if (with_rate) {
+      v[0] = dp;
+      r.context->FixInputPort(r.dp_in, v);
+    }
+    r.context->SetTime(t);
+    if (!due.empty()) r.context->RunUpdates(due.data(), static_cast<int>(due.size()));
+  };
+  Run direct = make(0.0), knots = make(500.0), no_rate = make(500.0);
+  EXPECT_THROW(BioTacSensor(BioTacSensorModelConfig{}, synthetic.mesh, true, 450.0), std::invalid_argument);
+  EXPECT_THROW(BioTacSensor(BioTacSensorModelConfig{}, synthetic.mesh, false, 500.0), std::invalid_argument);
+  // The instants: k / 2200 and n / 500 s, merged.
+  std::vector<double> times;
+  for (int k = 0; k <= 2200; ++k) times.push_back(k / 2200.0);
+  for (int n = 0; n <= 500; ++n) times.push_back(n / 500.0);
+  std::sort(times.begin(), times.end());
+  double worst = 0.0, worst_no_rate = 0.0, sum = 0.0;
+  int compared = 0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
+    if (i > 0 && t - times[i - 1] < 1e-12) continue;
+    step(direct, t, false, P(t), dP(t));
+    step(knots, t, true, P(t), dP(t));
+    step(no_rate, t, true, P(t), 0.0);  // knots with a wrong (zero) rate: the interpolant needs the rate
+    if (std::abs(std::round(t * 100) - t * 100) > 1e-9 || t < 0.05) continue;  // at frames, after the filters settle
+    const BioTacFrame& a = direct.context->EvalOutput<BioTacFrame>(direct.frame_out);
+    const BioTacFrame& b = knots.context->EvalOutput<BioTacFrame>(knots.frame_out);
+    const BioTacFrame& c = no_rate.context->EvalOutput<BioTacFrame>(no_rate.frame_out);
+    ASSERT_EQ(a.sequence, b.sequence);
+    EXPECT_EQ(a.pdc, b.pdc);
+    for (int j = 0; j < BioTacFrame::kPacPerFrame; ++j) {
+      const double d = std::abs(double(a.pac[j]) - double(b.pac[j]));
+      worst = std::max(worst, d);
+      worst_no_rate = std::max(worst_no_rate, std::abs(double(a.pac[j]) - double(c.pac[j])));
+      sum += d;
+      ++compared;
+    }
+  }
+  const double amplitude_counts = 2.7 * A;  // pac_counts_per_pa times the oscillation, before the filters
+  std::printf("PAC counts: oscillation %.0f, knots differ by at most %.0f (mean %.2f), knots without the rate by %.0f\n",
+              amplitude_counts, worst, sum / compared, worst_no_rate);
+  EXPECT_GT(compared, 2000);
+  EXPECT_LE(worst, 0.05 * amplitude_counts);
+  EXPECT_GT(worst_no_rate, 3 * worst);
 }
 
 TEST(BioTacSensorTest, PortsAreTyped) {
