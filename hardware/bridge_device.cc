@@ -6,7 +6,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -34,12 +36,26 @@ long ReceivePacket(int fd, std::uint8_t* buf, std::size_t cap, double timeout_s)
   return static_cast<long>(n);
 }
 
+// Waits on sem until the CLOCK_MONOTONIC time t (s); true if it was posted.
+bool WaitPostedUntil(sem_t* sem, double t) noexcept {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t);
+  ts.tv_nsec = std::min(999999999L, static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9));
+  int r;
+  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
+  }
+  return r == 0;
+}
+
 }  // namespace
 
 BridgeDevice::BridgeDevice(BridgeDeviceOptions options) : options_(std::move(options)) {
   if (options_.num_joints < 1 || options_.num_joints > bridge::kMaxJoints)
     throw std::invalid_argument(fmt::format("BridgeDevice: num_joints = {}; the protocol carries 1..{} joints",
                                             options_.num_joints, bridge::kMaxJoints));
+  if (options_.lockstep && !(options_.lockstep_arm_timeout_s > 0.0))
+    throw std::invalid_argument("BridgeDevice: lockstep_arm_timeout_s must be positive");
+  sem_init(&arm_posted_, 0, 0);
 }
 
 BridgeDevice::BridgeDevice(int connected_fd, BridgeDeviceOptions options) : BridgeDevice(std::move(options)) {
@@ -50,6 +66,7 @@ BridgeDevice::BridgeDevice(int connected_fd, BridgeDeviceOptions options) : Brid
 BridgeDevice::~BridgeDevice() {
   Deactivate();
   if (fd_ >= 0) close(fd_);
+  sem_destroy(&arm_posted_);
 }
 
 std::string BridgeDevice::name() const {
@@ -58,7 +75,10 @@ std::string BridgeDevice::name() const {
 
 const char* BridgeDevice::fault() const noexcept { return fault_.triggered() ? fault_.detail_c_str() : nullptr; }
 
-void BridgeDevice::Fail(const char* message) noexcept { fault_.Trigger(StopReason::kDeviceFault, message); }
+void BridgeDevice::Fail(const char* message) noexcept {
+  fault_.Trigger(StopReason::kDeviceFault, message);
+  sem_post(&arm_posted_);  // wake a lockstep ReadArm at once
+}
 
 void BridgeDevice::Configure() {
   fault_.Reset();
@@ -67,6 +87,10 @@ void BridgeDevice::Configure() {
   rx_sequence_ = 0;
   tx_sequence_.store(0);
   stop_sent_.store(false);
+  while (sem_trywait(&arm_posted_) == 0) {
+  }
+  arm_count_ = consumed_count_ = waits_ = 0;
+  max_wait_s_ = read_t_ = read_age_s_ = 0.0;
   if (owns_path_connection_) {
     if (fd_ >= 0) close(fd_);
     fd_ = socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
@@ -124,6 +148,21 @@ void BridgeDevice::Configure() {
     throw std::runtime_error(fmt::format("BridgeDevice: the driver has {} joints, we expect {}", ack.num_joints,
                                          options_.num_joints));
   frame_period_s_ = ack.frame_period_s > 0 ? ack.frame_period_s : 0.01;
+  driver_arm_period_s_ = ack.arm_period_s;
+  driver_lockstep_ = (ack.flags & bridge::kHelloAckLockstep) != 0;
+  if (driver_lockstep_ && !options_.lockstep)
+    throw std::runtime_error(fmt::format("BridgeDevice: the driver '{}' runs its world in lockstep (one arm period "
+                                         "per torque command) but this client runs in real time: run the client in "
+                                         "lockstep too (`palpate deploy --lockstep`)",
+                                         driver_name_));
+  if (!driver_lockstep_ && options_.lockstep)
+    throw std::runtime_error(fmt::format("BridgeDevice: lockstep asked for, but the driver '{}' runs in real time "
+                                         "(its hello_ack has no lockstep flag; `palpate emulator --lockstep` does)",
+                                         driver_name_));
+  if (driver_lockstep_ && std::abs(ack.arm_period_s - options_.period_s) > 1e-9)
+    throw std::runtime_error(fmt::format("BridgeDevice: in lockstep the tick period ({} ms) must equal the driver's "
+                                         "arm period ({} ms): the world advances one arm period per tick",
+                                         options_.period_s * 1e3, ack.arm_period_s * 1e3));
   set_state(DeviceState::kConfigured);
 }
 
@@ -194,7 +233,7 @@ void BridgeDevice::ReceiveLoop() noexcept {
     const double now = MonotonicS();
     switch (static_cast<bridge::RecordType>(h.type)) {
       case bridge::RecordType::kArmState: {
-        ArmSnapshot s{bridge::PayloadOf<bridge::ArmStatePayload>(buf), now};
+        ArmSnapshot s{bridge::PayloadOf<bridge::ArmStatePayload>(buf), now, arm_count_ + 1};
         if (static_cast<int>(s.state.num_joints) != options_.num_joints) {
           std::snprintf(text, sizeof(text), "arm state with %u joints, expected %d", s.state.num_joints,
                         options_.num_joints);
@@ -202,6 +241,8 @@ void BridgeDevice::ReceiveLoop() noexcept {
           return;
         }
         arm_.Write(s);
+        ++arm_count_;
+        sem_post(&arm_posted_);
         if (s.state.fault != 0) {
           std::snprintf(text, sizeof(text), "the driver reports an arm fault (code %u)", s.state.fault);
           Fail(text);
@@ -255,12 +296,49 @@ bool BridgeDevice::Send(bridge::RecordType type, const void* payload, std::size_
 bool BridgeDevice::ReadArm(ArmReading* out) noexcept {
   if (fault_.triggered()) return false;
   ArmSnapshot s;
-  if (!arm_.Read(&s)) {
+  if (options_.lockstep) {
+    // The state answering the previous tick's command: wait for it as long as a slow world step may take.
+    const double t0 = MonotonicS();
+    const double deadline = t0 + options_.lockstep_arm_timeout_s;
+    bool waited = false;
+    for (;;) {
+      while (sem_trywait(&arm_posted_) == 0) {
+      }
+      if (arm_.Read(&s) && s.count > consumed_count_) break;
+      if (fault_.triggered()) return false;
+      if (MonotonicS() >= deadline) {
+        char text[160];
+        std::snprintf(text, sizeof(text),
+                      "lockstep: no new arm state from the driver for %.0f ms (timeout %.0f ms): the driver's world "
+                      "is stuck or the driver is gone",
+                      (MonotonicS() - t0) * 1e3, options_.lockstep_arm_timeout_s * 1e3);
+        Fail(text);
+        return false;
+      }
+      waited = true;
+      WaitPostedUntil(&arm_posted_, deadline);
+    }
+    if (waited) {
+      ++waits_;
+      max_wait_s_ = std::max(max_wait_s_, MonotonicS() - t0);
+    }
+    if (s.count != consumed_count_ + 1) {
+      // More than one state per command: the driver is not in lockstep after all.
+      char text[128];
+      std::snprintf(text, sizeof(text), "lockstep: %lld arm states arrived for one torque command",
+                    static_cast<long long>(s.count - consumed_count_));
+      Fail(text);
+      return false;
+    }
+    consumed_count_ = s.count;
+  } else if (!arm_.Read(&s)) {
     Fail("no arm state from the driver yet");
     return false;
   }
   const double age = MonotonicS() - s.received_s;
-  if (age > options_.arm_timeout_s) {
+  read_t_ = s.state.t;
+  read_age_s_ = age;
+  if (!options_.lockstep && age > options_.arm_timeout_s) {
     char text[128];
     std::snprintf(text, sizeof(text), "no arm state from the driver for %.1f ms (timeout %.1f ms)", age * 1e3,
                   options_.arm_timeout_s * 1e3);
@@ -289,6 +367,11 @@ void BridgeDevice::SafeStop(const char* reason) noexcept {
   bridge::StopPayload p{};
   std::snprintf(p.reason, sizeof(p.reason), "%s", reason ? reason : "stop");
   Send(bridge::RecordType::kStop, &p, sizeof(p));
+}
+
+void BridgeDevice::FillTraceRow(double* out) const noexcept {
+  out[0] = read_t_;
+  out[1] = read_age_s_ * 1e3;
 }
 
 bool BridgeDevice::ReadFrame(TactileReading* out) noexcept {

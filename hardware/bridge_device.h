@@ -7,6 +7,20 @@
 // non-blocking sends, so neither blocks the loop. Anything wrong on the wire (malformed record, bad CRC, wrong
 // magic or version, out-of-order sequence, the driver's kFault, the socket closing because the driver died, no
 // arm state within arm_timeout_s) becomes fault() with a message: the executor then stops safely.
+//
+// Lockstep (options.lockstep; the driver must say so in its hello_ack, bridge_protocol.h): the driver's world
+// advances one arm period per torque command, so there is no wall-clock rate to hold it to. ReadArm then waits
+// for the arm state that answers the previous command (the receiver thread posts a semaphore), for up to
+// lockstep_arm_timeout_s of wall time: a slow world step is not a fault, a dead or stuck driver still is (and a
+// closed socket wakes the wait at once). Every tick thus reads a new state of the next world period, and the
+// executor's tick time is the world's time (run it with OverrunPolicy::kCatchUp). Both sides must agree: a
+// lockstep client refuses a real-time driver and a real-time client a lockstep driver (Configure throws), and in
+// lockstep the driver's arm period must equal the client's tick period.
+//
+// Also a TraceSource: drv_t_s (the driver's time stamp of the arm state the tick read: the key to the driver's
+// own records, e.g. `palpate emulator --truth-csv`) and drv_age_ms (how long before the read it arrived).
+
+#include <semaphore.h>
 
 #include <atomic>
 #include <cstdint>
@@ -18,6 +32,7 @@
 #include "hardware/seqlock.h"
 #include "hardware/stop_reason.h"
 #include "hardware/tactile_device.h"
+#include "hardware/trace_source.h"
 
 namespace palpate {
 
@@ -26,10 +41,16 @@ struct BridgeDeviceOptions {
   int num_joints = 7;
   double period_s = 0.002;        ///< the executor's tick period, told to the driver in the hello
   double connect_timeout_s = 2.0; ///< connect + handshake + first arm state
-  double arm_timeout_s = 0.02;    ///< no arm state for this long: a fault
+  double arm_timeout_s = 0.02;    ///< no arm state for this long: a fault (real time)
+  /// The world advances one arm period per command (the driver must run in lockstep too; see above).
+  bool lockstep = false;
+  /// Lockstep: the longest wall time one world period (the driver's step plus the round trip) may take before it
+  /// is a fault. Well above a slow step (a soft object's contact onset: 5-15 ms on a 2-core VM) and below the
+  /// executor's lockstep watchdog (2 s in `palpate deploy`), so a dead driver's reason is the bridge's.
+  double lockstep_arm_timeout_s = 1.0;
 };
 
-class BridgeDevice final : public ArmDevice, public TactileDevice {
+class BridgeDevice final : public ArmDevice, public TactileDevice, public TraceSource {
  public:
   explicit BridgeDevice(BridgeDeviceOptions options);
   /// Over an already-connected SOCK_SEQPACKET socket (a socketpair in tests); takes ownership of fd.
@@ -54,11 +75,22 @@ class BridgeDevice final : public ArmDevice, public TactileDevice {
 
   std::int64_t records_received() const { return received_.load(); }
   const std::string& driver_name() const { return driver_name_; }
+  /// What the driver's hello_ack said (after Configure).
+  bool driver_lockstep() const { return driver_lockstep_; }
+  double driver_arm_period() const { return driver_arm_period_s_; }
+  /// Ticks whose ReadArm waited for the driver's state (lockstep), and the longest such wait (s).
+  std::int64_t lockstep_waits() const { return waits_; }
+  double lockstep_max_wait_s() const { return max_wait_s_; }
+
+  /// TraceSource: drv_t_s, drv_age_ms.
+  std::vector<std::string> trace_columns() const override { return {"drv_t_s", "drv_age_ms"}; }
+  void FillTraceRow(double* out) const noexcept override;
 
  private:
   struct ArmSnapshot {
     bridge::ArmStatePayload state;
     double received_s;
+    std::int64_t count;  // arm states received before and including this one
   };
   struct FrameSnapshot {
     BioTacFrame frame;
@@ -83,6 +115,14 @@ class BridgeDevice final : public ArmDevice, public TactileDevice {
   std::atomic<std::int64_t> received_{0};
   std::atomic<bool> stop_sent_{false};
   int send_again_ = 0;
+  bool driver_lockstep_ = false;
+  double driver_arm_period_s_ = 0.0;
+  sem_t arm_posted_;                 // posted per arm state and on a fault: lockstep ReadArm waits on it
+  std::int64_t arm_count_ = 0;       // receiver thread: arm states received
+  std::int64_t consumed_count_ = 0;  // real-time thread: the count of the state the last ReadArm returned
+  std::int64_t waits_ = 0;
+  double max_wait_s_ = 0.0;
+  double read_t_ = 0.0, read_age_s_ = 0.0;  // the last ReadArm's state: its time stamp and age (trace)
 };
 
 }  // namespace palpate

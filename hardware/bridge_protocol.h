@@ -10,7 +10,8 @@
 // Record. Every record is, with no padding between the parts:
 //     RecordHeader (16 bytes) | payload (fixed size for each type, below) | crc32 (uint32)
 //   magic          uint32  kBridgeMagic 0x50414C50 ("PLAP" read as bytes in memory order P L A P, little-endian)
-//   version        uint16  kBridgeVersion (1)
+//   version        uint16  kBridgeVersion (2; version 1 had no flags in kHelloAck: a version 1 peer's records are
+//                          "unsupported protocol version" here, as ours are there)
 //   type           uint16  RecordType
 //   sequence       uint32  per direction: the first record a side sends has sequence 1, each next one +1
 //   payload_bytes  uint32  sizeof the type's payload (below); anything else is malformed
@@ -21,7 +22,7 @@
 //
 // Handshake and session.
 //   client -> driver   kHello        {protocol version, num_joints, the client's tick period, pid}
-//   driver -> client   kHelloAck     {accepted, num_joints, frame period, arm state period, driver name}
+//   driver -> client   kHelloAck     {accepted, num_joints, frame period, arm state period, driver name, flags}
 //   driver -> client   kArmState     every arm period (e.g. 2 ms): t, drive-side q and qdot
 //   driver -> client   kBioTacFrame  every frame (10 ms at 100 Hz): the raw frame
 //   client -> driver   kTorqueCommand every client tick: joint torques (N m) to apply until the next one
@@ -30,6 +31,18 @@
 // A driver that gets no torque command for a few of its own periods should hold position on its own: the client
 // may be dead. A client that gets no arm state for its arm timeout (default 20 ms), or that sees the socket
 // close, stops safely.
+//
+// Lockstep (kHelloAckLockstep in kHelloAck.flags; only an emulated world can offer it, e.g. `palpate emulator
+// --lockstep` on a machine too slow to simulate the contact in real time). The driver's world then advances only
+// on commands, not with the wall clock: after the handshake the driver sends the state of its first arm period,
+// and then, for every kTorqueCommand it receives, applies it for one arm period, advances its world by that period
+// and sends that period's kBioTacFrame (if the sensor produced one) and then its kArmState. Exactly one arm state
+// per torque command, the frame before the arm state of the same world time. The client must run in lockstep too
+// (a real-time client must refuse a lockstep driver, a lockstep client a real-time one): it waits for the next arm
+// state at each tick, with a timeout long enough for a slow world step (a second, not 20 ms), and its tick period
+// must equal the arm period. Timing in lockstep is the world's time: the client's stale-frame check counts ticks
+// (world periods), not wall milliseconds. A lockstep driver that waits for a command longer than its own limit
+// (seconds) ends the session with the arm holding its position.
 
 #include <cstddef>
 #include <cstdint>
@@ -40,7 +53,7 @@
 namespace palpate::bridge {
 
 constexpr std::uint32_t kBridgeMagic = 0x50414C50u;
-constexpr std::uint16_t kBridgeVersion = 1;
+constexpr std::uint16_t kBridgeVersion = 2;
 constexpr int kMaxJoints = 7;
 
 enum class RecordType : std::uint16_t {
@@ -69,12 +82,16 @@ struct HelloPayload {  // 24 bytes
   std::uint32_t client_pid;
   std::uint32_t reserved;
 };
-struct HelloAckPayload {  // 56 bytes
+/// kHelloAck.flags: the driver's world runs in lockstep with the torque commands (see Lockstep above).
+constexpr std::uint32_t kHelloAckLockstep = 1u;
+struct HelloAckPayload {  // 64 bytes
   std::uint32_t accepted;  // 1: accepted; 0: refused (driver_name then says why)
   std::uint32_t num_joints;
   double frame_period_s;
   double arm_period_s;
   char driver_name[32];  // NUL-terminated
+  std::uint32_t flags;     // kHelloAckLockstep, or 0 (real time); other bits are 0
+  std::uint32_t reserved;  // 0
 };
 struct ArmStatePayload {  // 128 bytes
   double t;               // driver clock (s)
@@ -105,7 +122,7 @@ struct StopPayload {  // 64 bytes
 struct FaultPayload {  // 96 bytes
   char message[96];    // NUL-terminated
 };
-static_assert(sizeof(HelloPayload) == 24 && sizeof(HelloAckPayload) == 56 && sizeof(ArmStatePayload) == 128 &&
+static_assert(sizeof(HelloPayload) == 24 && sizeof(HelloAckPayload) == 64 && sizeof(ArmStatePayload) == 128 &&
                   sizeof(BioTacFramePayload) == 104 && sizeof(TorqueCommandPayload) == 72 &&
                   sizeof(StopPayload) == 64 && sizeof(FaultPayload) == 96,
               "bridge payloads have the documented sizes (no implicit padding)");

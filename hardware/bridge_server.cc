@@ -102,6 +102,7 @@ void BridgeServer::Handshake(double timeout_s) {
   ack.num_joints = static_cast<std::uint32_t>(options_.num_joints);
   ack.frame_period_s = options_.frame_period_s;
   ack.arm_period_s = options_.arm_period_s;
+  ack.flags = options_.lockstep ? bridge::kHelloAckLockstep : 0u;
   ack.accepted = static_cast<int>(hello.num_joints) == options_.num_joints ? 1u : 0u;
   std::snprintf(ack.driver_name, sizeof(ack.driver_name), "%s",
                 ack.accepted ? options_.driver_name.c_str() : "joint count differs");

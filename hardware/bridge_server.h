@@ -28,6 +28,9 @@ struct BridgeServerOptions {
   double frame_period_s = 0.01;
   double arm_period_s = 0.002;
   std::string driver_name = "palpate-driver";
+  /// The world advances one arm period per torque command (kHelloAckLockstep: an emulated world only); the
+  /// driver's loop must then keep the lockstep order of bridge_protocol.h.
+  bool lockstep = false;
 };
 
 class BridgeServer {

@@ -17,6 +17,9 @@ palpate_add_test(DIR plant DEPS palpate_plant palpate_analysis orocos-kdl)
 palpate_add_test(DIR hardware DEPS palpate_hardware palpate_hardware_emulated)
 palpate_add_test(DIR diagrams DEPS palpate_diagrams)
 palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_hardware_emulated)
+# bridge_process_test spawns the built `palpate` binary (`palpate emulator` and `palpate deploy` as two processes).
+target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:palpate>")
+add_dependencies(integration_tests palpate)
 
 if(PALPATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -2,6 +2,7 @@
 // driver over the bridge socket) and `palpate emulator` (a stand-in driver: palpate's plant and sensor model served
 // over that socket; the world, object and pose, belongs to the emulator, as it would to the real world).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -30,6 +32,9 @@
 namespace palpate {
 namespace {
 
+// `palpate deploy`'s exit code when the run ended in a safe stop (executor.stop_reason in summary.json).
+constexpr int kSafeStopExitCode = 3;
+
 struct WorldOptions {
   std::string material = "polyurethane_30a";
   std::vector<double> tilt, offset;
@@ -43,6 +48,7 @@ struct DeployOptions {
   double period_ms = 2.0;
   bool lockstep = false;
   double max_lag_ms = EmulatedWamBioTacConfig{}.max_lag_s * 1e3;
+  std::string truth;  ///< bridge: the driver's ground-truth CSV (`palpate emulator --truth-csv`), merged by drv_t_s
   WorldOptions world;
 };
 
@@ -50,6 +56,7 @@ struct EmulatorOptions {
   std::string socket;
   double max_s = 120.0;
   bool lockstep = false;
+  std::string truth_csv;
   WorldOptions world;
 };
 
@@ -71,6 +78,7 @@ std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep
   EmulatedWamBioTacConfig c;
   c.plant = std::make_shared<WamBioTacPlantConfig>(sim.plant->config());
   c.sensor.seed = s.seed;
+  c.pac_knot_rate_hz = s.pac_knot_rate_hz;
   c.simulator.integrator = s.integrator;
   c.simulator.rtol = s.rtol;
   c.simulator.atol = s.atol;
@@ -86,6 +94,49 @@ void AddWorldOptions(CLI::App* cmd, WorldOptions* w) {
   cmd->add_option("--offset-mm", w->offset, "X,Y: the emulated object's offset")->delimiter(',')->expected(2);
   cmd->add_option("--integrator", w->integrator,
                   "the emulated world's integrator (default: the scenario's, as `palpate press` uses)");
+}
+
+// The driver's ground truth (ServeEmulator's truth CSV: drv_t_s and the emulated world's trace columns) merged into
+// the deploy trace row by row, matched on the time stamp of the arm state each tick read (BridgeDevice's drv_t_s
+// column), so that AnalyzeDeployTrace finds the true force and normals as in an emulated run. The driver renames
+// the file into place when its session ends (at our stop record): wait a little for it. Returns what it did.
+nlohmann::json MergeDriverTruth(const std::string& path, double period_s, DeployTrace* trace) {
+  nlohmann::json j = {{"path", path}};
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!std::filesystem::exists(path) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const DeployTrace truth = ReadDeployTrace(path);
+  const std::vector<double>* key = truth.get("drv_t_s");
+  const std::vector<double>* drv = trace->get("drv_t_s");
+  if (truth.rows == 0 || key == nullptr || drv == nullptr) {
+    j["merged"] = false;
+    j["why"] = truth.rows == 0 ? "no truth rows (the driver wrote none, or not within 5 s of our stop)"
+                               : "no drv_t_s column";
+    return j;
+  }
+  const std::vector<double> keys = *key;  // copied: the columns are added to *trace below
+  const std::vector<double> stamps = *drv;
+  std::vector<long> match(trace->rows, -1);
+  long matched = 0;
+  for (std::size_t i = 0; i < trace->rows; ++i) {
+    const auto it = std::lower_bound(keys.begin(), keys.end(), stamps[i] - 0.25 * period_s);
+    if (it != keys.end() && std::abs(*it - stamps[i]) <= 0.25 * period_s) {
+      match[i] = static_cast<long>(it - keys.begin());
+      ++matched;
+    }
+  }
+  for (const auto& [name, values] : truth.columns) {
+    if (name == "drv_t_s") continue;
+    std::vector<double> column(trace->rows, std::nan(""));
+    for (std::size_t i = 0; i < trace->rows; ++i)
+      if (match[i] >= 0) column[i] = values[static_cast<std::size_t>(match[i])];
+    trace->columns[name] = std::move(column);
+  }
+  j["merged"] = true;
+  j["truth_rows"] = truth.rows;
+  j["matched_rows"] = matched;
+  j["trace_rows"] = trace->rows;
+  return j;
 }
 
 int Deploy(const DeployOptions& o) {
@@ -114,6 +165,10 @@ int Deploy(const DeployOptions& o) {
     BridgeDeviceOptions b;
     b.socket_path = o.device.substr(7);
     b.period_s = o.period_ms * 1e-3;
+    // Lockstep: the driver's world advances one period per command, as slowly as it must; each tick waits for its
+    // state for up to a second (a wall-clock arm timeout of 20 ms would call a slow world step a dead driver), and
+    // the stale-frame check counts ticks, which are the world's periods. The handshake checks the driver agrees.
+    b.lockstep = o.lockstep;
     bridge = std::make_unique<BridgeDevice>(b);
     arm = bridge.get();
     tactile = bridge.get();
@@ -133,7 +188,8 @@ int Deploy(const DeployOptions& o) {
     options.overrun_policy = OverrunPolicy::kCatchUp;
     options.watchdog_timeout_s = 2.0;
   }
-  HardwareClockExecutor executor(*diagram, {arm, tactile, &gravity, emulated.get()}, options);
+  TraceSource* trace_source = emulated ? static_cast<TraceSource*>(emulated.get()) : bridge.get();
+  HardwareClockExecutor executor(*diagram, {arm, tactile, &gravity, trace_source}, options);
   fmt::print("palpate deploy: {} at {} ms for {} s{}\n", o.device, o.period_ms, o.duration,
              o.lockstep ? " (lockstep)" : "");
   std::fflush(stdout);
@@ -145,7 +201,9 @@ int Deploy(const DeployOptions& o) {
   j["tilt_deg"] = {s.tilt_deg[0], s.tilt_deg[1]};
   j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
   j["target_force_N"] = s.target_force_N;
-  const DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
+  j["lockstep"] = o.lockstep;
+  DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
+  if (bridge && !o.truth.empty()) j["truth"] = MergeDriverTruth(o.truth, options.period_s, &trace);
   const DeployPress press = AnalyzeDeployTrace(trace, s.target_force_N);
   j["final_phase"] = press.final_phase;
   j["supervisor_stop_reason"] = press.supervisor_stop_reason;
@@ -166,6 +224,15 @@ int Deploy(const DeployOptions& o) {
   j["held_target"] = press.reached_target && press.hold_from == "hold_phase" && !IsFault(stats.stop_reason) &&
                      (!press.has_truth || press.facet_tilt_error_deg < 2.0);
   j["executor"] = stats.ToJson();
+  if (bridge) {
+    j["bridge"] = {{"driver_name", bridge->driver_name()},
+                   {"driver_lockstep", bridge->driver_lockstep()},
+                   {"driver_arm_period_ms", bridge->driver_arm_period() * 1e3},
+                   {"records_received", bridge->records_received()},
+                   {"arm_timeout_ms", (o.lockstep ? BridgeDeviceOptions{}.lockstep_arm_timeout_s : BridgeDeviceOptions{}.arm_timeout_s) * 1e3},
+                   {"lockstep_waits", bridge->lockstep_waits()},
+                   {"lockstep_max_wait_ms", bridge->lockstep_max_wait_s() * 1e3}};
+  }
   if (emulated) {
     const EmulationStats e = emulated->stats();
     j["emulation"] = {{"lockstep", e.lockstep},
@@ -197,21 +264,35 @@ int Deploy(const DeployOptions& o) {
              IsFault(stats.stop_reason) ? " (" + stats.stop_detail + ")" : std::string(), stats.ticks,
              press.final_phase, press.hold_from, press.window_start_s, press.normal_force_est_N, truth, lag,
              press.reached_target ? "REACHED the target" : "MISSED the target", o.out);
-  return 0;
+  // A safe stop (a fault, the watchdog, a limit) is not a normal end: scripts see it in the exit code, after the
+  // trace and the summary are on disk.
+  return IsFault(stats.stop_reason) ? kSafeStopExitCode : 0;
 }
 
 int Emulator(const EmulatorOptions& o) {
   const Scenario s = WorldScenario(o.world);
   auto device = MakeEmulated(s, o.lockstep);
+  // Build the world before the socket exists: a client that connects gets its hello_ack and first arm state
+  // within its connect timeout (2 s), not after the plant's set-up.
+  device->Configure();
   BridgeServerOptions so;
+  so.arm_period_s = device->config().arm_period_s;
+  so.frame_period_s = device->frame_period();
+  so.driver_name = o.lockstep ? "palpate-emulator (lockstep)" : "palpate-emulator";
+  so.lockstep = o.lockstep;
   BridgeServer server(o.socket, so);
-  fmt::print("palpate emulator: {} ({} , tilt {},{} deg) on {}; waiting for a client\n", s.material, s.object,
-             s.tilt_deg[0], s.tilt_deg[1], o.socket);
+  fmt::print("palpate emulator: {} ({}, tilt {},{} deg){} on {}; waiting for a client\n", s.material, s.object,
+             s.tilt_deg[0], s.tilt_deg[1], o.lockstep ? " in lockstep" : "", o.socket);
   std::fflush(stdout);
   server.Accept(60.0);
-  const EmulatorSessionResult r = ServeEmulator(server, *device, o.max_s);
-  fmt::print("palpate emulator: {} ({} arm states, {} frames, {} torque commands)\n", r.end, r.arm_states_sent,
-             r.frames_sent, r.torque_commands);
+  const EmulatorSessionResult r = ServeEmulator(server, *device, o.max_s, o.truth_csv);
+  const EmulationStats e = device->stats();
+  fmt::print("palpate emulator: {} ({} arm states, {} frames, {} torque commands; world {:.3f} s in {} steps, step "
+             "p50/p99/max {:.0f}/{:.0f}/{:.0f} us{}){}\n",
+             r.end, r.arm_states_sent, r.frames_sent, r.torque_commands, e.sim_time_s, e.steps, e.step_compute.p50_us,
+             e.step_compute.p99_us, e.step_compute.max_us,
+             o.lockstep ? "" : fmt::format(", lag max {:.1f} ms", e.max_lag_ms),
+             o.truth_csv.empty() ? "" : fmt::format("; {} truth rows in {}", r.truth_rows, o.truth_csv));
   return 0;
 }
 
@@ -220,13 +301,19 @@ int Emulator(const EmulatorOptions& o) {
 void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   static DeployOptions deploy;
   auto* d = app.add_subcommand("deploy", "run the exploration controller on the hardware-clock executor");
+  d->footer("Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog; executor.stop_reason in "
+            "summary.json says which), 1 on an error before the run.");
   d->add_option("--device", deploy.device, "emulated | bridge:PATH (a driver's Unix-domain socket)");
   d->add_option("--duration", deploy.duration, "seconds to run");
   d->add_option("--out", deploy.out, "output directory (trace.csv, summary.json)")->required();
   d->add_option("--period-ms", deploy.period_ms, "control period (ms), default 2");
   d->add_flag("--lockstep", deploy.lockstep,
-              "emulated: advance the world one period per tick instead of in real time (for machines too slow to "
-              "simulate the contact in real time)");
+              "advance the world one period per tick instead of in real time (for machines too slow to simulate the "
+              "contact in real time); with bridge:PATH the driver must run in lockstep too (`palpate emulator "
+              "--lockstep`)");
+  d->add_option("--truth", deploy.truth,
+                "bridge: the driver's ground-truth CSV (`palpate emulator --truth-csv`), merged into the analysis "
+                "(true force, facet tilt error)");
   d->add_option("--max-lag-ms", deploy.max_lag_ms,
                  "emulated, real time: stop (device_fault) when the emulated world falls this far behind the wall "
                  "clock; <= 0: no limit (the lag is still reported)");
@@ -237,7 +324,11 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   auto* e = app.add_subcommand("emulator", "serve palpate's plant and sensor model as a driver over a socket");
   e->add_option("--socket", emulator.socket, "socket path to create (0600)")->required();
   e->add_option("--max-s", emulator.max_s, "end the session after this many seconds");
-  e->add_flag("--lockstep", emulator.lockstep, "advance the world one arm period per torque command");
+  e->add_flag("--lockstep", emulator.lockstep,
+              "advance the world one arm period per torque command (the client must run `palpate deploy "
+              "--lockstep`)");
+  e->add_option("--truth-csv", emulator.truth_csv,
+                "write the world's ground truth per arm state sent (renamed into place when the session ends)");
   AddWorldOptions(e, &emulator.world);
   registry->Add(e, [] { return Emulator(emulator); });
 }

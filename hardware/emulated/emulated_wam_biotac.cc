@@ -37,10 +37,12 @@ class EmulatedWamBioTac::World {
   explicit World(const EmulatedWamBioTacConfig& c) : hold_model(c.plant->arm) {
     DiagramBuilder b;
     plant = &b.AddSystem<WamBioTacPlant>("plant", *c.plant);
-    // As in the exploration diagram: PAC from the fluid pressure, the (fine) skin state only at the frames.
-    auto& sensor = b.AddSystem<BioTacSensor>("biotac", c.sensor, plant->skin_mesh(), true);
+    // As in the exploration diagram: PAC from the fluid pressure (between knots), the (fine) skin state only at the
+    // frames.
+    auto& sensor = b.AddSystem<BioTacSensor>("biotac", c.sensor, plant->skin_mesh(), true, c.pac_knot_rate_hz);
     b.Connect(plant->skin_state(), sensor.skin_state());
     b.Connect(plant->fluid_pressure(), sensor.fluid_pressure());
+    if (c.pac_knot_rate_hz > 0) b.Connect(plant->fluid_pressure_rate(), sensor.fluid_pressure_rate());
     b.ExportInput(plant->torque(), "torque");
     b.ExportOutput(plant->encoders(), "encoders");
     b.ExportOutput(sensor.frame(), "frame");

@@ -46,6 +46,9 @@ struct EmulatedWamBioTacConfig {
   /// The world: arm, object (required) and initial pose. Shared so the header needs nothing of plant/.
   std::shared_ptr<const WamBioTacPlantConfig> plant;
   BioTacSensorModelConfig sensor;
+  /// The sensor's pressure knots (BioTacSensor; Scenario::pac_knot_rate_hz): PAC interpolated between the plant's
+  /// pressure at this rate instead of a contact solve at each of the 2200 PAC samples; 0: a solve at each.
+  double pac_knot_rate_hz = 500.0;
   SimulatorOptions simulator;
   /// The world's step: how often the emulation publishes arm states. Set it to the controller's period (`palpate
   /// deploy` does): in lockstep each ReadArm advances the world by exactly this much.

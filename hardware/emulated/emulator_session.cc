@@ -4,7 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <stdexcept>
 #include <thread>
+#include <vector>
+
+#include <fmt/format.h>
 
 namespace palpate {
 namespace {
@@ -15,10 +20,73 @@ double MonotonicS() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The ground-truth CSV (see the header): rows into path.part, renamed to path by Close().
+class TruthWriter {
+ public:
+  TruthWriter(const std::string& path, const EmulatedWamBioTac& device) : path_(path), device_(device) {
+    if (path.empty()) return;
+    part_ = path + ".part";
+    file_ = std::fopen(part_.c_str(), "w");
+    if (file_ == nullptr)
+      throw std::runtime_error(fmt::format("ServeEmulator: cannot write the truth CSV '{}'", part_));
+    std::fprintf(file_, "drv_t_s");
+    for (const std::string& c : device.trace_columns()) std::fprintf(file_, ",%s", c.c_str());
+    std::fprintf(file_, "\n");
+    values_.resize(device.trace_columns().size());
+  }
+  ~TruthWriter() { Close(); }
+  void Row(double t) {
+    if (file_ == nullptr) return;
+    device_.FillTraceRow(values_.data());
+    std::fprintf(file_, "%.17g", t);  // exactly the double sent: the join key
+    for (double v : values_) std::fprintf(file_, ",%.9g", v);
+    std::fprintf(file_, "\n");
+    ++rows_;
+  }
+  void Close() {
+    if (file_ == nullptr) return;
+    std::fclose(file_);
+    file_ = nullptr;
+    std::rename(part_.c_str(), path_.c_str());
+  }
+  long rows() const { return rows_; }
+
+ private:
+  std::string path_, part_;
+  const EmulatedWamBioTac& device_;
+  std::FILE* file_ = nullptr;
+  std::vector<double> values_;
+  long rows_ = 0;
+};
+
+// Applies a command; returns false (and sets r->end) when the session ends with it.
+bool Apply(const BridgeServer::Command& c, EmulatedWamBioTac& device, EmulatorSessionResult* r) {
+  r->torque_commands = c.torque_commands;
+  switch (c.kind) {
+    case BridgeServer::Command::Kind::kNone: return true;
+    case BridgeServer::Command::Kind::kTorque: device.WriteTorque(c.tau); return true;
+    case BridgeServer::Command::Kind::kStop:
+      device.SafeStop(c.text.c_str());
+      r->end = "stop: " + c.text;
+      return false;
+    case BridgeServer::Command::Kind::kClosed:
+      device.SafeStop("client closed");
+      r->end = "client closed";
+      return false;
+    case BridgeServer::Command::Kind::kError:
+      device.SafeStop("client error");
+      r->end = "client error: " + c.text;
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s) {
+EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s,
+                                    const std::string& truth_csv) {
   EmulatorSessionResult r;
+  TruthWriter truth(truth_csv, device);
   if (device.state() == DeviceState::kUnconfigured) device.Configure();
   device.Activate();
   ArmReading arm;
@@ -27,51 +95,96 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
   TactileReading frame;
   std::uint32_t last_seq = 0;
   bool have_frame = false;
-  const double t0 = MonotonicS();
-  const double T = 0.002;
-  for (long k = 1;; ++k) {
-    if (MonotonicS() - t0 > max_s) {
-      r.end = "max time";
-      break;
-    }
-    if (!device.ReadArm(&arm) || !device.ReadFrame(&frame)) {
-      const std::string why = device.fault() ? device.fault() : "unknown";
-      server.SendFault(why);
-      r.end = "emulation fault: " + why;
-      break;
-    }
-    if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
-      r.end = "client closed";
-      break;
-    }
-    ++r.arm_states_sent;
+  const bool lockstep = device.config().lockstep;
+  auto send_new_frame = [&] {
     if (frame.valid && (!have_frame || frame.frame.sequence != last_seq)) {
       have_frame = true;
       last_seq = frame.frame.sequence;
       server.SendFrame(frame.frame);
       ++r.frames_sent;
     }
-    const double wait = std::max(0.0, t0 + k * T - MonotonicS());
-    const BridgeServer::Command c = server.Poll(wait);
-    r.torque_commands = c.torque_commands;
-    if (c.kind == BridgeServer::Command::Kind::kTorque) device.WriteTorque(c.tau);
-    if (c.kind == BridgeServer::Command::Kind::kStop) {
-      device.SafeStop(c.text.c_str());
-      r.end = "stop: " + c.text;
+  };
+  const double t0 = MonotonicS();
+  const double T = device.config().arm_period_s;
+  if (!lockstep) {
+    // Real time: the world steps when a command arrives (sync_to_commands) or, without one, half a period after
+    // the step's wall time; each state is sent as soon as the world published it, so the client's next tick reads
+    // the state its command produced (as the in-process device gives it), whatever the phase between the loops. A
+    // loop clocked by its own 2 ms here had an arbitrary phase against the client's: states up to a period older,
+    // which bounced the finger off at contact (supervisor lost_contact).
+    double sent_t = -1.0;
+    for (;;) {
+      if (MonotonicS() - t0 > max_s) {
+        r.end = "max time";
+        break;
+      }
+      if (!device.ReadArm(&arm) || !device.ReadFrame(&frame)) {
+        const std::string why = device.fault() ? device.fault() : "unknown";
+        server.SendFault(why);
+        r.end = "emulation fault: " + why;
+        break;
+      }
+      if (arm.t != sent_t) {
+        sent_t = arm.t;
+        if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
+          r.end = "client closed";
+          break;
+        }
+        ++r.arm_states_sent;
+        truth.Row(arm.t);
+        send_new_frame();
+      }
+      const BridgeServer::Command c = server.Poll(0.001);
+      if (!Apply(c, device, &r)) break;
+      if (c.kind != BridgeServer::Command::Kind::kTorque) continue;
+      // The command starts the world's next step: wait for its state (the step takes well under a period where
+      // the world keeps real time; the world's own lag limit faults it where it does not).
+      const double give_up = MonotonicS() + 1.5 * T;
+      ArmReading next = arm;
+      while (MonotonicS() < give_up && device.ReadArm(&next) && next.t == sent_t)
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+    device.Deactivate();
+    truth.Close();
+    r.truth_rows = truth.rows();
+    return r;
+  }
+  for (;;) {
+    if (MonotonicS() - t0 > max_s) {
+      r.end = "max time";
       break;
     }
-    if (c.kind == BridgeServer::Command::Kind::kClosed) {
-      device.SafeStop("client closed");
+    // Lockstep: this ReadArm advances the world one period under the last command applied.
+    if (!device.ReadArm(&arm) || !device.ReadFrame(&frame)) {
+      const std::string why = device.fault() ? device.fault() : "unknown";
+      server.SendFault(why);
+      r.end = "emulation fault: " + why;
+      break;
+    }
+    send_new_frame();  // the period's frame before its arm state
+    if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
       r.end = "client closed";
       break;
     }
-    if (c.kind == BridgeServer::Command::Kind::kError) {
-      device.SafeStop("client error");
-      r.end = "client error: " + c.text;
+    ++r.arm_states_sent;
+    truth.Row(arm.t);
+    // Lockstep: wait for the command that answers this state (the world does not move without it).
+    const double give_up = MonotonicS() + kLockstepCommandTimeoutS;
+    BridgeServer::Command c;
+    for (;;) {
+      c = server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())));
+      if (c.kind != BridgeServer::Command::Kind::kNone || MonotonicS() >= give_up) break;
+    }
+    if (c.kind == BridgeServer::Command::Kind::kNone) {
+      device.SafeStop("client silent");
+      r.end = fmt::format("client silent: no torque command for {} s (lockstep)", kLockstepCommandTimeoutS);
       break;
     }
+    if (!Apply(c, device, &r)) break;
   }
   device.Deactivate();
+  truth.Close();
+  r.truth_rows = truth.rows();
   return r;
 }
 

@@ -1,8 +1,23 @@
 #pragma once
 // ServeEmulator: the loop of `palpate emulator`: an EmulatedWamBioTac served over the bridge protocol as a stand-in
-// for a real driver. Every arm period it sends the emulated arm state, sends each new BioTac frame, and applies the
-// client's latest torque command; a stop record makes the emulated WAM hold its position; the session ends when
-// the client stops or disconnects, or after max_s.
+// for a real driver. A stop record makes the emulated WAM hold its position; the session ends when the client stops
+// or disconnects, or after max_s of wall time.
+//
+// Real time (the device's config().lockstep false): it applies each torque command as it arrives (the world then
+// steps: EmulatedWamBioTac's sync_to_commands) and sends each arm state, and each new BioTac frame, as soon as the
+// world published it, so the client's next tick reads the state its command produced whatever the phase between
+// the two loops (a session clocked by its own 2 ms had up to a period of extra delay: a soft press bounced off).
+// Lockstep (config().lockstep true; the server must have been built with BridgeServerOptions.lockstep, so the
+// client knows): the order of bridge_protocol.h's Lockstep: the state of the first arm period, then for each torque
+// command one world period under it, its new frame (if any) and its arm state. No wall-clock pacing: the world runs
+// as fast as it and the client allow. A client silent for kLockstepCommandTimeoutS ends the session (the arm holds).
+//
+// Ground truth (truth_csv non-empty): one row per arm state sent: drv_t_s (the state's time stamp as sent, the key
+// BridgeDevice's trace column drv_t_s matches) and the device's trace columns (EmulatedWamBioTac::trace_columns:
+// the true contact force, the object's normal, the true facet). Written to truth_csv + ".part" and renamed to
+// truth_csv when the session ends, so a reader never sees a half-written file as complete (a killed emulator leaves
+// only the .part). In real time the truth is the latest the world published when the state was sent (its emu_t_s
+// may differ from drv_t_s by a period); in lockstep it is exactly that state's.
 
 #include <string>
 
@@ -14,11 +29,17 @@ namespace palpate {
 struct EmulatorSessionResult {
   long arm_states_sent = 0, frames_sent = 0;
   long torque_commands = 0;
-  std::string end;  ///< "stop: <reason>", "client closed", "client error: ...", "max time", "emulation fault: ..."
+  long truth_rows = 0;
+  std::string end;  ///< "stop: <reason>", "client closed", "client error: ...", "max time", "emulation fault: ...",
+                    ///< "client silent" (lockstep)
 };
 
+/// Lockstep: the longest wall time the world waits for the client's next command.
+constexpr double kLockstepCommandTimeoutS = 10.0;
+
 /// server must have accepted its client (BridgeServer::Accept or Handshake); device is configured and activated
-/// here and deactivated at the end.
-EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s);
+/// here and deactivated at the end. Throws std::runtime_error if truth_csv cannot be written.
+EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s,
+                                    const std::string& truth_csv = "");
 
 }  // namespace palpate

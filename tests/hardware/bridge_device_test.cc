@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -47,7 +49,7 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
       switch (inject) {
         case Inject::kBadCrc: buf[40] ^= 0x04; server.SendRaw(buf, n); break;
         case Inject::kBadMagic: buf[0] = 'X'; server.SendRaw(buf, n); break;
-        case Inject::kBadVersion: buf[4] = 2; server.SendRaw(buf, n); break;
+        case Inject::kBadVersion: buf[4] = bridge::kBridgeVersion + 1; server.SendRaw(buf, n); break;
         case Inject::kTruncated: server.SendRaw(buf, n - 7); break;
         case Inject::kOutOfOrder: server.set_next_sequence(server.next_sequence() - 2); break;
         case Inject::kDriverFault: server.SendFault("motor 3 overheated"); break;
@@ -233,6 +235,128 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   EXPECT_EQ(rows, s.ticks_executed);
   EXPECT_GT(rows, 40);               // about 150 ms at 2 ms
   EXPECT_NEAR(last_t, 0.15, 0.06);   // the trace runs up to the fault
+}
+
+// A lockstep driver stand-in whose world is slow: each period takes step_s of wall time (longer than the real-time
+// arm timeout), and it answers every torque command with exactly one new arm state (bridge_protocol.h's Lockstep).
+void ServeLockstep(BridgeServer& server, double step_s, long max_states, ServerResult* out) {
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7), qdot = Eigen::VectorXd::Zero(7);
+  BioTacFrame frame;
+  frame.pdc = 2100;
+  for (long k = 1; k <= max_states; ++k) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(step_s));  // the slow world step
+    if (k % 5 == 0) {
+      frame.sequence = static_cast<std::uint32_t>(k / 5);
+      frame.t = 0.002 * static_cast<double>(k);
+      server.SendFrame(frame);
+    }
+    if (!server.SendArmState(0.002 * static_cast<double>(k), q, qdot)) break;
+    BridgeServer::Command c;
+    do c = server.Poll(0.5);
+    while (c.kind == BridgeServer::Command::Kind::kNone);
+    out->torque_commands = c.torque_commands;
+    if (c.kind == BridgeServer::Command::Kind::kStop) {
+      out->stop_reason = c.text;
+      break;
+    }
+    if (c.kind != BridgeServer::Command::Kind::kTorque) {
+      out->closed = true;
+      break;
+    }
+  }
+}
+
+TEST(BridgeDevice, LockstepToleratesASlowWorldAndKeepsItsTime) {
+  Pair p;
+  BridgeServerOptions so;
+  so.lockstep = true;
+  auto server = BridgeServer::FromConnectedSocket(p.server, so);
+  ServerResult r;
+  std::thread driver([&] {
+    server->Handshake(2.0);
+    ServeLockstep(*server, 0.03, 1000, &r);
+  });
+  BridgeDeviceOptions bo;
+  bo.lockstep = true;
+  BridgeDevice device(p.client, bo);
+  auto d = Deployment();
+  ExecutorOptions o = Options("lockstep_trace.csv");
+  o.overrun_policy = OverrunPolicy::kCatchUp;
+  o.watchdog_timeout_s = 2.0;
+  HardwareClockExecutor exec(*d, {&device, &device, nullptr, &device}, o);
+  // 40 ticks of world time (80 ms) at 30 ms of wall time each: every real-time check would have fired.
+  const ExecutorStats s = exec.Run(0.08);
+  driver.join();
+  EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed) << s.stop_detail;
+  EXPECT_TRUE(device.driver_lockstep());
+  EXPECT_EQ(r.stop_reason, "duration_elapsed");
+  EXPECT_EQ(r.torque_commands, s.ticks_executed);  // one state per command, one command per tick
+  EXPECT_GT(device.lockstep_waits(), 30);
+  EXPECT_GT(s.run_wall_s, 40 * 0.03);
+  // Tick k read the state of world period k + 1: the trace's drv_t_s is the world's clock, tick by tick.
+  std::ifstream in(::testing::TempDir() + "/lockstep_trace.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  const long col = std::find(names.begin(), names.end(), "drv_t_s") - names.begin();
+  ASSERT_LT(col, static_cast<long>(names.size()));
+  long k = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string field;
+    for (long c = 0; c <= col; ++c) std::getline(ls, field, ',');
+    EXPECT_NEAR(std::stod(field), 0.002 * static_cast<double>(k + 1), 1e-9) << "row " << k;
+    ++k;
+  }
+  EXPECT_EQ(k, s.ticks_executed);
+}
+
+TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
+  for (const bool driver_lockstep : {true, false}) {
+    Pair p;
+    BridgeServerOptions so;
+    so.lockstep = driver_lockstep;
+    auto server = BridgeServer::FromConnectedSocket(p.server, so);
+    std::thread driver([&] { server->Handshake(2.0); });
+    BridgeDeviceOptions bo;
+    bo.lockstep = !driver_lockstep;
+    BridgeDevice device(p.client, bo);
+    try {
+      device.Configure();
+      ADD_FAILURE() << "a " << (driver_lockstep ? "lockstep" : "real-time") << " driver was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("lockstep"), std::string::npos) << e.what();
+    }
+    driver.join();
+  }
+}
+
+TEST(BridgeDevice, LockstepDriverThatStopsAnsweringIsAFault) {
+  Pair p;
+  BridgeServerOptions so;
+  so.lockstep = true;
+  auto server = BridgeServer::FromConnectedSocket(p.server, so);
+  ServerResult r;
+  std::thread driver([&] {
+    server->Handshake(2.0);
+    ServeLockstep(*server, 0.0, 20, &r);  // then silent, socket open
+  });
+  BridgeDeviceOptions bo;
+  bo.lockstep = true;
+  bo.lockstep_arm_timeout_s = 0.2;
+  BridgeDevice device(p.client, bo);
+  auto d = Deployment();
+  ExecutorOptions o = Options("");
+  o.overrun_policy = OverrunPolicy::kCatchUp;
+  o.watchdog_timeout_s = 2.0;
+  HardwareClockExecutor exec(*d, {&device, &device, nullptr}, o);
+  const ExecutorStats s = exec.Run(5.0);
+  driver.join();
+  EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
+  EXPECT_NE(s.stop_detail.find("no new arm state"), std::string::npos) << s.stop_detail;
+  EXPECT_EQ(s.ticks, 20);
 }
 
 TEST(BridgeServer, SocketFileIsPrivateAndHandshakes) {
