@@ -54,6 +54,7 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
   Require(!options.fluid_coupling || options.fluid_compliance > 0.0,
           "options.fluid_compliance (C, m^3/Pa) must be > 0 when fluid_coupling is on");
   Require(options.damping_reference_frequency >= 0.0, "options.damping_reference_frequency must be >= 0");
+  Require(options.damping_onset_pressure >= 0.0, "options.damping_onset_pressure must be >= 0 (Pa)");
   Require(options.shear_stiffness > 0.0 && options.shear_damping >= 0.0,
           "options.shear_stiffness must be > 0 and options.shear_damping >= 0");
   Require(options.breakaway_fraction >= 0.0 && options.breakaway_fraction < 1.0,
@@ -394,7 +395,13 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
       dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
       dP_den += ws->a_vol[j] * ws->ds[j] * ck * g;
     }
-    const double p = std::max(0.0, p_el + eta_over_w * k * dw_ddelta * delta_rate);
+    // The damping fades in with the column's elastic pressure (Hunt & Crossley 1975: damping that vanishes at first
+    // touch). At full strength a column would carry eta/omega k delta_rate the instant it touches: at the contact
+    // onset of polyurethane 30A that step took an explicit integrator 169 right-hand sides in one 2 ms tick (57 with
+    // the fade), too slow for the real-time emulation.
+    const double p_on = std::max(p_el, 0.0);
+    const double fade = options_.damping_onset_pressure > 0.0 ? p_on / (p_on + options_.damping_onset_pressure) : 1.0;
+    const double p = std::max(0.0, p_el + fade * eta_over_w * k * dw_ddelta * delta_rate);
     const double f = p * ws->a_force[j];
     force += f * nu;
     torque += (q - p_WB).cross(f * nu);

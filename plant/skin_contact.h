@@ -25,6 +25,8 @@
 // solved in every evaluation, never integrated as a stiff state.
 // Object damping (loss factor eta): a pressure (eta / omega_ref) dp/dt added in parallel, with dp/dt = k dw/dt
 // from the series stiffness (P held fixed) and the patch's penetration rate: cheap, approximate, and zero at rest.
+// It fades in with the column's elastic pressure p as p / (p + damping_onset_pressure), so that a column does not
+// jump from no force to a damping force the instant it touches.
 // Friction (elasto-plastic, Dupont et al. 2002 style): a lumped tangential skin displacement xi (the shear state,
 // 3 numbers in B, kept tangent) carries F_t = k_t xi_t + c_t dxi_t/dt on the fingertip while it sticks; it slips
 // when k_t |xi_t| reaches mu N (mu = the object's dynamic friction; no static peak). Its rate is CalcShearRate(),
@@ -66,6 +68,9 @@ struct SkinContactOptions {
   double fluid_compliance = 3000e-9 / 1e6;  ///< C (m^3/Pa) = 3000 mm^3/MPa
   // Object damping.
   double damping_reference_frequency = 2.0 * 3.14159265358979 * 2.0;  ///< omega_ref (rad/s); 0 turns damping off
+  /// Pa: the damping of a column fades in as p / (p + this) with its elastic pressure p (the skin law's 2 kPa soft
+  /// start); 0: full damping from the first touch. In the bulk of a 10 N contact (30-100 kPa) it is 2-6% below full.
+  double damping_onset_pressure = 2e3;
   // Friction.
   double shear_stiffness = 4000.0;     ///< k_t (N/m): 0.25 mm of lumped skin shear per newton
   double shear_damping = 4.0;          ///< c_t (N s/m): a 1 ms time constant

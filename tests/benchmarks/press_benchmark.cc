@@ -8,7 +8,9 @@
 // CPU time (CLOCK_THREAD_CPUTIME_ID) is what the realtime factor means on a quiet core; wall time on this shared
 // machine also counts other processes. Run:
 //   build/tests/benchmarks/press_benchmark [--materials aluminum,pu_30oo] [--integrator arkode-erk] [--rtol 1e-5]
-//                                          [--patches 800] [--dynamics-patches 200]
+//                                          [--patches 800] [--dynamics-patches 200] [--pac-knot-rates 500,0]
+// --pac-knot-rates runs each material once per rate, one after the other (Scenario::pac_knot_rate_hz; 0: a contact
+// solve at every one of the sensor's 2200 Hz PAC samples), so that their ratio is measured side by side.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -18,6 +20,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "diagrams/exploration_diagram.h"
 #include "diagrams/press.h"
@@ -63,10 +67,17 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
+// "pu_30oo" for "polyurethane_30oo": a row label that fits the table with its knot rate.
+std::string ShortName(const std::string& material) {
+  const std::string pu = "polyurethane_";
+  return material.rfind(pu, 0) == 0 ? "pu_" + material.substr(pu.size()) : material;
+}
+
 int Main(int argc, char** argv) {
   std::vector<std::string> materials = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
                                         "polyurethane_30oo"};
   Scenario base;
+  std::vector<double> knot_rates = {base.pac_knot_rate_hz};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--materials") {
@@ -79,8 +90,12 @@ int Main(int argc, char** argv) {
       base.patches = std::stoi(value);
     } else if (flag == "--dynamics-patches") {
       base.dynamics_patches = std::stoi(value);
+    } else if (flag == "--pac-knot-rates") {
+      knot_rates.clear();
+      for (const std::string& r : Split(value)) knot_rates.push_back(std::stod(r));
     } else {
-      std::fprintf(stderr, "press_benchmark: unknown option %s (--materials, --integrator, --rtol, --patches, --dynamics-patches)\n",
+      std::fprintf(stderr, "press_benchmark: unknown option %s (--materials, --integrator, --rtol, --patches, "
+                   "--dynamics-patches, --pac-knot-rates)\n",
                    flag.c_str());
       return 2;
     }
@@ -92,9 +107,10 @@ int Main(int argc, char** argv) {
   std::printf("%-18s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s | %7s\n", "material", "sim s",
               "cpu s", "st/t", "rhs/t", "us/rhs", "sim s", "cpu s", "st/t", "rhs/t", "us/rhs", "rt(cpu)", "rt(wall)",
               "F_est N", "peak MB");
-  for (const std::string& material : materials) {
+  for (const std::string& material : materials) for (const double knot_rate : knot_rates) {
     Scenario s = base;
     s.material = material;
+    s.pac_knot_rate_hz = knot_rate;
     ValidateScenario(s);
     ExplorationDiagram e = BuildExplorationDiagram(s);
     Simulator sim(*e.diagram, PressSimulatorOptions(s));
@@ -122,7 +138,8 @@ int Main(int argc, char** argv) {
     auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };
     auto per_tick = [&](const PhaseCost& c, long n) { return c.sim_s > 0 ? n / (c.sim_s * s.control_rate_hz) : 0.0; };
     std::printf("%-18s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.2f | %7.1f\n",
-                material.c_str(), free_motion.sim_s, free_motion.cpu_s, per_tick(free_motion, free_motion.steps),
+                (knot_rates.size() > 1 ? fmt::format("{} k{:g}", ShortName(material), knot_rate) : material).c_str(),
+                free_motion.sim_s, free_motion.cpu_s, per_tick(free_motion, free_motion.steps),
                 per_tick(free_motion, free_motion.rhs), us(free_motion), contact.sim_s, contact.cpu_s,
                 per_tick(contact, contact.steps), per_tick(contact, contact.rhs), us(contact),
                 sim.time() / sim_cpu, sim.time() / sim_wall, summary.hold.normal_force_est_N, PeakRssMb());

@@ -321,6 +321,40 @@ TEST(SkinContactTest, FluidPressureRateMatchesTheChangeOfPressure) {
   }
 }
 
+// The object damping fades in with the elastic pressure: a rigid punch touching neoprene at 10 mm/s gets almost no
+// force at a 10 nm penetration (the elastic force there is ~1 mN), where a full-strength dashpot would already
+// push with newtons; deep in, the damping is about its full (Kelvin-Voigt) value.
+TEST(SkinContactTest, ObjectDampingFadesInFromFirstTouch) {
+  const auto mesh = FlatPunchMesh(10, 8e-3);
+  SkinContactOptions faded = RigidSkinNoFluid(), full = RigidSkinNoFluid();
+  faded.damping_reference_frequency = full.damping_reference_frequency = SkinContactOptions{}.damping_reference_frequency;
+  full.damping_onset_pressure = 0.0;
+  const SkinContact a(mesh, faded), b(mesh, full);
+  const CompliantSlab slab(MaterialByName("neoprene_50a"));
+  SkinState skin;
+  skin.Resize(mesh);
+  Vector6d V = Vector6d::Zero();
+  V(5) = -10e-3;  // into the slab
+  auto force = [&](const SkinContact& c, double delta, const Vector6d& v) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(0, 0, -delta);
+    SkinContactResult r;
+    c.Evaluate(X, v, slab, Eigen::Vector3d::Zero(), &skin, &r);
+    return r.normal_force;
+  };
+  const double touch = 1e-8, deep = 0.5e-3;
+  const double elastic_touch = force(b, touch, Vector6d::Zero());
+  const double damping_full_touch = force(b, touch, V) - elastic_touch;
+  const double damping_faded_touch = force(a, touch, V) - elastic_touch;
+  EXPECT_GT(damping_full_touch, 1.0);                      // N: the jump the fade removes
+  EXPECT_LT(damping_faded_touch, 0.01 * damping_full_touch);
+  const double damping_full_deep = force(b, deep, V) - force(b, deep, Vector6d::Zero());
+  const double damping_faded_deep = force(a, deep, V) - force(a, deep, Vector6d::Zero());
+  EXPECT_NEAR(damping_faded_deep, damping_full_deep, 0.05 * damping_full_deep);
+  std::printf("damping force at 10 nm: %.3g N full, %.3g N faded (elastic %.3g N); at 0.5 mm: %.3g vs %.3g N\n",
+              damping_full_touch, damping_faded_touch, elastic_touch, damping_full_deep, damping_faded_deep);
+}
+
 TEST(SkinContactTest, ThrowsOnUnsizedStateAndBadOptions) {
   const auto mesh = FlatPunchMesh(2, 1e-3);
   SkinContactOptions bad;
