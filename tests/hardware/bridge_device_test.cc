@@ -17,6 +17,7 @@
 #include "hardware/bridge_server.h"
 #include "hardware/deployment_diagram.h"
 #include "hardware/hardware_clock_executor.h"
+#include "systems/robot/wam_parameters.h"
 #include "tests/hardware/mock_devices.h"
 
 namespace palpate {
@@ -96,6 +97,11 @@ ExecutorOptions Options(const std::string& trace) {
   o.sched_fifo_priority = 0;
   o.hold_s = 0.01;
   o.trace_csv_path = trace.empty() ? "" : ::testing::TempDir() + "/" + trace;
+  // These tests are about the bridge's records and peers, not the stale-frame check (safety_monitor_test.cc and
+  // hardware_clock_executor_test.cc test that): on a loaded machine the driver thread's 10 ms frames can come 30 ms
+  // apart, which stopped a CI run on stale frames before the fault under test.
+  o.safety = SafetyLimits::ForWam(DefaultWamConfig());
+  o.safety->stale_frame_periods = 30.0;
   return o;
 }
 
