@@ -66,6 +66,10 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Monotone(pdc, true)));
   md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Monotone(e17, true)));
   md << fmt::format("- the compliance index orders all five: {}\n", yes(Monotone(index, true)));
+  md << "\nA \"no\" is what this model gives, not a failed run. In the paper the soft samples took longer because the "
+        "fingertip kept re-aligning; here aluminium waits longest for its alignment. The indentation at 5 N is mostly "
+        "the wrist cables' stretch (1.35 mm per newton), and the model's rubbers indent at most 2.4 mm at 10 N "
+        "(README.md, Status).\n";
 }
 
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {
