@@ -16,6 +16,8 @@
 
 #include <fmt/format.h>
 
+#include "hardware/realtime_platform.h"
+
 namespace palpate {
 namespace {
 
@@ -36,16 +38,6 @@ long ReceivePacket(int fd, std::uint8_t* buf, std::size_t cap, double timeout_s)
   return static_cast<long>(n);
 }
 
-// Waits on sem until the CLOCK_MONOTONIC time t (s); true if it was posted.
-bool WaitPostedUntil(sem_t* sem, double t) noexcept {
-  timespec ts;
-  ts.tv_sec = static_cast<time_t>(t);
-  ts.tv_nsec = std::min(999999999L, static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9));
-  int r;
-  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
-  }
-  return r == 0;
-}
 
 }  // namespace
 
@@ -316,7 +308,7 @@ bool BridgeDevice::ReadArm(ArmReading* out) noexcept {
         return false;
       }
       waited = true;
-      WaitPostedUntil(&arm_posted_, deadline);
+      realtime::WaitPostedUntil(&arm_posted_, deadline);
     }
     if (waited) {
       ++waits_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Core>
@@ -126,17 +127,27 @@ DeployPress AnalyzeDeployTrace(const DeployTrace& trace, double target_force_N) 
   DhRobotModel model(DefaultWamConfig());  // the controller's model (BuildControllerForDeployment)
   const int facet = model.FrameIndex("facet");
   Eigen::VectorXd qi(7);
+  // The tilt error is that of the facet against the object's normal where they touch: rows out of contact (a press
+  // that stopped before or during its hold) have no object normal (the contact reports +z_W) and are left out; a
+  // window with no contact at all has no tilt error (NaN, null in summary.json).
+  constexpr double kInContactN = 0.05;
+  int touching = 0;
+  double tilt = 0.0, tilt_encoders = 0.0;
   for (std::size_t i = begin; i <= end; ++i) {
+    p.normal_force_true_N += (*f_true)[i] / count;
+    if (!((*f_true)[i] > kInContactN)) continue;
     for (int k = 0; k < 7; ++k) qi[k] = (*q[static_cast<std::size_t>(k)])[i];
     model.SetState(qi, Eigen::VectorXd::Zero(7));
     const Eigen::Vector3d z_P_encoders = model.CalcFramePose(facet).linear().col(2);
     const Eigen::Vector3d z_P_true = Eigen::Vector3d((*zx)[i], (*zy)[i], (*zz)[i]).normalized();
     const Eigen::Vector3d n_W = Eigen::Vector3d((*nx)[i], (*ny)[i], (*nz)[i]).normalized();
-    p.facet_tilt_error_deg += std::acos(std::clamp(-z_P_true.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI / count;
-    p.facet_tilt_error_encoders_deg +=
-        std::acos(std::clamp(-z_P_encoders.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI / count;
-    p.normal_force_true_N += (*f_true)[i] / count;
+    tilt += std::acos(std::clamp(-z_P_true.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
+    tilt_encoders += std::acos(std::clamp(-z_P_encoders.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
+    ++touching;
   }
+  p.facet_tilt_error_deg = touching > 0 ? tilt / touching : std::numeric_limits<double>::quiet_NaN();
+  p.facet_tilt_error_encoders_deg =
+      touching > 0 ? tilt_encoders / touching : std::numeric_limits<double>::quiet_NaN();
   return p;
 }
 

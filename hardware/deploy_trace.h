@@ -35,7 +35,8 @@ struct DeployPress {
   double normal_force_est_N = 0.0;                 ///< the force_N column's mean over the window
   bool has_truth = false;                          ///< the emulated world's ground truth is in the trace
   double normal_force_true_N = 0.0;
-  double facet_tilt_error_deg = 0.0;               ///< the true facet (links' pose) against the true object normal
+  /// The true facet (links' pose) against the true object normal, over the window's rows in contact; NaN if none.
+  double facet_tilt_error_deg = 0.0;
   double facet_tilt_error_encoders_deg = 0.0;      ///< the facet the robot believes (encoders' forward kinematics)
   bool reached_target = false;                     ///< |normal_force_est_N - target| <= 0.5 N
 };

@@ -5,12 +5,27 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 
 namespace palpate::realtime {
+
+bool WaitPostedUntil(sem_t* sem, double t_s, bool take_all) noexcept {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t_s);
+  ts.tv_nsec = std::min(999999999L, static_cast<long>((t_s - static_cast<double>(ts.tv_sec)) * 1e9));
+  int r;
+  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
+  }
+  if (r != 0) return false;
+  if (take_all)
+    while (sem_trywait(sem) == 0) {
+    }
+  return true;
+}
 namespace {
 
 constexpr std::int64_t kNsPerS = 1000000000;

@@ -2,6 +2,8 @@
 // The POSIX pieces of the real-time loop: CLOCK_MONOTONIC time and absolute-deadline sleeps, SCHED_FIFO and
 // mlockall requests that may be refused, and the SIGINT/SIGTERM flag the loop polls each tick.
 
+#include <semaphore.h>
+
 #include <cstdint>
 #include <string>
 
@@ -11,6 +13,11 @@ namespace palpate::realtime {
 std::int64_t MonotonicNs() noexcept;
 /// clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) until t_ns, resumed after signals.
 void SleepUntilNs(std::int64_t t_ns) noexcept;
+
+/// Waits until sem is posted or CLOCK_MONOTONIC reaches t_s (seconds), resumed after signals; true if it was
+/// posted. take_all: also takes the posts that came meanwhile (a waiter that wants "something happened", not a
+/// count). Allocation-free.
+bool WaitPostedUntil(sem_t* sem, double t_s, bool take_all = false) noexcept;
 
 /// Asks SCHED_FIFO at priority for the calling thread. Empty on success, else why it was refused.
 std::string TrySchedFifo(int priority);

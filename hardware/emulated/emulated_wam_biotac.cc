@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "hardware/realtime_platform.h"
 #include "plant/skin_contact.h"
 #include "plant/wam_biotac_plant.h"
 #include "systems/framework/diagram_builder.h"
@@ -224,20 +225,6 @@ void SleepUntilS(double t) noexcept {
   }
 }
 
-// Waits until sem is posted or the wall time t (CLOCK_MONOTONIC, s); true if it was posted. Takes every post.
-bool WaitPostedUntil(sem_t* sem, double t) noexcept {
-  timespec ts;
-  ts.tv_sec = static_cast<time_t>(t);
-  ts.tv_nsec = std::min(999999999L, static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9));
-  int r;
-  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
-  }
-  if (r != 0) return false;
-  while (sem_trywait(sem) == 0) {
-  }
-  return true;
-}
-
 }  // namespace
 
 void EmulatedWamBioTac::Loop() noexcept {
@@ -257,7 +244,7 @@ void EmulatedWamBioTac::Loop() noexcept {
         // the wall clock).
         bool early = false, on_time = false;
         while (!quit_.load(std::memory_order_acquire)) {
-          if (!WaitPostedUntil(&command_posted_, early ? due : due + 0.5 * T)) break;
+          if (!realtime::WaitPostedUntil(&command_posted_, early ? due : due + 0.5 * T, /*take_all=*/true)) break;
           const double now = MonotonicS();
           if (!anchored) {
             // The first command: lock the world's clock to the controller's loop, whatever the start-up took.

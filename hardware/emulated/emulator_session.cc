@@ -104,6 +104,15 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
       ++r.frames_sent;
     }
   };
+  // Reads the world's arm state and frame; on a fault tells the client why and ends the session (false). In
+  // lockstep the ReadArm advances the world one period under the last command applied.
+  auto read_world = [&] {
+    if (device.ReadArm(&arm) && device.ReadFrame(&frame)) return true;
+    const std::string why = device.fault() ? device.fault() : "unknown";
+    server.SendFault(why);
+    r.end = "emulation fault: " + why;
+    return false;
+  };
   const double t0 = MonotonicS();
   const double T = device.config().arm_period_s;
   if (!lockstep) {
@@ -118,12 +127,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
         r.end = "max time";
         break;
       }
-      if (!device.ReadArm(&arm) || !device.ReadFrame(&frame)) {
-        const std::string why = device.fault() ? device.fault() : "unknown";
-        server.SendFault(why);
-        r.end = "emulation fault: " + why;
-        break;
-      }
+      if (!read_world()) break;
       if (arm.t != sent_t) {
         sent_t = arm.t;
         if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
@@ -154,13 +158,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
       r.end = "max time";
       break;
     }
-    // Lockstep: this ReadArm advances the world one period under the last command applied.
-    if (!device.ReadArm(&arm) || !device.ReadFrame(&frame)) {
-      const std::string why = device.fault() ? device.fault() : "unknown";
-      server.SendFault(why);
-      r.end = "emulation fault: " + why;
-      break;
-    }
+    if (!read_world()) break;  // lockstep: advances the world one period
     send_new_frame();  // the period's frame before its arm state
     if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
       r.end = "client closed";

@@ -74,6 +74,41 @@ TEST(DeployTrace, WithoutAPhaseTheHoldIsThePlateau) {
   EXPECT_EQ(p.final_phase, "unknown");
 }
 
+// With the truth columns (the emulator's): the tilt error is averaged over the hold rows in contact only. Here the
+// true facet faces the object exactly while touching, and turns 90 degrees away in rows with no contact (where the
+// contact reports +z_W as its normal); a window with no contact at all has no tilt error.
+std::string WriteTruthTrace(const std::string& name, bool any_contact) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::vector<std::string> cols{"t_s", "stopping", "force_N", "phase", "true_normal_force_N", "true_normal_W_x",
+                                "true_normal_W_y", "true_normal_W_z", "true_facet_z_W_x", "true_facet_z_W_y",
+                                "true_facet_z_W_z"};
+  for (int i = 1; i <= 7; ++i) cols.push_back("q" + std::to_string(i));
+  {
+    TraceWriter w(path, cols, 8192, std::vector<ColumnLabel>(cols.size(), nullptr));
+    for (int k = 0; k < 2000; ++k) {  // 4 s, the hold phase from 1 s
+      const double t = 0.002 * k;
+      const bool touching = any_contact && k % 2 == 0;
+      std::vector<double> row{t, 0.0, 10.0, t >= 1.0 ? 3.0 : 2.0, touching ? 10.0 : 0.0, 0.0, 0.0, 1.0,
+                              touching ? 0.0 : 1.0, 0.0, touching ? -1.0 : 0.0};
+      for (int i = 0; i < 7; ++i) row.push_back(0.1 * i);
+      while (!w.Push(row.data())) w.Flush();
+    }
+    w.Stop();
+  }
+  return path;
+}
+
+TEST(DeployTrace, TiltErrorOnlyWhereTheFacetTouches) {
+  const DeployPress touching = AnalyzeDeployTrace(ReadDeployTrace(WriteTruthTrace("truth_half.csv", true)), 10.0);
+  ASSERT_TRUE(touching.has_truth);
+  EXPECT_NEAR(touching.facet_tilt_error_deg, 0.0, 1e-6);  // the rows out of contact (90 degrees) are left out
+  EXPECT_NEAR(touching.normal_force_true_N, 5.0, 0.01);   // the force still averages every row
+  const DeployPress never = AnalyzeDeployTrace(ReadDeployTrace(WriteTruthTrace("truth_none.csv", false)), 10.0);
+  ASSERT_TRUE(never.has_truth);
+  EXPECT_TRUE(std::isnan(never.facet_tilt_error_deg));
+  EXPECT_TRUE(std::isnan(never.facet_tilt_error_encoders_deg));
+}
+
 TEST(DeployTrace, AMissingTraceHasNoHold) {
   const DeployPress p = AnalyzeDeployTrace(ReadDeployTrace(::testing::TempDir() + "/no_such_trace.csv"), 10.0);
   EXPECT_EQ(p.hold_from, "none");
