@@ -123,7 +123,11 @@ ExecutorStats RunAgainstThreadServer(Inject inject, double duration, ServerResul
     server->Handshake(2.0);
     ServeLoop(*server, inject, 2.0, result);
   });
-  BridgeDevice device(p.client, BridgeDeviceOptions{});
+  // A generous arm timeout: these tests are about records and faults, and a host that stalls this VM for tens of
+  // milliseconds (CI saw a 36 ms step) would otherwise end the round trip as a dead driver.
+  BridgeDeviceOptions bo;
+  bo.arm_timeout_s = 0.5;
+  BridgeDevice device(p.client, bo);
   auto d = Deployment();
   HardwareClockExecutor exec(*d, {&device, &device, nullptr}, Options(trace));
   ExecutorStats s = exec.Run(duration);

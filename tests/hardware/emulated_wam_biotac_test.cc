@@ -84,7 +84,9 @@ TEST(EmulatedWamBioTac, LockstepAdvancesOneArmPeriodPerRead) {
 TEST(EmulatedWamBioTac, ServedOverTheBridge) {
   int fds[2];
   ASSERT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
-  EmulatedWamBioTac emulated(FreeSpaceWorld());
+  EmulatedWamBioTacConfig world = FreeSpaceWorld();
+  world.max_lag_s = 0.0;  // measured, not a fault: this test is about serving, and CI's host once stalled a step 36 ms
+  EmulatedWamBioTac emulated(world);
   emulated.Configure();
   auto server = BridgeServer::FromConnectedSocket(fds[1]);
   EmulatorSessionResult session;
