@@ -30,6 +30,9 @@ EmulatedWamBioTacConfig FreeSpaceWorld() {
   plant->object = std::make_shared<AluminumPlate>(X_WO);
   EmulatedWamBioTacConfig c;
   c.plant = plant;
+  // The lag is measured but not a fault: a host that stalls this VM made a 0.8 ms step come 10.8 ms late in CI.
+  // FallingBehindRealTimeIsAFault sets its own limit.
+  c.max_lag_s = 0.0;
   return c;
 }
 
@@ -84,9 +87,7 @@ TEST(EmulatedWamBioTac, LockstepAdvancesOneArmPeriodPerRead) {
 TEST(EmulatedWamBioTac, ServedOverTheBridge) {
   int fds[2];
   ASSERT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
-  EmulatedWamBioTacConfig world = FreeSpaceWorld();
-  world.max_lag_s = 0.0;  // measured, not a fault: this test is about serving, and CI's host once stalled a step 36 ms
-  EmulatedWamBioTac emulated(world);
+  EmulatedWamBioTac emulated(FreeSpaceWorld());
   emulated.Configure();
   auto server = BridgeServer::FromConnectedSocket(fds[1]);
   EmulatorSessionResult session;
