@@ -389,12 +389,10 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
     // Penetration rate (object static) and the share of it the object takes (P fixed): dw/ddelta = c/(c + k s').
     const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
     const double delta_rate = -nu.dot(v_q);
-    const double dw_ddelta = c / (c + k * ws->ds[j]);
-    {
-      const double ck = c / k, g = 1.0 / (ck + ws->ds[j]);
-      dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
-      dP_den += ws->a_vol[j] * ws->ds[j] * ck * g;
-    }
+    const double ck = c / k, g = 1.0 / (ck + ws->ds[j]);
+    const double dw_ddelta = ck * g;  // = c / (c + k s')
+    dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
+    dP_den += ws->a_vol[j] * ws->ds[j] * dw_ddelta;
     // The damping fades in with the column's elastic pressure (Hunt & Crossley 1975: damping that vanishes at first
     // touch). At full strength a column would carry eta/omega k delta_rate the instant it touches: at the contact
     // onset of polyurethane 30A that step took an explicit integrator 169 right-hand sides in one 2 ms tick (57 with

@@ -7,6 +7,15 @@
 #include <fmt/format.h>
 
 namespace palpate {
+namespace {
+
+// The cubic Hermite interpolant at t of the values p0, p1 and slopes dp0, dp1 at t0 < t1.
+double CubicHermite(double t0, double p0, double dp0, double t1, double p1, double dp1, double t) {
+  const double h = t1 - t0, u = (t - t0) / h, u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * h * dp0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * h * dp1;
+}
+
+}  // namespace
 
 BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_ptr<const SkinMesh> mesh,
                            bool fluid_pressure_input, double pressure_knot_rate_hz)
@@ -44,8 +53,9 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
     }
     pressure_rate_port_ = DeclareVectorInputPort("fluid_pressure_rate", 1);
     const double pac_dt = pac_period;
-    DeclarePeriodicDiscreteUpdate(1.0 / pressure_knot_rate_hz, 0.0, [this, state_index, k, pac_dt](
-                                                                        const LeafContext& c, State& next) {
+    const double knot_rate = pressure_knot_rate_hz;
+    DeclarePeriodicDiscreteUpdate(1.0 / knot_rate, 0.0, [this, state_index, k, pac_dt, knot_rate](
+                                                            const LeafContext& c, State& next) {
       SensorState& s = next.abstract<SensorState>(state_index);
       const double t = c.time();
       const double P = EvalVectorInput(c, pressure_port_)[0], dP = EvalVectorInput(c, pressure_rate_port_)[0];
@@ -61,11 +71,9 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
         const double t0 = s.knot_t[0];
         for (int i = 1; i <= BioTacFrame::kPacPerFrame; ++i) {
           const double ti = t0 + i * pac_dt;
-          const int j = std::clamp(static_cast<int>((ti - t0) / (s.knot_t[1] - t0)), 0, k - 1);
-          const double h = s.knot_t[j + 1] - s.knot_t[j], u = (ti - s.knot_t[j]) / h;
-          const double u2 = u * u, u3 = u2 * u;
-          s.pressure_only.fluid_pressure = (2 * u3 - 3 * u2 + 1) * s.knot_p[j] + (u3 - 2 * u2 + u) * h * s.knot_dp[j] +
-                                           (-2 * u3 + 3 * u2) * s.knot_p[j + 1] + (u3 - u2) * h * s.knot_dp[j + 1];
+          const int j = std::clamp(static_cast<int>((ti - t0) * knot_rate), 0, k - 1);
+          s.pressure_only.fluid_pressure = CubicHermite(s.knot_t[j], s.knot_p[j], s.knot_dp[j], s.knot_t[j + 1],
+                                                        s.knot_p[j + 1], s.knot_dp[j + 1], ti);
           s.model.SamplePressure(ti, s.pressure_only);
         }
       } else {
