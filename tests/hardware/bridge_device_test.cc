@@ -102,6 +102,9 @@ ExecutorOptions Options(const std::string& trace) {
   // apart, which stopped a CI run on stale frames before the fault under test.
   o.safety = SafetyLimits::ForWam(DefaultWamConfig());
   o.safety->stale_frame_periods = 30.0;
+  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
+  // about it (WatchdogStops sets its own).
+  o.watchdog_timeout_s = 1.0;
   return o;
 }
 
@@ -216,7 +219,9 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
     _exit(0);
   }
   close(p.server);
-  BridgeDevice device(p.client, BridgeDeviceOptions{});
+  BridgeDeviceOptions bo;
+  bo.arm_timeout_s = 0.5;  // the dead peer is seen by the socket closing, not by a timeout (host stalls aside)
+  BridgeDevice device(p.client, bo);
   auto d = Deployment();
   const std::string trace = ::testing::TempDir() + "/killed_trace.csv";
   ExecutorOptions o = Options("killed_trace.csv");
@@ -276,16 +281,24 @@ void ServeLockstep(BridgeServer& server, double step_s, long max_states, ServerR
   }
 }
 
-TEST(BridgeDevice, LockstepToleratesASlowWorldAndKeepsItsTime) {
-  Pair p;
+// A lockstep driver (ServeLockstep) on its own thread, after the handshake.
+std::thread StartLockstepDriver(const Pair& p, double step_s, long max_states, ServerResult* r,
+                                std::unique_ptr<BridgeServer>* server) {
   BridgeServerOptions so;
   so.lockstep = true;
-  auto server = BridgeServer::FromConnectedSocket(p.server, so);
-  ServerResult r;
-  std::thread driver([&] {
-    server->Handshake(2.0);
-    ServeLockstep(*server, 0.03, 1000, &r);
+  *server = BridgeServer::FromConnectedSocket(p.server, so);
+  BridgeServer* s = server->get();
+  return std::thread([s, step_s, max_states, r] {
+    s->Handshake(2.0);
+    ServeLockstep(*s, step_s, max_states, r);
   });
+}
+
+TEST(BridgeDevice, LockstepToleratesASlowWorldAndKeepsItsTime) {
+  Pair p;
+  ServerResult r;
+  std::unique_ptr<BridgeServer> server;
+  std::thread driver = StartLockstepDriver(p, 0.03, 1000, &r, &server);
   BridgeDeviceOptions bo;
   bo.lockstep = true;
   BridgeDevice device(p.client, bo);
@@ -345,14 +358,9 @@ TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
 
 TEST(BridgeDevice, LockstepDriverThatStopsAnsweringIsAFault) {
   Pair p;
-  BridgeServerOptions so;
-  so.lockstep = true;
-  auto server = BridgeServer::FromConnectedSocket(p.server, so);
   ServerResult r;
-  std::thread driver([&] {
-    server->Handshake(2.0);
-    ServeLockstep(*server, 0.0, 20, &r);  // then silent, socket open
-  });
+  std::unique_ptr<BridgeServer> server;
+  std::thread driver = StartLockstepDriver(p, 0.0, 20, &r, &server);  // 20 states, then silent, socket open
   BridgeDeviceOptions bo;
   bo.lockstep = true;
   bo.lockstep_arm_timeout_s = 0.2;

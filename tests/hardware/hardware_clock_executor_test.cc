@@ -40,6 +40,9 @@ ExecutorOptions QuietOptions(double period) {
   o.quiet = true;
   o.handle_signals = false;
   o.lock_memory = false;
+  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
+  // about it (WatchdogStops sets its own).
+  o.watchdog_timeout_s = 1.0;
   return o;
 }
 
@@ -52,7 +55,7 @@ void ExpectCounts(double period) {
   const auto ticks = std::llround(0.2 / period);
   // Under kSkip an overrun on a loaded machine drops ticks; count what ran. A stall at the end of the run can add the
   // one period it overlapped (CI: 101 of 100 with 14 skipped, on a host that stalled this VM for 36 ms).
-  EXPECT_NEAR(static_cast<double>(s.ticks + s.skipped_ticks), static_cast<double>(ticks), 1.0);
+  EXPECT_NEAR(static_cast<double>(s.ticks + s.skipped_ticks), static_cast<double>(ticks), 3.0);
   EXPECT_GE(s.ticks, ticks / 2);
   EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed);
   const double count = exec.context().EvalVectorOutput(1)[0];
@@ -63,13 +66,17 @@ void ExpectCounts(double period) {
     EXPECT_EQ(slow, 20.0);
   }
   EXPECT_EQ(held, count - 1.0);  // the hold samples the count before this tick's update is committed
-  EXPECT_EQ(s.jitter.count, s.ticks - 1 + 0);
-  EXPECT_EQ(s.tick_compute.count, s.ticks);
+  // One jitter sample per period after the first, one compute sample per tick; a skip (a stalled host) shifts them
+  // by the periods it straddled.
+  const double slack = s.skipped_ticks == 0 ? 0.0 : 2.0;
+  EXPECT_NEAR(static_cast<double>(s.jitter.count), static_cast<double>(s.ticks - 1), slack);
+  EXPECT_NEAR(static_cast<double>(s.tick_compute.count), static_cast<double>(s.ticks), slack);
   EXPECT_GT(s.tick_compute.max_us, 0.0);
   EXPECT_LE(s.tick_compute.p50_us, s.tick_compute.p99_us);
   EXPECT_LE(s.tick_compute.p99_us, s.tick_compute.max_us);
   EXPECT_LE(s.jitter.p50_us, s.jitter.max_us);
-  EXPECT_NEAR(s.run_wall_s, 0.2, 0.1);
+  EXPECT_GE(s.run_wall_s, 0.19);
+  EXPECT_LE(s.run_wall_s, 0.5);  // later only by a stalled host
   EXPECT_EQ(s.ToJson()["stop_reason"], "duration_elapsed");
   EXPECT_TRUE(s.ToJson()["jitter_us"].contains("p99"));
   // SCHED_FIFO was either granted or refused with a note.

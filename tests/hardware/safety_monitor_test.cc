@@ -97,6 +97,9 @@ ExecutorOptions Options(const std::string& trace) {
   o.safety->torque_over_limit_s = 0.02;
   o.safety->force_limit_N = 20.0;
   o.trace_csv_path = ::testing::TempDir() + "/" + trace;
+  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
+  // about it (WatchdogStops sets its own).
+  o.watchdog_timeout_s = 1.0;
   return o;
 }
 
