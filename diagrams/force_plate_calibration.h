@@ -57,10 +57,15 @@ ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, co
 /// Adds the PDC fusion to a calibration fitted on the rigid plate (ForceCalibration::pdc_knee, pdc_scale): the knee
 /// is the largest PDC rise of the rigid plate's recording (SimulateCalibrationRecording), the scale the least-squares
 /// fit of the normal force the electrodes miss, against the PDC rise beyond the knee, on presses (no slide) into a
-/// pad of pad_modulus_MPa (0.2 MPa by default: softer than Shore 30A, stiffer than 50 00; none of the paper's five).
-ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa = 0.2);
+/// pad of pad_modulus_MPa. The default, 0.1 MPa (about 40 Shore 00, none of the paper's five), is a pad about as soft
+/// as the softest object expected: the electrodes' shortfall grows faster than linearly with the PDC rise, so a
+/// stiffer pad's line under-corrects the softest samples. Measured on tests/integration/pose_grid_test.cc's grid
+/// (true / estimated normal force at hold): with a 0.2 MPa pad 1.17-1.19 on neoprene and 30A, 1.13-1.15 on 50 00
+/// and 1.26-1.27 on 30 00; with 0.1 MPa 1.14-1.17, 1.12-1.15, 1.06-1.07 and 1.17-1.18; aluminium 1.02-1.08 either
+/// way (its PDC stays below the knee).
+ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration, double pad_modulus_MPa = 0.1);
 /// The same with the rigid plate's recording already simulated (SimulateCalibrationRecording(setup)).
 ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration,
-                              const BioTacRecording& rigid_recording, double pad_modulus_MPa = 0.2);
+                              const BioTacRecording& rigid_recording, double pad_modulus_MPa = 0.1);
 
 }  // namespace palpate

@@ -8,8 +8,7 @@
 namespace palpate {
 
 double WinklerStiffness(double E, double nu, double h) {
-  const double v = std::min(nu, kWinklerPoissonCap);
-  return E * (1.0 - v) / ((1.0 + v) * (1.0 - 2.0 * v) * h);
+  return E / ((1.0 - nu * nu) * h);
 }
 
 namespace {

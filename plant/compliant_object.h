@@ -2,12 +2,20 @@
 // The objects the BioTac presses (the seed paper's aluminium plate and rubber slabs, plus a sphere, a cylinder and
 // a slab with a buried rigid lump, the paper's "next steps"). Each is an elastic (Winkler) foundation: the pressure
 // at a point of its surface is p = k w for an indentation w, with
-//   k = E (1 - nu) / ((1 + nu)(1 - 2 nu) h_eff)            (../shared/data/materials/README.md)
-// where nu is capped at 0.45 (k diverges as nu -> 0.5) and h_eff is the effective thickness of the deformed zone.
-// SKIN-MODEL.md found h_eff about 1.2x the contact radius (about 6 mm for a BioTac at 10 N) to reproduce the
-// envelopment of soft samples; a 25.4 mm slab then behaves as a half-space. So h_eff = min(contact thickness
-// (default 6 mm), the real thickness of material under the surface). Aluminium gets k ~ 2.5e13 Pa/m: huge but
-// finite, so the same series solve treats it as rigid without a special case.
+//   k = E / ((1 - nu^2) h_eff)
+// the foundation that carries what an elastic half-space carries under a flat punch. A rigid punch of radius a on a
+// half-space takes 2 a E / (1 - nu^2) per unit depth (Johnson, Contact Mechanics, 3.4); a Winkler disc of radius a
+// takes pi a^2 k; the two agree for h_eff = pi a / 2. SKIN-MODEL.md found h_eff about 1.2x the contact radius
+// (about 6 mm for a BioTac at 10 N) to reproduce the envelopment of soft samples; a 25.4 mm slab then behaves as a
+// half-space. So h_eff = min(contact thickness (default 6 mm), the real thickness of material under the surface),
+// and 6 mm matches the flat punch of radius 3.8 mm, the hard samples' contact at mid force.
+// Why not the constrained (oedometric) modulus E (1 - nu) / ((1 + nu)(1 - 2 nu)) of the materials README's layer
+// formula: that is a layer that cannot bulge sideways, right for a layer much thinner than the contact, not for an
+// inch-thick slab under a fingertip. With nu capped at 0.45 it was 2.9x stiffer than this for the rubbers (nu 0.49),
+// and the model's 30 00 then indented 2.3 mm at 10 N against the 5-9 mm the README's Hertz estimate gives. This one
+// indents neoprene 0.4 mm, 30A 0.9 mm, 50 00 3.0 mm and 30 00 4.5 mm with the facet pressed normal at 10 N
+// (tests/plant/skin_contact_press_test.cc, FiveMaterialsOrderAsInThePaper). Aluminium gets k ~ 1.3e13 Pa/m: huge but finite, so the same
+// series solve treats it as rigid without a special case.
 // Objects are static in W; their pose X_WO is what the controllers are never told.
 
 #include <Eigen/Core>
@@ -17,14 +25,13 @@
 
 namespace palpate {
 
-/// The largest Poisson ratio used in the foundation stiffness (the materials README: "about 0.45").
-inline constexpr double kWinklerPoissonCap = 0.45;
 /// Default effective foundation thickness h_eff (m): about 1.2x a 5 mm contact radius (SKIN-MODEL.md).
 inline constexpr double kDefaultContactThickness = 6.0e-3;
 /// The seed paper's samples are one inch thick.
 inline constexpr double kDefaultSlabThickness = 25.4e-3;
 
-/// Winkler stiffness per unit area (Pa/m) of a layer of modulus E (Pa), Poisson nu (capped at 0.45), thickness h (m).
+/// Winkler stiffness per unit area (Pa/m), E / ((1 - nu^2) h), for modulus E (Pa), Poisson nu and effective
+/// thickness h (m): the half-space's flat-punch stiffness for a contact of radius 2 h / pi (see above).
 double WinklerStiffness(double youngs_modulus, double poisson_ratio, double thickness);
 
 /// What an object reports for one query point Q (given in O).

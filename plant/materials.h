@@ -13,7 +13,7 @@ namespace palpate {
 struct Material {
   std::string name;
   double youngs_modulus = 0.0;    ///< E (Pa)
-  double poisson_ratio = 0.49;    ///< nu; the contact uses min(nu, 0.45) (see CompliantObject)
+  double poisson_ratio = 0.49;    ///< nu; the foundation is E / ((1 - nu^2) h_eff) (see CompliantObject)
   double friction_static = 1.0;   ///< against the BioTac's silicone skin
   double friction_dynamic = 0.8;  ///< the sliding limit of the skin friction model
   double loss_factor = 0.1;       ///< tan(delta), the ratio of loss to storage modulus

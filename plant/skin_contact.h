@@ -126,7 +126,7 @@ class SkinContactWorkspace {
   double P_prev = 0.0;
   // Per loaded quadrature point (compacted): its patch, its column in the mesh's quadrature, and the column data.
   std::vector<int> patch, point;
-  Eigen::VectorXd delta, cosine, k, a_force, a_vol, tau, tau_start, s, ds, rres, ck;
+  Eigen::VectorXd delta, cosine, k, a_force, a_vol, tau, tau_start, s, ds, rres, ck, g;  // g = 1 / (ck + ds)
   Eigen::Matrix3Xd q_W, nu_W;
   Eigen::VectorXd patch_area;  // scratch per patch
 };

@@ -1,6 +1,7 @@
 #pragma once
 // The palpate program's subcommands beyond `press` and `graph` (examples/palpate/main.cc).
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -31,9 +32,14 @@ struct ExperimentOptions {
   std::string integrator = "arkode-erk";
   std::vector<std::string> materials;
   int jobs = 0;  ///< 0: one per core
+  /// The one surface pose every material is pressed from, unknown to the controller (Scenario's tilt_deg and
+  /// offset_mm). One pose for all five, so that the figures and the table compare materials, not poses: the
+  /// wrist cables' stretch along the facet normal, most of the encoder indentation, changes with the pose.
+  std::array<double, 2> tilt_deg{6.0, -4.0};
+  std::array<double, 2> offset_mm{3.0, -2.0};
 };
 
-/// `palpate experiment`: the five materials, each from an orientation the controller does not know.
+/// `palpate experiment`: the five materials, from an orientation the controller does not know.
 int RunExperiment(const ExperimentOptions& options);
 /// One line per press: material, forces, indentation, PDC, E17, realtime factor.
 void PrintPressLine(const PressSummary& s);

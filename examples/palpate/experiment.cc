@@ -1,5 +1,5 @@
-// `palpate experiment`: the seed paper's experiment. Five materials, each pressed from an orientation and offset
-// the controller is not told, in parallel on the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
+// `palpate experiment`: the seed paper's experiment. Five materials, all pressed from one orientation and offset
+// the controller is not told (ExperimentOptions: tilt (6, -4) deg, offset (3, -2) mm by default), in parallel on the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
 // then DIR/results.md and results.csv (the table) and the figures DIR/fig05..fig11*.png (gnuplot).
 #include <algorithm>
 #include <atomic>
@@ -21,14 +21,6 @@ namespace {
 const std::vector<std::string> kMaterials = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
                                              "polyurethane_30oo"};
 
-// Each material meets a different unknown pose (tilt A about x, B about y; offset in mm).
-struct Pose {
-  double tilt[2];
-  double offset[2];
-};
-const Pose kPoses[] = {{{6, -4}, {3, -2}}, {{-5, 7}, {-4, 3}}, {{8, 3}, {2, 5}}, {{-4, -6}, {-3, -4}},
-                       {{5, 5}, {4, 1}}};
-
 }  // namespace
 
 void PrintPressLine(const PressSummary& s) {
@@ -42,6 +34,16 @@ void PrintPressLine(const PressSummary& s) {
 
 int RunExperiment(const ExperimentOptions& options) {
   const std::vector<std::string> materials = options.materials.empty() ? kMaterials : options.materials;
+  {  // A pose the arm cannot reach is refused before any press runs (ValidateScenario names the option).
+    Scenario probe;
+    for (int k = 0; k < 2; ++k) {
+      probe.tilt_deg[k] = options.tilt_deg[k];
+      probe.offset_mm[k] = options.offset_mm[k];
+    }
+    probe.integrator = options.integrator;
+    probe.source = "palpate experiment";
+    ValidateScenario(probe);
+  }
   std::filesystem::create_directories(options.out);
   std::vector<PressSummary> summaries(materials.size());
   std::vector<std::string> errors(materials.size());
@@ -49,17 +51,18 @@ int RunExperiment(const ExperimentOptions& options) {
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
-  fmt::print("palpate experiment: {} presses on {} cores into {}\n", materials.size(), jobs, options.out);
+  fmt::print("palpate experiment: {} presses on {} cores into {}, surface tilted ({}, {}) deg and moved ({}, {}) mm\n",
+             materials.size(), jobs, options.out, options.tilt_deg[0], options.tilt_deg[1], options.offset_mm[0],
+             options.offset_mm[1]);
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(materials.size()); i = next++) {
       Scenario s;
       s.material = materials[i];
       s.integrator = options.integrator;
-      const Pose& pose = kPoses[i % 5];
-      s.tilt_deg[0] = pose.tilt[0];
-      s.tilt_deg[1] = pose.tilt[1];
-      s.offset_mm[0] = pose.offset[0];
-      s.offset_mm[1] = pose.offset[1];
+      for (int k = 0; k < 2; ++k) {
+        s.tilt_deg[k] = options.tilt_deg[k];
+        s.offset_mm[k] = options.offset_mm[k];
+      }
       try {
         summaries[i] = RunPress(s, (std::filesystem::path(options.out) / s.material).string()).summary;
       } catch (const std::exception& e) {

@@ -26,7 +26,8 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
          "e17_drop_counts,e7_10_drop_counts,compliance_index,realtime_factor,integrator\n";
   std::ofstream md(std::filesystem::path(dir) / "results.md");
   md << "# palpate experiment: the seed paper's five materials\n\n"
-        "Each material was pressed to the target force from a surface pose the controller was not told.\n"
+        "Every material was pressed to the target force from the same surface pose, which the controller was not "
+        "told.\n"
         "Forces at hold (mean of the last second) in the facet frame; indentation from the drive-side encoders.\n\n"
         "| material | E (MPa) | tilt (deg) | reached | t to target (s) | F est (N) | F true (N) | lateral (N) | "
         "tilt err (deg) | indent (mm) | indent at 5 N (mm) | PDC rise | E17 drop | E7-10 drop | index | RT factor |\n"
@@ -60,16 +61,24 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
     index.push_back(s.compliance_index);
   }
   auto yes = [](bool b) { return b ? "yes" : "no"; };
+  const bool slower = Monotone(t_target, true), deeper = Monotone(indent5, true);
   md << "\n## The paper's findings, from hard (aluminium) to soft (30 00)\n\n";
-  md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(Monotone(t_target, true)));
-  md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(Monotone(indent5, true)));
+  md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(slower));
+  md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(deeper));
   md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Monotone(pdc, true)));
   md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Monotone(e17, true)));
   md << fmt::format("- the compliance index orders all five: {}\n", yes(Monotone(index, true)));
-  md << "\nA \"no\" is what this model gives, not a failed run. In the paper the soft samples took longer because the "
-        "fingertip kept re-aligning; here aluminium waits longest for its alignment. The indentation at 5 N is mostly "
-        "the wrist cables' stretch (1.35 mm per newton), and the model's rubbers indent at most 2.4 mm at 10 N "
-        "(README.md, Status).\n";
+  md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
+        "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
+        "rubbers themselves indent about 0.4 (neoprene) to 4.5 mm (30 00) at 10 N.\n";
+  if (!slower)
+    md << "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. In the paper the "
+          "soft samples took longer because the fingertip kept re-aligning on them; here aluminium waits longest, "
+          "because its facet electrodes see a tilt most sharply and the press pauses until the facet is normal "
+          "(README.md, Status).\n";
+  if (!deeper)
+    md << "\nThe indentation does not grow monotonically in this run. The hard three differ by only a few tenths "
+          "of a millimetre, less than the cables' stretch changes between poses (README.md, Status).\n";
 }
 
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {

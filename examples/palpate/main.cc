@@ -77,13 +77,20 @@ int main(int argc, char** argv) {
   AddPressOptions(press_cmd, &press);
 
   ExperimentOptions experiment;
-  auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: five materials from unknown poses, "
+  auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: five materials from one unknown pose, "
                                                    "figures 5-11, a results table");
   exp_cmd->add_option("--out", experiment.out, "output directory")->required();
   exp_cmd->add_option("--integrator", experiment.integrator, "integrator for every press");
   exp_cmd->add_option("--materials", experiment.materials, "comma-separated subset of the five materials")
       ->delimiter(',');
   exp_cmd->add_option("--jobs", experiment.jobs, "presses run in parallel (default: one per core)");
+  std::vector<double> exp_tilt, exp_offset;
+  exp_cmd->add_option("--tilt-deg", exp_tilt, "A,B: the surface pose every material is pressed from (default 6,-4)")
+      ->delimiter(',')
+      ->expected(2);
+  exp_cmd->add_option("--offset-mm", exp_offset, "X,Y: the object's offset in the horizontal plane (default 3,-2)")
+      ->delimiter(',')
+      ->expected(2);
 
   PressOptions graph;
   auto* graph_cmd = app.add_subcommand("graph", "print the exploration diagram as Graphviz DOT");
@@ -114,7 +121,11 @@ int main(int argc, char** argv) {
       fmt::print("wrote {}/trace.csv and {}/summary.json\n", press.out, press.out);
       return 0;
     }
-    if (*exp_cmd) return RunExperiment(experiment);
+    if (*exp_cmd) {
+      if (exp_tilt.size() == 2) experiment.tilt_deg = {exp_tilt[0], exp_tilt[1]};
+      if (exp_offset.size() == 2) experiment.offset_mm = {exp_offset[0], exp_offset[1]};
+      return RunExperiment(experiment);
+    }
     if (*graph_cmd) {
       const Scenario s = MakeScenario(graph);
       std::cout << BuildExplorationDiagram(s).diagram->GetGraphvizString();

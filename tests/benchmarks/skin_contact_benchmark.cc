@@ -56,7 +56,7 @@ void BM_SkinContactEvaluate(benchmark::State& state) { Evaluate(state, "neoprene
 void BM_SkinContactEvaluate30ooAt10N(benchmark::State& state) { Evaluate(state, "polyurethane_30oo", 10.0); }
 void BM_SkinContactEvaluateAluminumAt10N(benchmark::State& state) { Evaluate(state, "aluminum", 10.0); }
 BENCHMARK(BM_SkinContactEvaluate)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kNanosecond);
-BENCHMARK(BM_SkinContactEvaluate30ooAt10N)->Arg(800)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_SkinContactEvaluate30ooAt10N)->Arg(200)->Arg(800)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_SkinContactEvaluateAluminumAt10N)->Arg(800)->Unit(benchmark::kNanosecond);
 
 }  // namespace

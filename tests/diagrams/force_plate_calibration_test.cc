@@ -47,9 +47,10 @@ TEST(ForcePlateCalibrationTest, CalibrationGeneralizesToAnotherMotion) {
   EXPECT_GT(eb.percent.x(), e.percent.x() + 2.0);
 }
 
-// The PDC fusion (AddPdcFusion), fitted on the rigid plate and a 0.2 MPa pad, evaluated on presses into a softer
-// pad it never saw (0.08 MPa, about Shore 30 00): at the largest force the electrodes alone read the normal force far
-// low, the fused estimate close; on the rigid plate the fusion changes (almost) nothing.
+// The PDC fusion (AddPdcFusion), fitted on the rigid plate and its default 0.1 MPa pad, evaluated on presses into
+// softer pads it never saw: 0.08 MPa (about Shore 30 00) and 0.05 MPa. At the largest force the electrodes alone
+// read the normal force far low, the fused estimate close on the first and less low on the second (the shortfall
+// grows faster than the fusion's line); on the rigid plate the fusion changes (almost) nothing.
 TEST(ForcePlateCalibrationTest, PdcFusionReadsASofterPadItNeverSaw) {
   ForcePlateSetup setup;
   const ForceCalibration plain = CalibrateOnSimulatedForcePlate(setup, ForceCalibration::Frame::kSensor);
@@ -86,14 +87,16 @@ TEST(ForcePlateCalibrationTest, PdcFusionReadsASofterPadItNeverSaw) {
     *fused_ratio = rb;
     return best;
   };
-  double plain_soft, fused_soft, plain_rigid, fused_rigid;
+  double plain_soft, fused_soft, plain_softer, fused_softer, plain_rigid, fused_rigid;
   const double soft_peak = peak_errors(0.08, &plain_soft, &fused_soft);
+  peak_errors(0.05, &plain_softer, &fused_softer);
   peak_errors(0.0, &plain_rigid, &fused_rigid);
-  std::printf("true / estimated normal force at %.1f N: 0.08 MPa pad %.2f (electrodes) vs %.2f (fused); rigid plate "
-              "%.2f vs %.2f\n",
-              soft_peak, plain_soft, fused_soft, plain_rigid, fused_rigid);
+  std::printf("true / estimated normal force at %.1f N: 0.08 MPa pad %.2f (electrodes) vs %.2f (fused); 0.05 MPa "
+              "%.2f vs %.2f; rigid plate %.2f vs %.2f\n",
+              soft_peak, plain_soft, fused_soft, plain_softer, fused_softer, plain_rigid, fused_rigid);
   EXPECT_GT(plain_soft, 1.3);               // the paper's estimator reads the soft pad >30% low ...
   EXPECT_NEAR(fused_soft, 1.0, 0.15);       // ... the fused one within 15%
+  EXPECT_LT(fused_softer - 1.0, 0.3 * (plain_softer - 1.0));  // softer still: less than a third of the shortfall
   EXPECT_NEAR(fused_rigid, plain_rigid, 0.03);
 }
 

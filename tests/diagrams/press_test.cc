@@ -2,6 +2,8 @@
 // surface by touch, the press, the trace (a valid BioTac recording) and the summary.
 #include "diagrams/press.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -38,6 +40,35 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   for (const char* field : {"\"material\"", "\"reached_target\"", "\"hold\"", "\"indentation_encoder_mm\"",
                             "\"pdc_rise_counts\"", "\"e17_drop_counts\"", "\"realtime_factor\""})
     EXPECT_NE(text.find(field), std::string::npos) << field;
+}
+
+// Summarize's indentation at 5 N is the line of encoder indentation against estimated force over 4-6 N of the
+// press, read at 5 N: synthetic rows where the facet travels 1.2 mm per newton (6 mm at 5 N) while the estimate
+// ripples by 0.4 N at 2 Hz, so the first crossing of 5 N comes early (at 5.6 mm of travel).
+TEST(PressTest, IndentationAtFiveNewtonsIsReadOffALineNotTheFirstCrossing) {
+  Scenario s;
+  std::vector<TraceRow> rows;
+  for (int i = 0; i <= 800; ++i) {
+    TraceRow r;
+    r.t = 0.01 * i;
+    r.phase = r.t < 6.0 ? 2.0 : 3.0;  // press, then hold
+    const double F = std::min(10.0, 1.5 * r.t);  // the force the facet truly transmits
+    r.F_est_P.z() = F + 0.4 * std::sin(2.0 * M_PI * 2.0 * r.t);
+    r.z_P_encoders = Eigen::Vector3d::UnitZ();
+    r.p_WP_encoders = Eigen::Vector3d(0, 0, 1.2e-3 * F);
+    rows.push_back(r);
+  }
+  const PressSummary p = Summarize(s, rows);
+  double first = 0;
+  for (const TraceRow& r : rows)
+    if (r.F_est_P.z() >= 5.0) {
+      first = r.p_WP_encoders.z() * 1e3;
+      break;
+    }
+  std::printf("indentation at 5 N: first crossing %.2f mm, line %.2f mm (true 6.00)\n", first,
+              p.indentation_encoder_at_5N_mm);
+  EXPECT_LT(first, 5.7);                                   // the first crossing reads 0.3 mm or more short
+  EXPECT_NEAR(p.indentation_encoder_at_5N_mm, 6.0, 0.15);  // the line, within the ripple's residual bias
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Scenario files: good ones load; every kind of bad input is refused naming file, line, field and what is allowed.
 #include "diagrams/scenario.h"
 
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -15,8 +16,11 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 std::string LoadError(const std::string& text) {
+  // One folder per test: ctest runs the tests of this program in parallel processes, which share TempDir().
+  const std::string dir = std::string("bad_") + testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::filesystem::create_directories(testing::TempDir() + "/" + dir);
   try {
-    LoadScenario(Write("bad.yaml", text));
+    LoadScenario(Write(dir + "/bad.yaml", text));
   } catch (const std::invalid_argument& e) {
     return e.what();
   }

@@ -211,7 +211,10 @@ TEST(HardwareClockExecutor, OverrunSkipDropsTicks) {
   EXPECT_GE(s.overruns, 1);
   EXPECT_GE(s.skipped_ticks, 3);
   EXPECT_EQ(s.missed_deadlines, s.skipped_ticks);
-  EXPECT_EQ(s.ticks + s.skipped_ticks, 50);
+  // Every release is run or skipped; a host stall in the last ticks can skip releases past the end (release 50 and
+  // on), so the count may exceed 50 but never fall short.
+  EXPECT_GE(s.ticks + s.skipped_ticks, 50);
+  EXPECT_LE(s.ticks, 47);
   EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed);
 }
 

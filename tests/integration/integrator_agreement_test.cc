@@ -36,7 +36,8 @@ TEST(IntegratorAgreementTest, CvodeBdfAndArkodeGiveTheSameHoldForces) {
   ASSERT_GT(hb.duration_s, 0.5);
   // The force the controller regulates, as the issue asks: within 0.05 N.
   EXPECT_NEAR(ha.normal_force_est_N, hb.normal_force_est_N, 0.05);
-  // The true forces follow to about the same (measured: 0.06 N on 14.5 N).
+  // The true forces follow to about the same (measured 2026-12-18: 0.002 N on 11.3 N; 0.06 N on 14.5 N with the
+  // stiffer foundation and PDC fusion before).
   EXPECT_NEAR(ha.normal_force_true_N, hb.normal_force_true_N, 0.15);
   EXPECT_NEAR(ha.lateral_force_true_N, hb.lateral_force_true_N, 0.05);
 }

@@ -5,9 +5,10 @@
 //
 // The grid ("kPoseGrid"): tilt (A about x_W, then B about y_W) of 0; 10 and 20 degrees in each of the four
 // directions +-x, +-y; every pose with the surface moved by (7, -7) mm (9.9 mm) in the horizontal plane.
-// 45 presses, run two at a time (about 3 minutes on 2 cores). Each material's estimator error (true / estimated
-// normal force) is printed; measured 2026-12-17 (the same grid by `palpate sweep`): 1.02-1.08 aluminium,
-// 1.08-1.10 neoprene, 1.13-1.16 30A, 1.09-1.11 50 00, 1.07-1.09 30 00 with the PDC fusion; 1.8 on 30 00 without.
+// 45 presses, run two at a time (about 1.5 minutes on 2 cores). Each material's estimator error (true / estimated
+// normal force) is printed; measured 2026-12-18 (the same grid by `palpate sweep`, examples/README.md): 1.02-1.09
+// aluminium, 1.14-1.16 neoprene, 1.12-1.15 30A, 1.06-1.07 50 00, 1.17-1.18 30 00 with the PDC fusion (fitted on
+// its default 0.1 MPa pad; with a 0.2 MPa pad 30 00 read 1.26-1.27).
 #include <algorithm>
 #include <atomic>
 #include <cstdio>

@@ -7,11 +7,14 @@
 namespace palpate {
 namespace {
 
-TEST(CompliantObjectTest, WinklerStiffnessFormulaWithPoissonCap) {
-  // k = E (1 - nu) / ((1 + nu)(1 - 2 nu) h), nu capped at 0.45.
-  EXPECT_NEAR(WinklerStiffness(1e6, 0.3, 0.01), 1e6 * 0.7 / (1.3 * 0.4 * 0.01), 1e-6);
-  EXPECT_NEAR(WinklerStiffness(1e6, 0.49, 0.01), WinklerStiffness(1e6, 0.45, 0.01), 1e-9);
-  EXPECT_NEAR(WinklerStiffness(1e6, 0.45, 0.006), 1e6 * 0.55 / (1.45 * 0.1 * 0.006), 1e-6);
+TEST(CompliantObjectTest, WinklerStiffnessIsTheFlatPunchOnAHalfSpace) {
+  // k = E / ((1 - nu^2) h).
+  EXPECT_NEAR(WinklerStiffness(1e6, 0.3, 0.01), 1e6 / (0.91 * 0.01), 1e-6);
+  EXPECT_NEAR(WinklerStiffness(0.9e6, 0.49, 0.006), 0.9e6 / ((1.0 - 0.49 * 0.49) * 0.006), 1e-6);
+  // A Winkler disc of radius a = 2 h / pi carries what a rigid flat punch of that radius carries on a half-space,
+  // 2 a E / (1 - nu^2) per metre of depth (Johnson 1985, eq. 3.36 integrated).
+  const double E = 0.08e6, nu = 0.49, h = 6e-3, a = 2.0 * h / M_PI;
+  EXPECT_NEAR(M_PI * a * a * WinklerStiffness(E, nu, h), 2.0 * a * E / (1.0 - nu * nu), 1e-9);
 }
 
 TEST(CompliantObjectTest, SlabReportsDepthAlongItsNormal) {

@@ -143,6 +143,15 @@ TEST(SkinContactPressTest, FiveMaterialsOrderAsInThePaper) {
     EXPECT_GT(p[i].w10, p[i - 1].w10) << p[i].material;
     EXPECT_GT(p[i].area10, p[i - 1].area10) << p[i].material;
   }
+  // ... on the scale of the materials README's Hertz estimate for 10 N (its depths less the fingertip's 1.4 mm:
+  // 0.5 mm neoprene, 1.1 mm 30A, 4.6-8.6 mm the 00 samples). Measured 0.39, 0.89, 3.0 and 4.5 mm. The foundation
+  // with the constrained modulus (plant/compliant_object.h) gave 0.16, 0.38, 1.5 and 2.3 mm.
+  EXPECT_GT(p[1].w10, 0.25e-3);
+  EXPECT_LT(p[1].w10, 0.8e-3);
+  EXPECT_GT(p[2].w10, 0.6e-3);
+  EXPECT_LT(p[2].w10, 1.6e-3);
+  EXPECT_GT(p[4].w10, 3.5e-3);
+  EXPECT_LT(p[4].w10, 9e-3);
   // Bottoming of the skin under the facet: lowest on aluminium, near the paper's 2.87 N, later on softer objects.
   EXPECT_GT(alu.F_bottom, 2.0);
   EXPECT_LT(alu.F_bottom, 4.0);
