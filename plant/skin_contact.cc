@@ -191,8 +191,14 @@ void SkinContact::AddColumn(int patch, int col, double delta, double cosine, dou
 // Two builds of this function, picked once at load time by the CPU (GCC's target_clones, an ifunc): one for
 // x86-64-v3 (AVX2 and FMA: the skin law and the bordered sweeps over four columns per instruction) and the baseline
 // one. tests/benchmarks/skin_contact_benchmark, 200 patches pressed into 30 00 at 10 N (702 columns): 55 us with the
-// baseline build alone, 43 us with the clone, the fastest of six runs each, side by side.
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const CompliantObject& object,
+// baseline build alone, 43 us with the clone, the fastest of six runs each, side by side. Other compilers and other
+// CPUs (an ARM robot computer) build the one baseline function.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define PALPATE_SKIN_SOLVE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PALPATE_SKIN_SOLVE_CLONES
+#endif
+PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const CompliantObject& object,
                            const Eigen::Vector3d& shear_B, SkinContactWorkspace* ws, SkinState* skin,
                            SkinContactResult* result) const {
   const int n = mesh_->num_patches();
