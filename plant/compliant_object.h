@@ -14,8 +14,8 @@
 // inch-thick slab under a fingertip. With nu capped at 0.45 it was 2.9x stiffer than this for the rubbers (nu 0.49),
 // and the model's 30 00 then indented 2.3 mm at 10 N against the 5-9 mm the README's Hertz estimate gives. This one
 // indents neoprene 0.4 mm, 30A 0.9 mm, 50 00 3.0 mm and 30 00 4.5 mm with the facet pressed normal at 10 N
-// (tests/plant/skin_contact_press_test.cc, FiveMaterialsOrderAsInThePaper). Aluminium gets k ~ 1.3e13 Pa/m: huge but finite, so the same
-// series solve treats it as rigid without a special case.
+// (tests/plant/skin_contact_press_test.cc, FiveMaterialsOrderAsInThePaper). Aluminium gets k ~ 1.3e13 Pa/m: huge
+// but finite, so the same series solve treats it as rigid without a special case.
 // Objects are static in W; their pose X_WO is what the controllers are never told.
 
 #include <Eigen/Core>

@@ -198,9 +198,10 @@ void SkinContact::AddColumn(int patch, int col, double delta, double cosine, dou
 #else
 #define PALPATE_SKIN_SOLVE_CLONES
 #endif
-PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const CompliantObject& object,
-                           const Eigen::Vector3d& shear_B, SkinContactWorkspace* ws, SkinState* skin,
-                           SkinContactResult* result) const {
+PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB,
+                                                     const CompliantObject& object, const Eigen::Vector3d& shear_B,
+                                                     SkinContactWorkspace* ws, SkinState* skin,
+                                                     SkinContactResult* result) const {
   const int n = mesh_->num_patches();
   if (ws->tau_prev.size() != n * nq_ || ws->patch_area.size() != n || skin->compression.size() != n || skin->contact_pressure.size() != n) {
     throw std::invalid_argument(

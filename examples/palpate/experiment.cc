@@ -1,5 +1,6 @@
 // `palpate experiment`: the seed paper's experiment. Five materials, all pressed from one orientation and offset
-// the controller is not told (ExperimentOptions: tilt (6, -4) deg, offset (3, -2) mm by default), in parallel on the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
+// the controller is not told (ExperimentOptions: tilt (6, -4) deg, offset (3, -2) mm by default), in parallel on
+// the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
 // then DIR/results.md and results.csv (the table) and the figures DIR/fig05..fig11*.png (gnuplot).
 #include <algorithm>
 #include <atomic>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
@@ -42,7 +44,13 @@ int RunExperiment(const ExperimentOptions& options) {
     }
     probe.integrator = options.integrator;
     probe.source = "palpate experiment";
-    ValidateScenario(probe);
+    try {
+      ValidateScenario(probe);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("experiment --tilt-deg {},{} --offset-mm {},{} --integrator {}: {}",
+                                              options.tilt_deg[0], options.tilt_deg[1], options.offset_mm[0],
+                                              options.offset_mm[1], options.integrator, e.what()));
+    }
   }
   std::filesystem::create_directories(options.out);
   std::vector<PressSummary> summaries(materials.size());
