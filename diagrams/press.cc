@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "systems/controllers/exploration_supervisor.h"
+#include "systems/perception/line_fit.h"
 
 namespace palpate {
 namespace {
@@ -100,22 +101,16 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   // phase's rows with 4 N <= F_est <= 6 N, read at 5 N. The force loop's ripple (a few tenths of a newton at
   // 1-3 Hz) moves the row where F_est first crosses 5 N by up to 0.5 mm of travel, as much as the hard samples
   // differ; the line over the band averages it out. Fewer than 5 rows in the band: the first crossing.
-  double n5 = 0, sf = 0, sd = 0, sff = 0, sfd = 0, first_crossing = 0;
+  LineFit d_on_f;
+  double first_crossing = 0;
   for (int i = contact; i < static_cast<int>(rows.size()); ++i) {
     const double f = rows[i].F_est_P.z(), d = (rows[i].p_WP_encoders - p0).dot(n0) * 1e3;
     if (p.time_to_target_s < 0 && f >= 0.95 * s.target_force_N) p.time_to_target_s = rows[i].t - p.contact_time_s;
     if (first_crossing == 0 && f >= 5.0) first_crossing = d;
-    if (std::abs(rows[i].phase - kPress) < 0.5 && f >= 4.0 && f <= 6.0) {
-      n5 += 1;
-      sf += f;
-      sd += d;
-      sff += f * f;
-      sfd += f * d;
-    }
+    if (std::abs(rows[i].phase - kPress) < 0.5 && f >= 4.0 && f <= 6.0) d_on_f.Add(f, d);
   }
-  const double var = n5 * sff - sf * sf;
-  p.indentation_encoder_at_5N_mm =
-      n5 >= 5 && var > 1e-9 * n5 * n5 ? (sd + (n5 * sfd - sf * sd) / var * (5.0 * n5 - sf)) / n5 : first_crossing;
+  const double d5 = d_on_f.At(5.0);
+  p.indentation_encoder_at_5N_mm = d_on_f.n >= 5 && std::isfinite(d5) ? d5 : first_crossing;
   // Hold window: the last second of the hold phase.
   int hold_end = -1;
   for (int i = static_cast<int>(rows.size()) - 1; i >= 0; --i)

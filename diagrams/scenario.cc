@@ -10,6 +10,7 @@
 
 #include "plant/materials.h"
 #include "systems/analysis/integrator.h"
+#include "systems/sensors/biotac_sensor.h"
 
 namespace palpate {
 namespace {
@@ -139,10 +140,9 @@ void ValidateScenario(const Scenario& s) {
   require(s.atol > 0, "atol", "must be > 0");
   require(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
   require(s.trace_rate_hz > 0 && s.trace_rate_hz <= 2200, "trace_rate_hz", "must be in (0, 2200]");
-  require(s.pac_knot_rate_hz == 0 ||
-              (s.pac_knot_rate_hz >= 100 && s.pac_knot_rate_hz <= 1600 &&
-               std::abs(s.pac_knot_rate_hz / 100 - std::round(s.pac_knot_rate_hz / 100)) < 1e-9),
-          "pac_knot_rate_hz", "must be 0 (the plant at every PAC sample) or a multiple of 100 Hz up to 1600 Hz");
+  require(s.pac_knot_rate_hz == 0 || BioTacSensor::IsValidKnotRate(s.pac_knot_rate_hz), "pac_knot_rate_hz",
+          fmt::format("must be 0 (the plant at every PAC sample) or a multiple of 100 Hz up to {} Hz",
+                      100 * BioTacSensor::kMaxKnotsPerFrame));
   require(s.control_rate_hz >= 100 && s.control_rate_hz <= 2000, "control_rate_hz", "must be in [100, 2000] Hz");
   require(s.servo_step_deg > 0 && s.servo_step_deg < 1, "servo_step_deg", "must be in (0, 1) degrees per tick");
   require(s.servo_deadband_counts >= 0, "servo_deadband_counts", "must be >= 0");

@@ -62,7 +62,9 @@ struct Scenario {
   double trace_rate_hz = 100.0;  ///< rows of trace.csv per second (the BioTac's frame rate)
   /// The BioTac's PAC samples (2200 Hz) are interpolated between the plant's fluid pressure and its rate read at this
   /// rate (BioTacSensor's pressure knots; 500 Hz: at the controller's ticks); 0: the plant is evaluated at every
-  /// PAC sample, which costs a contact solve at each (about 1.4x the time of a press on the soft materials).
+  /// PAC sample, which costs a contact solve at each (about 1.4x the time of a press on the soft materials). The
+  /// knots cost nothing extra only where they fall on the controller's ticks: with another control_rate_hz, pick a
+  /// knot rate that divides it (a knot between ticks is a contact solve at an interpolated state).
   double pac_knot_rate_hz = 500.0;
 
   // The controller (ExplorationControllerConfig defaults, tuned in diagrams/exploration_diagram.cc).

@@ -234,7 +234,7 @@ void BridgeDevice::ReceiveLoop() noexcept {
         }
         arm_.Write(s);
         ++arm_count_;
-        sem_post(&arm_posted_);
+        if (options_.lockstep) sem_post(&arm_posted_);  // only the lockstep ReadArm waits for it
         if (s.state.fault != 0) {
           std::snprintf(text, sizeof(text), "the driver reports an arm fault (code %u)", s.state.fault);
           Fail(text);
@@ -294,8 +294,6 @@ bool BridgeDevice::ReadArm(ArmReading* out) noexcept {
     const double deadline = t0 + options_.lockstep_arm_timeout_s;
     bool waited = false;
     for (;;) {
-      while (sem_trywait(&arm_posted_) == 0) {
-      }
       if (arm_.Read(&s) && s.count > consumed_count_) break;
       if (fault_.triggered()) return false;
       if (MonotonicS() >= deadline) {
@@ -308,7 +306,7 @@ bool BridgeDevice::ReadArm(ArmReading* out) noexcept {
         return false;
       }
       waited = true;
-      realtime::WaitPostedUntil(&arm_posted_, deadline);
+      realtime::WaitPostedUntil(&arm_posted_, deadline, /*take_all=*/true);
     }
     if (waited) {
       ++waits_;

@@ -387,7 +387,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   const double eta_over_w =
       options_.damping_reference_frequency > 0.0 ? material.loss_factor / options_.damping_reference_frequency : 0.0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_c = Eigen::Vector3d::Zero(), nu_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
   double N = 0.0, area = 0.0, w_max = 0.0, w_area = 0.0;
   // dP/dt: differentiating the columns' residuals and the fluid equation at the solution, with the penetrations
   // moving at delta_rate, gives dP (C + sum a ds ck / (ck + ds)) = sum a ds c / (ck + ds) d(delta).
@@ -417,7 +417,6 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
     force += f * nu;
     torque += (q - p_WB).cross(f * nu);
     p_c += f * q;
-    nu_sum += f * nu;
     N += f;
     if (p > 0.0) {
       area += ws->a_force[j];
@@ -446,7 +445,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   Eigen::Vector3d nu = Eigen::Vector3d::UnitZ();
   if (N > 0.0) {
     p_c /= N;
-    nu = nu_sum.normalized();
+    nu = force.normalized();  // the normal forces' sum so far (friction is added below)
   } else {
     p_c = p_WB;
   }

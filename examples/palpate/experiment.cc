@@ -36,20 +36,26 @@ void PrintPressLine(const PressSummary& s) {
 
 int RunExperiment(const ExperimentOptions& options) {
   const std::vector<std::string> materials = options.materials.empty() ? kMaterials : options.materials;
-  {  // A pose the arm cannot reach is refused before any press runs (ValidateScenario names the option).
-    Scenario probe;
+  // Every press's scenario, checked before any press runs: an unreachable pose or an unknown material is refused
+  // with the options named, and nothing is written.
+  std::vector<Scenario> scenarios(materials.size());
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    Scenario& s = scenarios[i];
+    s.source = "palpate experiment";
+    s.material = materials[i];
+    s.integrator = options.integrator;
     for (int k = 0; k < 2; ++k) {
-      probe.tilt_deg[k] = options.tilt_deg[k];
-      probe.offset_mm[k] = options.offset_mm[k];
+      s.tilt_deg[k] = options.tilt_deg[k];
+      s.offset_mm[k] = options.offset_mm[k];
     }
-    probe.integrator = options.integrator;
-    probe.source = "palpate experiment";
     try {
-      ValidateScenario(probe);
+      ValidateScenario(s);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("experiment --tilt-deg {},{} --offset-mm {},{} --integrator {}: {}",
-                                              options.tilt_deg[0], options.tilt_deg[1], options.offset_mm[0],
-                                              options.offset_mm[1], options.integrator, e.what()));
+      throw std::invalid_argument(fmt::format("experiment, material {}, --tilt-deg {},{} --offset-mm {},{} "
+                                              "--integrator {}: {}",
+                                              materials[i], options.tilt_deg[0], options.tilt_deg[1],
+                                              options.offset_mm[0], options.offset_mm[1], options.integrator,
+                                              e.what()));
     }
   }
   std::filesystem::create_directories(options.out);
@@ -64,13 +70,7 @@ int RunExperiment(const ExperimentOptions& options) {
              options.offset_mm[1]);
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(materials.size()); i = next++) {
-      Scenario s;
-      s.material = materials[i];
-      s.integrator = options.integrator;
-      for (int k = 0; k < 2; ++k) {
-        s.tilt_deg[k] = options.tilt_deg[k];
-        s.offset_mm[k] = options.offset_mm[k];
-      }
+      const Scenario& s = scenarios[i];
       try {
         summaries[i] = RunPress(s, (std::filesystem::path(options.out) / s.material).string()).summary;
       } catch (const std::exception& e) {

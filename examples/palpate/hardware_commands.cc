@@ -114,8 +114,8 @@ nlohmann::json MergeDriverTruth(const std::string& path, double period_s, Deploy
                                : "no drv_t_s column";
     return j;
   }
-  const std::vector<double> keys = *key;  // copied: the columns are added to *trace below
-  const std::vector<double> stamps = *drv;
+  const std::vector<double>& keys = *key;
+  const std::vector<double>& stamps = *drv;  // matched before any column is added to *trace
   std::vector<long> match(trace->rows, -1);
   long matched = 0;
   for (std::size_t i = 0; i < trace->rows; ++i) {

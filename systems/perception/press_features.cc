@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "systems/perception/compliance_index.h"
+#include "systems/perception/line_fit.h"
 #include "systems/sensors/biotac_geometry.h"
 
 namespace palpate {
@@ -14,21 +15,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kPhasePress = 2, kPhaseHold = 3, kPhaseRetract = 4;
-
-// Running least squares of y on x (slope only); needs 3 points and some spread in x.
-struct LineFit {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  void Add(double x, double y) {
-    if (!std::isfinite(x) || !std::isfinite(y)) return;
-    n += 1; sx += x; sy += y; sxx += x * x; sxy += x * y;
-  }
-  double Slope() const {
-    if (n < 3) return kNaN;
-    const double var = sxx - sx * sx / n;
-    if (!(var > 1e-300)) return kNaN;
-    return (sxy - sx * sy / n) / var;
-  }
-};
 
 // The feature computation over any indexable sequence of samples; At(i) returns sample i (0 = oldest). Allocation
 // free, so the online block (compliance_estimator.h) runs it every frame.
@@ -257,11 +243,8 @@ PressFeatures Compute(const At& at, int n, double target, const PressFeatureOpti
 
   if (force_ok) {
     const double mid = o.mid_force_fraction * target;
-    const double b_fit = d_on_f.Slope();
-    if (std::isfinite(b_fit)) {
-      const double d_mid = (d_on_f.sy + b_fit * (mid * d_on_f.n - d_on_f.sx)) / d_on_f.n;
-      f.indentation_per_N_mm = d_mid / mid;
-    }
+    const double d_mid = d_on_f.At(mid);
+    if (std::isfinite(d_mid)) f.indentation_per_N_mm = d_mid / mid;
     for (int i = onset; i < n; ++i) {
       if (force(i) >= at_target) {
         f.time_to_target_s = at(i).t - f.t_contact_s;

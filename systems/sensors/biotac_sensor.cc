@@ -17,6 +17,12 @@ double CubicHermite(double t0, double p0, double dp0, double t1, double p1, doub
 
 }  // namespace
 
+bool BioTacSensor::IsValidKnotRate(double rate_hz) {
+  const double per_frame = rate_hz / 100.0;
+  const long k = std::lround(per_frame);
+  return std::abs(per_frame - static_cast<double>(k)) < 1e-9 && k >= 1 && k <= kMaxKnotsPerFrame;
+}
+
 BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_ptr<const SkinMesh> mesh,
                            bool fluid_pressure_input, double pressure_knot_rate_hz)
     : config_(config) {
@@ -43,9 +49,8 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
   if (fluid_pressure_input) pressure_port_ = DeclareVectorInputPort("fluid_pressure", 1);
   const int state_index = DeclareAbstractState(std::move(initial));
   if (pressure_knot_rate_hz != 0.0) {
-    const double per_frame_knots = pressure_knot_rate_hz / 100.0;
-    const int k = static_cast<int>(std::lround(per_frame_knots));
-    if (!fluid_pressure_input || !(std::abs(per_frame_knots - k) < 1e-9) || k < 1 || k > kMaxKnotsPerFrame) {
+    const int k = static_cast<int>(std::lround(pressure_knot_rate_hz / 100.0));
+    if (!fluid_pressure_input || !IsValidKnotRate(pressure_knot_rate_hz)) {
       throw std::invalid_argument(fmt::format(
           "BioTacSensor: pressure_knot_rate_hz = {} must be 0 or a multiple of the 100 Hz frame rate up to {} Hz, "
           "and needs fluid_pressure_input",

@@ -44,6 +44,9 @@ class BioTacSensor final : public LeafSystem {
  public:
   /// Most knots per frame (pressure_knot_rate_hz up to 1600 Hz).
   static constexpr int kMaxKnotsPerFrame = 16;
+  /// Whether pressure_knot_rate_hz is a multiple of the 100 Hz frame rate, 100 Hz to 100 kMaxKnotsPerFrame Hz (0,
+  /// no knots, is not one).
+  static bool IsValidKnotRate(double pressure_knot_rate_hz);
 
   /// Throws std::invalid_argument for a knot rate that is not a multiple of 100 Hz up to 1600 Hz or not 0, or
   /// knots without fluid_pressure_input.

@@ -1,5 +1,6 @@
-// `palpate experiment` (examples/palpate/experiment.cc) refuses a surface pose the arm cannot follow before any
-// press runs: exit code 1, a message that names the options and the limit, and no output directory.
+// `palpate experiment` (examples/palpate/experiment.cc) refuses a surface pose the arm cannot follow, or an unknown
+// material, before any press runs: exit code 1, a message that names the options and what is allowed, and no output
+// directory.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -35,6 +36,17 @@ TEST(ExperimentCommand, UnreachableTiltIsRefusedBeforeAnyPress) {
   EXPECT_NE(out.find("beyond what the arm can follow"), std::string::npos) << out;
   EXPECT_NE(out.find("+-30 degrees"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir));  // refused before the first press wrote anything
+}
+
+TEST(ExperimentCommand, UnknownMaterialIsRefusedBeforeAnyPress) {
+  const std::string dir = testing::TempDir() + "/experiment_unknown_material";
+  std::filesystem::remove_all(dir);
+  std::string out;
+  const int code = RunCommand(std::string(PALPATE_EXE) + " experiment --out " + dir + " --materials aluminum,jelly", &out);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("material jelly"), std::string::npos) << out;
+  EXPECT_NE(out.find("polyurethane_30oo"), std::string::npos) << out;  // the known ones are listed
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 namespace palpate {
 namespace {
 
-// Steps a context by hand the way the Simulator does for a diagram without continuous state: at t = k / 2200 s
-// run every periodic update whose t_k = offset + n period equals t, all together.
+// Steps a context by hand the way the Simulator does for a diagram without continuous state: at t (Step(k): k / 2200
+// s) run every periodic update whose t_k = offset + n period equals t, all together.
 class ManualStepper {
  public:
   explicit ManualStepper(Context* context) : context_(context) {
@@ -29,15 +29,15 @@ class ManualStepper {
     }
     due_.reserve(refs_.size());
   }
-  void Step(std::int64_t k) {
-    const double t = static_cast<double>(k) / 2200.0;
+  void Step(std::int64_t k) { StepAt(static_cast<double>(k) / 2200.0); }
+  void StepAt(double t) {
     due_.clear();
     for (std::size_t i = 0; i < refs_.size(); ++i) {
       const double n = std::round(t / periods_[i]);
       if (std::abs(n * periods_[i] - t) < 1e-9) due_.push_back(refs_[i]);
     }
     context_->SetTime(t);
-    context_->RunUpdates(due_.data(), static_cast<int>(due_.size()));
+    if (!due_.empty()) context_->RunUpdates(due_.data(), static_cast<int>(due_.size()));
   }
 
  private:
@@ -131,6 +131,37 @@ TEST(BioTacSensorTest, StepsAllocateNothing) {
   EXPECT_EQ(counter.count(), 0);
 }
 
+// The same with pressure knots (the default of every simulated press): 500 Hz updates that read the pressure and
+// its rate, and at each frame interpolate the 22 PAC samples.
+TEST(BioTacSensorTest, StepsWithPressureKnotsAllocateNothing) {
+  const test::SyntheticSkin synthetic = test::MakeSyntheticSkin();
+  DiagramBuilder builder;
+  auto& sensor = builder.AddSystem<BioTacSensor>("biotac", BioTacSensorModelConfig{}, synthetic.mesh, true, 500.0);
+  const int skin_in = builder.ExportInput(sensor.skin_state(), "skin_state");
+  const int p_in = builder.ExportInput(sensor.fluid_pressure(), "fluid_pressure");
+  const int dp_in = builder.ExportInput(sensor.fluid_pressure_rate(), "fluid_pressure_rate");
+  const int frame_out = builder.ExportOutput(sensor.frame(), "frame");
+  auto diagram = builder.Build("sensing");
+  auto context = diagram->CreateDefaultContext();
+  context->FixInputPort(skin_in, test::RestingState(synthetic));
+  Eigen::VectorXd v(1);
+  v[0] = 5000.0;  // Pa
+  context->FixInputPort(p_in, v);
+  v[0] = 2e4;  // Pa/s
+  context->FixInputPort(dp_in, v);
+  ManualStepper stepper(context.get());
+  for (int n = 0; n < 100; ++n) stepper.StepAt(n / 500.0);  // warm up
+  context->EvalOutput<BioTacFrame>(frame_out);
+  test::AllocationCounter counter;
+  std::uint64_t pac = 0;
+  for (int n = 100; n < 1100; ++n) {
+    stepper.StepAt(n / 500.0);
+    pac += context->EvalOutput<BioTacFrame>(frame_out).pac[0];
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_GT(pac, 0u);  // frames were made
+}
+
 // Pressure knots: a sensor that reads the fluid pressure and its rate at 500 Hz and interpolates its 2200 Hz PAC
 // samples against one that reads the pressure at every sample, both of the same seed (the same noise), on a
 // pressure ramp with a 150 Hz oscillation (the arm's drive modes are near it). Events run in time order at the union
@@ -143,6 +174,7 @@ TEST(BioTacSensorTest, PressureKnotsReproduceThePacSamples) {
   struct Run {
     std::unique_ptr<Diagram> diagram;
     std::unique_ptr<Context> context;
+    std::unique_ptr<ManualStepper> stepper;
     int skin_in = -1, p_in = -1, dp_in = -1, frame_out = -1;
   };
   auto make = [&](double knot_rate) {
@@ -158,16 +190,11 @@ TEST(BioTacSensorTest, PressureKnotsReproduceThePacSamples) {
     r.diagram = builder.Build("sensing");
     r.context = r.diagram->CreateDefaultContext();
     r.context->FixInputPort(r.skin_in, test::RestingState(synthetic));
+    r.stepper = std::make_unique<ManualStepper>(r.context.get());
     return r;
   };
-  // Runs every periodic event of `r` due at t (the events of a sensor are at multiples of their periods).
+  // Runs every periodic event of `r` due at t with the pressure p and its rate dp on the inputs.
   auto step = [](Run& r, double t, bool with_rate, double p, double dp) {
-    const CompiledModel& m = r.context->model();
-    std::vector<EventRef> due;
-    for (const EventRef& e : m.periodic_events) {
-      const double period = m.leaves[e.leaf].system->events()[e.event].period;
-      if (std::abs(std::round(t / period) * period - t) < 1e-9) due.push_back(e);
-    }
     Eigen::VectorXd v(1);
     v[0] = p;
     r.context->FixInputPort(r.p_in, v);
@@ -175,8 +202,7 @@ TEST(BioTacSensorTest, PressureKnotsReproduceThePacSamples) {
       v[0] = dp;
       r.context->FixInputPort(r.dp_in, v);
     }
-    r.context->SetTime(t);
-    if (!due.empty()) r.context->RunUpdates(due.data(), static_cast<int>(due.size()));
+    r.stepper->StepAt(t);
   };
   Run direct = make(0.0), knots = make(500.0), no_rate = make(500.0);
   EXPECT_THROW(BioTacSensor(BioTacSensorModelConfig{}, synthetic.mesh, true, 450.0), std::invalid_argument);
