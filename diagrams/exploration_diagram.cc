@@ -213,11 +213,16 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   e.controller = &controller;
   e.trace = &trace;
   e.diagram = b.Build("exploration");
-  // reach + approach (gap + 4 mm at 1 cm/s, plus a margin for tilts and offsets) + ramp + hold.
-  const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / 0.01;
+  // Automatic (duration_s = 0): RunPress stops at the end of the hold; this is only the limit. reach + approach
+  // (gap + 4 mm at 1 cm/s, plus a margin for tilts and offsets) + ramp + the supervisor's whole align-wait budget
+  // + a margin + hold. Without the wait budget a press that paused to align lost the end of its hold.
+  const ExplorationSupervisorConfig supervisor = MakeControllerConfig(s, e.geometry).supervisor;
+  const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / supervisor.approach_speed;
+  e.stop_at_hold_end = !(s.duration_s > 0);
   e.duration_s = s.duration_s > 0 ? s.duration_s
-                                   : std::min(40.0, 1.5 + approach + s.target_force_N / s.force_rate_N_per_s +
-                                                        2.0 + s.hold_s);
+                                   : std::min(40.0, supervisor.reach_duration_s + approach +
+                                                        s.target_force_N / s.force_rate_N_per_s +
+                                                        supervisor.align_max_wait_s + 2.0 + s.hold_s);
   return e;
 }
 

@@ -164,6 +164,27 @@ SimulatorOptions PressSimulatorOptions(const Scenario& s) {
   return options;
 }
 
+void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim, const PressChunkCallback& chunk) {
+  double end = e.duration_s;
+  bool hold_seen = false;
+  for (double t = 0.25;; t += 0.25) {
+    const double target = std::min(t, end);
+    sim.AdvanceTo(target);
+    const auto& rows = e.trace->rows(sim.context());
+    const double phase = rows.empty() ? 0.0 : rows.back().phase;
+    // Automatic duration: end where the hold does. The first hold row is at most one trace period after the hold
+    // began, so the run ends within that period of the hold's end.
+    if (e.stop_at_hold_end && !hold_seen && std::abs(phase - kHold) < 0.5) {
+      hold_seen = true;
+      for (auto r = rows.rbegin(); r != rows.rend() && std::abs(r->phase - kHold) < 0.5; ++r)
+        end = std::min(e.duration_s, r->t + s.hold_s);
+    }
+    if (chunk) chunk(target, end, phase);
+    // Stop early once the supervisor is done or stopped.
+    if ((phase >= 5.0 && target > 1.0) || target >= end) break;
+  }
+}
+
 PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressProgress& progress) {
   std::string trace_path;
   if (!out_dir.empty()) {
@@ -177,18 +198,12 @@ PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressP
   PressResult result;
   try {
     sim.Initialize();
-    for (double t = 0.25; ; t += 0.25) {
-      const double target = std::min(t, e.duration_s);
-      sim.AdvanceTo(target);
-      const auto& rows = e.trace->rows(sim.context());
-      // Stop early once the supervisor is done or stopped.
-      if (!rows.empty() && rows.back().phase >= 5.0 && target > 1.0) break;
+    AdvancePress(s, e, sim, [&](double t, double end, double) {
       if (progress && WallNow() - last_report > 1.0) {
-        progress(target, e.duration_s, WallNow() - wall0);
+        progress(t, end, WallNow() - wall0);
         last_report = WallNow();
       }
-      if (target >= e.duration_s) break;
-    }
+    });
   } catch (...) {
     e.trace->Flush(sim.context());
     throw;

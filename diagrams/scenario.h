@@ -34,7 +34,9 @@ struct Scenario {
   double target_force_N = 10.0;
   double force_rate_N_per_s = 4.0;
   double hold_s = 2.0;
-  double duration_s = 0.0;  ///< 0: until the hold ends (reach + approach + press + hold), with a limit of 40 s
+  /// 0: until the hold ends (reach + approach + press + hold; the limit allows for the align waits, at most 40 s).
+  /// > 0: this long, or until the supervisor is done (unloaded and retracted) or stopped.
+  double duration_s = 0.0;
 
   // The sensor and the estimator.
   std::uint64_t seed = 1;

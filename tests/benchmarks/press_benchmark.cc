@@ -103,7 +103,7 @@ int Main(int argc, char** argv) {
   std::printf("press benchmark: integrator %s, rtol %g, %d sensor patches, %d dynamics patches; one thread; CPU = "
               "thread CPU time\n", base.integrator.c_str(), base.rtol, base.patches, base.dynamics_patches);
   std::printf("%-18s | %-34s | %-34s | %8s %8s %8s | %7s\n", "", "free motion (reach, approach)",
-              "in contact (press, hold, retract)", "", "", "", "");
+              "in contact (press, hold)", "", "", "", "");
   std::printf("%-18s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s | %7s\n", "material", "sim s",
               "cpu s", "st/t", "rhs/t", "us/rhs", "sim s", "cpu s", "st/t", "rhs/t", "us/rhs", "rt(cpu)", "rt(wall)",
               "F_est N", "peak MB");
@@ -119,11 +119,7 @@ int Main(int argc, char** argv) {
     double cpu_prev = ThreadCpuSeconds(), t_prev = sim.time();
     SimulatorStats st_prev = sim.stats();
     const double sim_wall0 = WallSeconds(), sim_cpu0 = cpu_prev;
-    for (double t = 0.25;; t += 0.25) {
-      const double target = std::min(t, e.duration_s);
-      sim.AdvanceTo(target);
-      const auto& rows = e.trace->rows(sim.context());
-      const double phase = rows.empty() ? 0.0 : rows.back().phase;
+    AdvancePress(s, e, sim, [&](double, double, double phase) {
       const double cpu = ThreadCpuSeconds();
       const SimulatorStats st = sim.stats();
       Add(phase >= 2.0 ? &contact : &free_motion, sim.time() - t_prev, cpu - cpu_prev, st.steps - st_prev.steps,
@@ -131,8 +127,7 @@ int Main(int argc, char** argv) {
       cpu_prev = cpu;
       t_prev = sim.time();
       st_prev = st;
-      if (phase >= 5.0 || target >= e.duration_s) break;
-    }
+    });
     const double sim_cpu = ThreadCpuSeconds() - sim_cpu0, sim_wall = WallSeconds() - sim_wall0;
     const PressSummary summary = Summarize(s, e.trace->rows(sim.context()));
     auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };

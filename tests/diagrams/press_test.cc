@@ -1,5 +1,6 @@
-// One short simulated press end to end (2 N target, 200 patches, no hold): the reach, the approach that finds the
-// surface by touch, the press, the trace (a valid BioTac recording) and the summary.
+// One short simulated press end to end (2 N target, 200 patches, a 0.3 s hold): the reach, the approach that finds
+// the surface by touch, the press, the run's end at the hold's end, the trace (a valid BioTac recording) and the
+// summary.
 #include "diagrams/press.h"
 
 #include <cmath>
@@ -31,6 +32,17 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   for (const auto& row : r.rows) max_true = std::max(max_true, row.F_true_P.z());
   EXPECT_GT(max_true, 1.0);
   EXPECT_GT(r.summary.pdc_rise_counts, 20.0);
+  // The automatic duration ends the run where the hold ends (AdvancePress), whenever the hold began: the hold's
+  // rows span hold_s, and at most the first row of the unload follows them.
+  int first_hold = -1, last_hold = -1;
+  for (int i = 0; i < static_cast<int>(r.rows.size()); ++i)
+    if (std::abs(r.rows[i].phase - 3.0) < 0.5) {
+      if (first_hold < 0) first_hold = i;
+      last_hold = i;
+    }
+  ASSERT_GE(first_hold, 0) << "no hold";
+  EXPECT_NEAR(r.rows[last_hold].t - r.rows[first_hold].t, s.hold_s, 1.5 / s.trace_rate_hz);
+  EXPECT_LE(static_cast<int>(r.rows.size()) - 1 - last_hold, 1);
   // trace.csv is a recording palpate calibrate / features accept, with the true force columns.
   const BioTacRecording rec = BioTacRecording::Read(dir + "/trace.csv");
   EXPECT_TRUE(rec.has_force_ref);
