@@ -201,6 +201,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   b.Connect(estimator.force_B(), trace.input("force_B_est"));
   b.Connect(controller.output("phase"), trace.input("phase"));
   b.Connect(controller.output("stop_reason"), trace.input("stop_reason"));
+  b.Connect(controller.output("force_d"), trace.input("force_d"));
   b.Connect(controller.output("angles"), trace.input("servo_angles"));
   b.Connect(plant.contact_wrench_B(), trace.input("contact_wrench_B"));
   b.Connect(plant.object_indentation(), trace.input("object_indentation"));

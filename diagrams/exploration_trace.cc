@@ -28,6 +28,7 @@ ExplorationTrace::ExplorationTrace(ExplorationTraceOptions options, std::shared_
   in_fb_ = DeclareVectorInputPort("force_B_est", 3);
   in_phase_ = DeclareVectorInputPort("phase", 1);
   in_reason_ = DeclareVectorInputPort("stop_reason", 1);
+  in_fd_ = DeclareVectorInputPort("force_d", 3);
   in_angles_ = DeclareVectorInputPort("servo_angles", 2);
   in_wrench_ = DeclareVectorInputPort("contact_wrench_B", 6);
   in_indent_ = DeclareVectorInputPort("object_indentation", 2);
@@ -56,7 +57,7 @@ std::string ExplorationTrace::CsvHeader() {
   for (int i = 1; i <= 19; ++i) h += fmt::format(",E{}", i);
   h += ",PDC,PAC,TDC,TAC,Fx_ref,Fy_ref,Fz_ref";
   h += ",phase,stop_reason,F_normal_true,F_lateral_true,F_axial_true,F_est_Px,F_est_Py,F_est_Pz,F_est_Bx,F_est_By,"
-       "F_est_Bz,pitch_beta_deg,roll_gamma_deg,E8_minus_E9,E7_minus_E10,facet_x,facet_y,facet_z,facet_nx,facet_ny,"
+       "F_est_Bz,F_des_Pz,pitch_beta_deg,roll_gamma_deg,E8_minus_E9,E7_minus_E10,facet_x,facet_y,facet_z,facet_nx,facet_ny,"
        "facet_nz,tilt_error_deg,tilt_error_encoders_deg,indentation_encoder_mm,object_indentation_max_mm,object_indentation_mean_mm";
   for (int i = 1; i <= 7; ++i) h += fmt::format(",q{}", i);
   return h;
@@ -79,6 +80,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   r.F_est_B = EvalVectorInput(c, in_fb_);
   r.phase = EvalVectorInput(c, in_phase_)[0];
   r.stop_reason = EvalVectorInput(c, in_reason_)[0];
+  r.F_des_P = EvalVectorInput(c, in_fd_);
   const auto angles = EvalVectorInput(c, in_angles_);
   r.beta = angles[0];
   r.gamma = angles[1];
@@ -133,6 +135,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   put(r.F_ref_B.x(), ",{:.5f}");
   for (int i = 0; i < 3; ++i) put(r.F_est_P[i], ",{:.5f}");
   for (int i = 0; i < 3; ++i) put(r.F_est_B[i], ",{:.5f}");
+  put(r.F_des_P.z(), ",{:.5f}");
   put(r.beta * 180.0 / M_PI, ",{:.5f}");
   put(r.gamma * 180.0 / M_PI, ",{:.5f}");
   put(static_cast<double>(r.frame.E(8)) - r.frame.E(9), ",{}");

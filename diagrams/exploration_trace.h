@@ -9,6 +9,7 @@
 //   encoders (14) ------------------+
 //   force_P_est (3), force_B_est (3)+--> ExplorationTrace --> trace.csv, rows()
 //   phase (1), stop_reason (1) -----+
+//   force_d (3, P: the press's F_des)+
 //   servo_angles (2: beta, gamma) --+
 //   contact_wrench_B (6: truth) ----+
 //   object_indentation (2: truth) --+
@@ -36,6 +37,8 @@ struct TraceRow {
   Eigen::Vector3d F_true_P = Eigen::Vector3d::Zero(); ///< the same in the facet frame P (z: normal)
   Eigen::Vector3d F_est_P = Eigen::Vector3d::Zero();
   Eigen::Vector3d F_est_B = Eigen::Vector3d::Zero();
+  /// The supervisor's desired force in P (z: the press's F_des ramp; flat while the press pauses to align).
+  Eigen::Vector3d F_des_P = Eigen::Vector3d::Zero();
   double phase = 0, stop_reason = 0;
   double beta = 0, gamma = 0;           ///< the servo's pitch and roll corrections (rad)
   Eigen::Vector3d p_WP_encoders = Eigen::Vector3d::Zero();  ///< facet position from the drive-side encoders
@@ -74,7 +77,7 @@ class ExplorationTrace final : public LeafSystem {
   ExplorationTraceOptions options_;
   RobotModelAccess model_;
   int storage_ = -1;
-  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_angles_, in_wrench_, in_indent_, in_normal_, in_pose_;
+  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_fd_, in_angles_, in_wrench_, in_indent_, in_normal_, in_pose_;
 };
 
 }  // namespace palpate

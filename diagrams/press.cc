@@ -33,6 +33,9 @@ nlohmann::json ToJson(const PressSummary& s) {
   j["reached_target"] = s.reached_target;
   j["time_to_target_s"] = s.time_to_target_s;
   j["contact_time_s"] = s.contact_time_s;
+  j["align"] = {{"paused_s", s.align.paused_s},
+                {"servo_turn_press_deg", s.align.servo_turn_press_deg},
+                {"servo_turn_hold_deg", s.align.servo_turn_hold_deg}};
   j["hold"] = {{"normal_force_true_N", s.hold.normal_force_true_N},
                {"normal_force_est_N", s.hold.normal_force_est_N},
                {"lateral_force_true_N", s.hold.lateral_force_true_N},
@@ -109,6 +112,23 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     if (first_crossing == 0 && f >= 5.0) first_crossing = d;
     if (std::abs(rows[i].phase - kPress) < 0.5 && f >= 4.0 && f <= 6.0) d_on_f.Add(f, d);
   }
+  // Alignment: the ramp's pauses and the servo's turning. F_des rises by force_rate dt per row while it ramps; a
+  // row where it rose by less than half that (and is below the target) is a pause.
+  bool has_fdes = false;
+  double paused = 0;
+  for (int i = contact + 1; i < static_cast<int>(rows.size()); ++i) {
+    const TraceRow &a = rows[i - 1], &b = rows[i];
+    const double dt = b.t - a.t, turn = std::abs(b.beta - a.beta) + std::abs(b.gamma - a.gamma);
+    if (std::abs(b.phase - kPress) < 0.5) {
+      p.align.servo_turn_press_deg += turn * 180.0 / M_PI;
+      has_fdes = has_fdes || b.F_des_P.z() > 0;
+      if (b.F_des_P.z() - a.F_des_P.z() < 0.5 * s.force_rate_N_per_s * dt && b.F_des_P.z() < s.target_force_N)
+        paused += dt;
+    } else if (std::abs(b.phase - kHold) < 0.5) {
+      p.align.servo_turn_hold_deg += turn * 180.0 / M_PI;
+    }
+  }
+  p.align.paused_s = has_fdes ? paused : -1;
   const double d5 = d_on_f.At(5.0);
   p.indentation_encoder_at_5N_mm = d_on_f.n >= 5 && std::isfinite(d5) ? d5 : first_crossing;
   // Hold window: the last second of the hold phase.

@@ -29,6 +29,16 @@ struct PressSummary {
   /// target_tolerance); -1 if never.
   double time_to_target_s = -1;
   double contact_time_s = -1;
+  /// How the press aligned the facet: the seed paper explains its soft samples' slower rise by the fingertip
+  /// re-aligning on them, so these say how long the ramp waited and how far the servo turned.
+  struct Align {
+    /// Time from contact to the hold during which F_des did not rise (the supervisor's align wait,
+    /// ExplorationSupervisorConfig::align_imbalance); -1 when the trace has no F_des (a deployed press's).
+    double paused_s = -1;
+    /// |d beta| + |d gamma| summed over the trace's rows (the servo's corrections as sampled at the trace rate;
+    /// back-and-forth steps within one row cancel): during the press phase, and during the hold.
+    double servo_turn_press_deg = 0, servo_turn_hold_deg = 0;
+  } align;
   struct Hold {
     double normal_force_true_N = 0, normal_force_est_N = 0, lateral_force_true_N = 0, axial_tangential_true_N = 0;
     double facet_tilt_error_deg = 0;  ///< true facet normal (link side) vs the true surface normal under the contact

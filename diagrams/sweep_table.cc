@@ -109,6 +109,9 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
             beta = col("pitch_beta_deg"), gamma = col("roll_gamma_deg"), facet = col("facet_x"),
             normal = col("facet_nx"), tilt = col("tilt_error_deg"), tilt_enc = col("tilt_error_encoders_deg"), indent = col("indentation_encoder_mm"),
             imax = col("object_indentation_max_mm"), imean = col("object_indentation_mean_mm"), q = col("q1");
+  // Optional: traces written before the column existed have no F_des.
+  const auto fdes_it = std::find(header.begin(), header.end(), "F_des_Pz");
+  const int fdes = fdes_it == header.end() ? -1 : static_cast<int>(fdes_it - header.begin());
   std::vector<TraceRow> rows;
   std::vector<double> v(header.size());
   int n = 1;
@@ -138,6 +141,7 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
     r.F_true_P = Eigen::Vector3d(v[fl], 0.866 * r.F_ref_B.x() + 0.5 * r.F_ref_B.z(), v[fn]);
     r.F_est_P = Eigen::Vector3d(v[fest_p], v[fest_p + 1], v[fest_p + 2]);
     r.F_est_B = Eigen::Vector3d(v[fest_b], v[fest_b + 1], v[fest_b + 2]);
+    if (fdes >= 0) r.F_des_P.z() = v[fdes];
     r.phase = v[phase];
     r.stop_reason = v[reason];
     r.beta = v[beta] * M_PI / 180.0;

@@ -23,16 +23,19 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   csv << "material,modulus_MPa,tilt_A_deg,tilt_B_deg,offset_x_mm,offset_y_mm,reached_target,time_to_target_s,"
          "normal_force_est_N,normal_force_true_N,lateral_force_true_N,axial_tangential_true_N,facet_tilt_error_deg,"
          "indentation_encoder_mm,indentation_encoder_at_5N_mm,object_indentation_true_mm,pdc_rise_counts,"
-         "e17_drop_counts,e7_10_drop_counts,compliance_index,realtime_factor,integrator\n";
+         "e17_drop_counts,e7_10_drop_counts,compliance_index,align_paused_s,servo_turn_press_deg,servo_turn_hold_deg,"
+         "realtime_factor,integrator\n";
   std::ofstream md(std::filesystem::path(dir) / "results.md");
   md << "# palpate experiment: the seed paper's five materials\n\n"
         "Every material was pressed to the target force from the same surface pose, which the controller was not "
         "told.\n"
         "Forces at hold (mean of the last second) in the facet frame; indentation from the drive-side encoders.\n\n"
         "| material | E (MPa) | tilt (deg) | reached | t to target (s) | F est (N) | F true (N) | lateral (N) | "
-        "tilt err (deg) | indent (mm) | indent at 5 N (mm) | PDC rise | E17 drop | E7-10 drop | index | RT factor |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "tilt err (deg) | indent (mm) | indent at 5 N (mm) | PDC rise | E17 drop | E7-10 drop | index | "
+        "paused to align (s) | servo turn press / hold (deg) | RT factor |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> t_target, indent5, pdc, e17, index;
+  std::vector<const PressSummary*> aligned;  // the presses that ran, hard to soft
   for (std::size_t i = 0; i < presses.size(); ++i) {
     const PressSummary& s = presses[i];
     if (!errors[i].empty()) {
@@ -40,25 +43,28 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
       continue;
     }
     csv << fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.1f},"
-                       "{:.1f},{:.1f},{:.4f},{:.2f},{}\n",
+                       "{:.1f},{:.1f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{}\n",
                        s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1],
                        s.reached_target, s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
                        s.hold.lateral_force_true_N, s.hold.axial_tangential_true_N, s.hold.facet_tilt_error_deg,
                        s.indentation_encoder_mm, s.indentation_encoder_at_5N_mm, s.object_indentation_true_mm,
                        s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index,
+                       s.align.paused_s, s.align.servo_turn_press_deg, s.align.servo_turn_hold_deg,
                        s.sim.realtime_factor, s.sim.integrator);
     md << fmt::format("| {} | {:.3g} | {:.0f}, {:.0f} | {} | {:.2f} | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:.2f} | "
-                      "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.3f} | {:.1f}x |\n",
+                      "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.3f} | {:.2f} | {:.1f} / {:.1f} | {:.1f}x |\n",
                       s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.reached_target ? "yes" : "NO",
                       s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
                       s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm,
                       s.indentation_encoder_at_5N_mm, s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts,
-                      s.compliance_index, s.sim.realtime_factor);
+                      s.compliance_index, s.align.paused_s, s.align.servo_turn_press_deg,
+                      s.align.servo_turn_hold_deg, s.sim.realtime_factor);
     t_target.push_back(s.time_to_target_s);
     indent5.push_back(s.indentation_encoder_at_5N_mm);
     pdc.push_back(s.pdc_rise_counts);
     e17.push_back(s.e17_drop_counts);
     index.push_back(s.compliance_index);
+    aligned.push_back(&s);
   }
   auto yes = [](bool b) { return b ? "yes" : "no"; };
   const bool slower = Monotone(t_target, true), deeper = Monotone(indent5, true);
@@ -71,11 +77,24 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
         "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
         "rubbers themselves indent about 0.4 (neoprene) to 4.5 mm (30 00) at 10 N.\n";
+  md << "\nThe paper explains its soft samples' slower rise by the fingertip re-aligning on them. This run's "
+        "alignment, hard to soft: the ramp paused ";
+  for (std::size_t i = 0; i < aligned.size(); ++i)
+    md << fmt::format("{}{:.2f}", i ? ", " : "", aligned[i]->align.paused_s);
+  md << " s; the servo turned ";
+  for (std::size_t i = 0; i < aligned.size(); ++i)
+    md << fmt::format("{}{:.1f}", i ? ", " : "", aligned[i]->align.servo_turn_press_deg);
+  md << " deg during the press and ";
+  for (std::size_t i = 0; i < aligned.size(); ++i)
+    md << fmt::format("{}{:.1f}", i ? ", " : "", aligned[i]->align.servo_turn_hold_deg);
+  md << " deg during the hold.\n";
   if (!slower)
-    md << "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. In the paper the "
-          "soft samples took longer because the fingertip kept re-aligning on them; here aluminium waits longest, "
-          "because its facet electrodes see a tilt most sharply and the press pauses until the facet is normal "
-          "(README.md, Status).\n";
+    md << "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. The pauses and "
+          "the servo's turning above say why: the press waits while an electrode pair is out of balance "
+          "(align_imbalance), and a tilt unbalances the facet's electrodes most on the hard samples, where the "
+          "servo also keeps stepping back and forth in the hold. On the soft samples both electrodes of a pair are "
+          "compressed, so their relative imbalance stays below align_imbalance and the ramp goes on while the servo "
+          "turns (README.md, Status).\n";
   if (!deeper)
     md << "\nThe indentation does not grow monotonically in this run. The hard three differ by only a few tenths "
           "of a millimetre, less than the cables' stretch changes between poses (README.md, Status).\n";

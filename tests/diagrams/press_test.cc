@@ -83,5 +83,34 @@ TEST(PressTest, IndentationAtFiveNewtonsIsReadOffALineNotTheFirstCrossing) {
   EXPECT_NEAR(p.indentation_encoder_at_5N_mm, 6.0, 0.15);  // the line, within the ripple's residual bias
 }
 
+// Summarize's alignment fields: synthetic rows where F_des ramps at the scenario's 4 N/s but pauses for 0.5 s at
+// 2 N, the servo turns beta by 3 deg during the press and gamma back and forth by 0.1 deg per row in the hold.
+TEST(PressTest, AlignmentPausesAndServoTurningAreSummarized) {
+  Scenario s;
+  std::vector<TraceRow> rows;
+  double f_des = 0.5;
+  for (int i = 0; i <= 600; ++i) {
+    TraceRow r;
+    r.t = 0.01 * i;
+    const bool paused = r.t > 0.375 && r.t <= 0.875;  // F_des reaches 2 N at 0.375 s
+    if (i > 0 && !paused) f_des = std::min(s.target_force_N, f_des + s.force_rate_N_per_s * 0.01);
+    r.phase = f_des < s.target_force_N ? 2.0 : 3.0;
+    r.F_des_P.z() = f_des;
+    r.F_est_P.z() = f_des;
+    r.beta = std::min(r.t, 1.0) * 3.0 * M_PI / 180.0;
+    r.gamma = r.phase > 2.5 && i % 2 ? 0.1 * M_PI / 180.0 : 0.0;
+    r.z_P_encoders = Eigen::Vector3d::UnitZ();
+    rows.push_back(r);
+  }
+  const PressSummary p = Summarize(s, rows);
+  EXPECT_NEAR(p.align.paused_s, 0.5, 0.015);
+  EXPECT_NEAR(p.align.servo_turn_press_deg, 3.0, 1e-6);
+  // Hold rows from 2.88 s: about 312 rows, each gamma change 0.1 deg.
+  EXPECT_NEAR(p.align.servo_turn_hold_deg, 0.1 * (600 - 288), 0.25);
+  // Without F_des (a deployed press's trace) the pause is unknown, not zero.
+  for (TraceRow& r : rows) r.F_des_P.setZero();
+  EXPECT_EQ(Summarize(s, rows).align.paused_s, -1.0);
+}
+
 }  // namespace
 }  // namespace palpate
