@@ -83,6 +83,8 @@ void BridgeDevice::Configure() {
   }
   arm_count_ = consumed_count_ = waits_ = 0;
   max_wait_s_ = read_t_ = read_age_s_ = 0.0;
+  driver_lockstep_ = false;
+  driver_arm_period_s_ = 0.0;
   if (owns_path_connection_) {
     if (fd_ >= 0) close(fd_);
     fd_ = socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
@@ -140,6 +142,7 @@ void BridgeDevice::Configure() {
     throw std::runtime_error(fmt::format("BridgeDevice: the driver has {} joints, we expect {}", ack.num_joints,
                                          options_.num_joints));
   frame_period_s_ = ack.frame_period_s > 0 ? ack.frame_period_s : 0.01;
+  // Kept before the checks below, so a refused driver's mode stays readable (driver_lockstep()).
   driver_arm_period_s_ = ack.arm_period_s;
   driver_lockstep_ = (ack.flags & bridge::kHelloAckLockstep) != 0;
   if (driver_lockstep_ && !options_.lockstep)

@@ -75,7 +75,8 @@ class BridgeDevice final : public ArmDevice, public TactileDevice, public TraceS
 
   std::int64_t records_received() const { return received_.load(); }
   const std::string& driver_name() const { return driver_name_; }
-  /// What the driver's hello_ack said (after Configure).
+  /// What the driver's last hello_ack said, also when Configure refused the driver for it (a driver whose lockstep
+  /// differs from options().lockstep is refused, so after a Configure that succeeded the two agree).
   bool driver_lockstep() const { return driver_lockstep_; }
   double driver_arm_period() const { return driver_arm_period_s_; }
   /// Ticks whose ReadArm waited for the driver's state (lockstep), and the longest such wait (s).

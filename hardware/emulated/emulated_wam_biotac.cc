@@ -76,11 +76,13 @@ EmulatedWamBioTac::EmulatedWamBioTac(EmulatedWamBioTacConfig config) : config_(s
                                 "(EmulatedWamBioTacConfig.plant->object)");
   if (!(config_.arm_period_s > 0.0)) throw std::invalid_argument("EmulatedWamBioTac: arm_period_s must be positive");
   sem_init(&command_posted_, 0, 0);
+  sem_init(&published_, 0, 0);
 }
 
 EmulatedWamBioTac::~EmulatedWamBioTac() {
   Deactivate();
   sem_destroy(&command_posted_);
+  sem_destroy(&published_);
 }
 
 double EmulatedWamBioTac::frame_period() const { return 22.0 / config_.sensor.pac_rate_hz; }
@@ -124,6 +126,8 @@ void EmulatedWamBioTac::Activate() {
     return;
   }
   while (sem_trywait(&command_posted_) == 0) {
+  }
+  while (sem_trywait(&published_) == 0) {
   }
   thread_ = std::thread([this] { Loop(); });
   if (config_.sched_fifo_priority > 0) {
@@ -270,12 +274,18 @@ void EmulatedWamBioTac::Loop() noexcept {
       const double t1 = MonotonicS();
       // The state of world time k T stands for wall time due; it is published at t1.
       Measure(k, t1 - t0, t1 - due);
+      sem_post(&published_);  // after Measure: the state's truth (and a lag fault) is out with it
     }
   } catch (const std::exception& e) {
     char text[StopLatch::kDetailSize];
     std::snprintf(text, sizeof(text), "the emulation failed: %s", e.what());
     fault_.Trigger(StopReason::kDeviceFault, text);
+    sem_post(&published_);  // wake a waiter at once: ReadArm now says why
   }
+}
+
+bool EmulatedWamBioTac::WaitPublished(double until_s) noexcept {
+  return realtime::WaitPostedUntil(&published_, until_s, /*take_all=*/true);
 }
 
 bool EmulatedWamBioTac::ReadArm(ArmReading* out) noexcept {

@@ -117,6 +117,11 @@ class EmulatedWamBioTac final : public ArmDevice, public TactileDevice, public T
   double sim_time() const { return sim_time_.load(); }
   /// Empty, or why SCHED_FIFO was refused.
   const std::string& sched_note() const { return sched_note_; }
+  /// Real time: waits until the simulation thread has published a state (arm state, frame and truth) or faulted,
+  /// or CLOCK_MONOTONIC reaches until_s (seconds); true if it did. A wake-up, not a count: the posts of the states
+  /// published since the last wait are taken too, so read ReadArm() to see whether the state is the one waited for.
+  /// For one waiter (ServeEmulator's loop, which waits for the state a command started). Allocation-free.
+  bool WaitPublished(double until_s) noexcept;
   long steps() const { return steps_.load(); }
   long late_steps() const { return late_.load(); }
   /// The measurements of the last activation; consistent once Deactivate() has returned.
@@ -167,6 +172,7 @@ class EmulatedWamBioTac final : public ArmDevice, public TactileDevice, public T
   std::thread thread_;
   std::atomic<bool> quit_{false}, holding_{false};
   sem_t command_posted_;  // WriteTorque posts it: the simulation thread's trigger (sync_to_commands)
+  sem_t published_;       // the simulation thread posts it per state published and on a fault: WaitPublished
   SeqLock<Arm> arm_;
   SeqLock<Frame> frame_;
   SeqLock<Command> command_;

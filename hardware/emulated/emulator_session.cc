@@ -3,10 +3,8 @@
 #include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -113,72 +111,56 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
     r.end = "emulation fault: " + why;
     return false;
   };
+  // Real time: whatever came within a millisecond, so the loop goes on sending the states the world publishes
+  // without a command. Lockstep: the command that answers the state just sent (the world does not move without it),
+  // or none after kLockstepCommandTimeoutS.
+  auto next_command = [&] {
+    if (!lockstep) return server.Poll(0.001);
+    const double give_up = MonotonicS() + kLockstepCommandTimeoutS;
+    for (;;) {
+      BridgeServer::Command c = server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())));
+      if (c.kind != BridgeServer::Command::Kind::kNone || MonotonicS() >= give_up) return c;
+    }
+  };
+  // Real time: the world steps when a command arrives (sync_to_commands) or, without one, half a period after the
+  // step's wall time; each state is sent as soon as the world published it, so the client's next tick reads the
+  // state its command produced (as the in-process device gives it), whatever the phase between the loops. A loop
+  // clocked by its own 2 ms here had an arbitrary phase against the client's: states up to a period older, which
+  // bounced the finger off at contact (supervisor lost_contact). Lockstep: each read_world is the next period.
   const double t0 = MonotonicS();
   const double T = device.config().arm_period_s;
-  if (!lockstep) {
-    // Real time: the world steps when a command arrives (sync_to_commands) or, without one, half a period after
-    // the step's wall time; each state is sent as soon as the world published it, so the client's next tick reads
-    // the state its command produced (as the in-process device gives it), whatever the phase between the loops. A
-    // loop clocked by its own 2 ms here had an arbitrary phase against the client's: states up to a period older,
-    // which bounced the finger off at contact (supervisor lost_contact).
-    double sent_t = -1.0;
-    for (;;) {
-      if (MonotonicS() - t0 > max_s) {
-        r.end = "max time";
-        break;
-      }
-      if (!read_world()) break;
-      if (arm.t != sent_t) {
-        sent_t = arm.t;
-        if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
-          r.end = "client closed";
-          break;
-        }
-        ++r.arm_states_sent;
-        truth.Row(arm.t);
-        send_new_frame();
-      }
-      const BridgeServer::Command c = server.Poll(0.001);
-      if (!Apply(c, device, &r)) break;
-      if (c.kind != BridgeServer::Command::Kind::kTorque) continue;
-      // The command starts the world's next step: wait for its state (the step takes well under a period where
-      // the world keeps real time; the world's own lag limit faults it where it does not).
-      const double give_up = MonotonicS() + 1.5 * T;
-      ArmReading next = arm;
-      while (MonotonicS() < give_up && device.ReadArm(&next) && next.t == sent_t)
-        std::this_thread::sleep_for(std::chrono::microseconds(50));
-    }
-    device.Deactivate();
-    truth.Close();
-    r.truth_rows = truth.rows();
-    return r;
-  }
+  double sent_t = -1.0;
+  ArmReading next = arm;  // sized once: the real-time wait below rereads the world into it
   for (;;) {
     if (MonotonicS() - t0 > max_s) {
       r.end = "max time";
       break;
     }
-    if (!read_world()) break;  // lockstep: advances the world one period
-    send_new_frame();  // the period's frame before its arm state
-    if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
-      r.end = "client closed";
-      break;
+    if (!read_world()) break;
+    if (arm.t != sent_t) {  // always, in lockstep
+      sent_t = arm.t;
+      send_new_frame();  // the state's frame before it (the lockstep order; in real time it does no harm)
+      if (!server.SendArmState(arm.t, arm.q, arm.qdot)) {
+        r.end = "client closed";
+        break;
+      }
+      ++r.arm_states_sent;
+      truth.Row(arm.t);
     }
-    ++r.arm_states_sent;
-    truth.Row(arm.t);
-    // Lockstep: wait for the command that answers this state (the world does not move without it).
-    const double give_up = MonotonicS() + kLockstepCommandTimeoutS;
-    BridgeServer::Command c;
-    for (;;) {
-      c = server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())));
-      if (c.kind != BridgeServer::Command::Kind::kNone || MonotonicS() >= give_up) break;
-    }
-    if (c.kind == BridgeServer::Command::Kind::kNone) {
+    const BridgeServer::Command c = next_command();
+    if (lockstep && c.kind == BridgeServer::Command::Kind::kNone) {
       device.SafeStop("client silent");
       r.end = fmt::format("client silent: no torque command for {} s (lockstep)", kLockstepCommandTimeoutS);
       break;
     }
     if (!Apply(c, device, &r)) break;
+    if (lockstep || c.kind != BridgeServer::Command::Kind::kTorque) continue;
+    // Real time: the command starts the world's next step: wait for its state (the step takes well under a period
+    // where the world keeps real time; the world's own lag limit faults it where it does not). A wake-up may be for
+    // a state published before the command; ReadArm tells.
+    const double give_up = MonotonicS() + 1.5 * T;
+    while (device.ReadArm(&next) && next.t == sent_t && device.WaitPublished(give_up)) {
+    }
   }
   device.Deactivate();
   truth.Close();

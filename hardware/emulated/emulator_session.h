@@ -4,9 +4,10 @@
 // or disconnects, or after max_s of wall time.
 //
 // Real time (the device's config().lockstep false): it applies each torque command as it arrives (the world then
-// steps: EmulatedWamBioTac's sync_to_commands) and sends each arm state, and each new BioTac frame, as soon as the
-// world published it, so the client's next tick reads the state its command produced whatever the phase between
-// the two loops (a session clocked by its own 2 ms had up to a period of extra delay: a soft press bounced off).
+// steps: EmulatedWamBioTac's sync_to_commands) and sends each arm state, and each new BioTac frame (before it, as
+// in lockstep), as soon as the world published it (EmulatedWamBioTac::WaitPublished), so the client's next tick
+// reads the state its command produced whatever the phase between the two loops (a session clocked by its own 2 ms
+// had up to a period of extra delay: a soft press bounced off).
 // Lockstep (config().lockstep true; the server must have been built with BridgeServerOptions.lockstep, so the
 // client knows): the order of bridge_protocol.h's Lockstep: the state of the first arm period, then for each torque
 // command one world period under it, its new frame (if any) and its arm state. No wall-clock pacing: the world runs

@@ -6,18 +6,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "hardware/bridge_server.h"
+#include "hardware/deploy_trace.h"
 #include "hardware/deployment_diagram.h"
 #include "hardware/hardware_clock_executor.h"
 #include "systems/robot/wam_parameters.h"
+#include "tests/hardware/executor_test_options.h"
 #include "tests/hardware/mock_devices.h"
 
 namespace palpate {
@@ -90,10 +90,7 @@ std::unique_ptr<Diagram> Deployment() {
 }
 
 ExecutorOptions Options(const std::string& trace) {
-  ExecutorOptions o;
-  o.quiet = true;
-  o.handle_signals = false;
-  o.lock_memory = false;
+  ExecutorOptions o = test::TestExecutorOptions();
   o.sched_fifo_priority = 0;
   o.hold_s = 0.01;
   o.trace_csv_path = trace.empty() ? "" : ::testing::TempDir() + "/" + trace;
@@ -102,9 +99,6 @@ ExecutorOptions Options(const std::string& trace) {
   // apart, which stopped a CI run on stale frames before the fault under test.
   o.safety = SafetyLimits::ForWam(DefaultWamConfig());
   o.safety->stale_frame_periods = 30.0;
-  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
-  // about it (WatchdogStops sets its own).
-  o.watchdog_timeout_s = 1.0;
   return o;
 }
 
@@ -238,18 +232,12 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
   EXPECT_NE(s.stop_detail.find("closed the connection"), std::string::npos) << s.stop_detail;
   EXPECT_LT(s.run_wall_s, 1.0);
-  std::ifstream in(trace);
-  std::string line;
-  long rows = 0;
-  double last_t = 0.0;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    ++rows;
-    last_t = std::stod(line.substr(0, line.find(',')));
-  }
-  EXPECT_EQ(rows, s.ticks_executed);
-  EXPECT_GT(rows, 40);               // about 150 ms at 2 ms
-  EXPECT_NEAR(last_t, 0.15, 0.06);   // the trace runs up to the fault
+  const DeployTrace killed = ReadDeployTrace(trace);
+  const std::vector<double>* t_s = killed.get("t_s");
+  ASSERT_NE(t_s, nullptr);
+  EXPECT_EQ(static_cast<long>(killed.rows), s.ticks_executed);
+  ASSERT_GT(killed.rows, 40u);           // about 150 ms at 2 ms
+  EXPECT_NEAR(t_s->back(), 0.15, 0.06);  // the trace runs up to the fault
 }
 
 // A lockstep driver stand-in whose world is slow: each period takes step_s of wall time (longer than the real-time
@@ -311,29 +299,17 @@ TEST(BridgeDevice, LockstepToleratesASlowWorldAndKeepsItsTime) {
   const ExecutorStats s = exec.Run(0.08);
   driver.join();
   EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed) << s.stop_detail;
-  EXPECT_TRUE(device.driver_lockstep());
   EXPECT_EQ(r.stop_reason, "duration_elapsed");
   EXPECT_EQ(r.torque_commands, s.ticks_executed);  // one state per command, one command per tick
   EXPECT_GT(device.lockstep_waits(), 30);
   EXPECT_GT(s.run_wall_s, 40 * 0.03);
   // Tick k read the state of world period k + 1: the trace's drv_t_s is the world's clock, tick by tick.
-  std::ifstream in(::testing::TempDir() + "/lockstep_trace.csv");
-  std::string header, line;
-  std::getline(in, header);
-  std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  const long col = std::find(names.begin(), names.end(), "drv_t_s") - names.begin();
-  ASSERT_LT(col, static_cast<long>(names.size()));
-  long k = 0;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string field;
-    for (long c = 0; c <= col; ++c) std::getline(ls, field, ',');
-    EXPECT_NEAR(std::stod(field), 0.002 * static_cast<double>(k + 1), 1e-9) << "row " << k;
-    ++k;
-  }
-  EXPECT_EQ(k, s.ticks_executed);
+  const DeployTrace trace = ReadDeployTrace(::testing::TempDir() + "/lockstep_trace.csv");
+  const std::vector<double>* drv_t = trace.get("drv_t_s");
+  ASSERT_NE(drv_t, nullptr);
+  EXPECT_EQ(static_cast<long>(trace.rows), s.ticks_executed);
+  for (std::size_t k = 0; k < trace.rows; ++k)
+    EXPECT_NEAR((*drv_t)[k], 0.002 * static_cast<double>(k + 1), 1e-9) << "row " << k;
 }
 
 TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
@@ -352,6 +328,8 @@ TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find("lockstep"), std::string::npos) << e.what();
     }
+    // The driver's own mode, not the one asked for.
+    EXPECT_EQ(device.driver_lockstep(), driver_lockstep);
     driver.join();
   }
 }

@@ -13,6 +13,7 @@
 #include "systems/primitives/constant.h"
 #include "systems/primitives/integrator_block.h"
 #include "systems/primitives/zero_order_hold.h"
+#include "tests/hardware/executor_test_options.h"
 #include "tests/hardware/mock_devices.h"
 #include "tests/support/alloc_counter.h"
 
@@ -35,14 +36,8 @@ std::unique_ptr<Diagram> CounterDiagram() {
 }
 
 ExecutorOptions QuietOptions(double period) {
-  ExecutorOptions o;
+  ExecutorOptions o = test::TestExecutorOptions();
   o.period_s = period;
-  o.quiet = true;
-  o.handle_signals = false;
-  o.lock_memory = false;
-  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
-  // about it (WatchdogStops sets its own).
-  o.watchdog_timeout_s = 1.0;
   return o;
 }
 

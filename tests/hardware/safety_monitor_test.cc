@@ -4,6 +4,7 @@
 
 #include "hardware/deployment_diagram.h"
 #include "hardware/hardware_clock_executor.h"
+#include "tests/hardware/executor_test_options.h"
 #include "tests/hardware/mock_devices.h"
 
 namespace palpate {
@@ -86,10 +87,7 @@ std::unique_ptr<Diagram> Deployment(double bias) {
 }
 
 ExecutorOptions Options(const std::string& trace) {
-  ExecutorOptions o;
-  o.quiet = true;
-  o.handle_signals = false;
-  o.lock_memory = false;
+  ExecutorOptions o = test::TestExecutorOptions();
   o.sched_fifo_priority = 0;
   o.hold_s = 0.02;
   o.force_output = "force";
@@ -97,9 +95,6 @@ ExecutorOptions Options(const std::string& trace) {
   o.safety->torque_over_limit_s = 0.02;
   o.safety->force_limit_N = 20.0;
   o.trace_csv_path = ::testing::TempDir() + "/" + trace;
-  // A host that stalls this VM for tens of milliseconds would trip the 50 ms default watchdog in tests that are not
-  // about it (WatchdogStops sets its own).
-  o.watchdog_timeout_s = 1.0;
   return o;
 }
 
