@@ -11,6 +11,7 @@
 
 #include "diagrams/force_plate_calibration.h"
 #include "plant/materials.h"
+#include "plant/plant_biotac_sensor.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/robot/dh_robot_model.h"
 #include "systems/robot/wam_parameters.h"
@@ -159,7 +160,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   sensor_config.seed = s.seed;
   // The sensor samples PAC from the plant's fluid pressure (interpolated between knots at the controller's ticks,
   // Scenario::pac_knot_rate_hz) and reads the fine skin state only at its frames.
-  auto& sensor = b.AddSystem<BioTacSensor>("biotac", sensor_config, plant.skin_mesh(), true, s.pac_knot_rate_hz);
+  auto& sensor = AddPlantBioTacSensor(b, plant, sensor_config, s.pac_knot_rate_hz);
   ForceEstimatorConfig estimator_config;
   estimator_config.calibration = e.calibration;
   auto& estimator = b.AddSystem<ForceEstimatorSystem>("force_estimator", estimator_config);
@@ -171,9 +172,6 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   trace_options.csv_path = trace_csv;
   auto& trace = b.AddSystem<ExplorationTrace>("trace", trace_options, robot);
 
-  b.Connect(plant.skin_state(), sensor.skin_state());
-  b.Connect(plant.fluid_pressure(), sensor.fluid_pressure());
-  if (s.pac_knot_rate_hz > 0) b.Connect(plant.fluid_pressure_rate(), sensor.fluid_pressure_rate());
   b.Connect(sensor.frame(), estimator.frame());
   b.Connect(sensor.frame(), controller.input("frame"));
   b.Connect(estimator.force_P(), controller.input("force"));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "systems/controllers/exploration_controller.h"
+#include "systems/sensors/biotac_sensor.h"
 
 namespace palpate {
 
@@ -67,7 +68,7 @@ struct Scenario {
   /// PAC sample, which costs a contact solve at each (about 1.4x the time of a press on the soft materials). The
   /// knots cost nothing extra only where they fall on the controller's ticks: with another control_rate_hz, pick a
   /// knot rate that divides it (a knot between ticks is a contact solve at an interpolated state).
-  double pac_knot_rate_hz = 500.0;
+  double pac_knot_rate_hz = BioTacSensor::kDefaultKnotRateHz;
 
   // The controller (ExplorationControllerConfig defaults, tuned in diagrams/exploration_diagram.cc).
   double control_rate_hz = 500.0;

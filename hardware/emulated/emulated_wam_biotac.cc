@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "hardware/realtime_platform.h"
+#include "plant/plant_biotac_sensor.h"
 #include "plant/skin_contact.h"
 #include "plant/wam_biotac_plant.h"
 #include "systems/framework/diagram_builder.h"
@@ -40,10 +41,7 @@ class EmulatedWamBioTac::World {
     plant = &b.AddSystem<WamBioTacPlant>("plant", *c.plant);
     // As in the exploration diagram: PAC from the fluid pressure (between knots), the (fine) skin state only at the
     // frames.
-    auto& sensor = b.AddSystem<BioTacSensor>("biotac", c.sensor, plant->skin_mesh(), true, c.pac_knot_rate_hz);
-    b.Connect(plant->skin_state(), sensor.skin_state());
-    b.Connect(plant->fluid_pressure(), sensor.fluid_pressure());
-    if (c.pac_knot_rate_hz > 0) b.Connect(plant->fluid_pressure_rate(), sensor.fluid_pressure_rate());
+    auto& sensor = AddPlantBioTacSensor(b, *plant, c.sensor, c.pac_knot_rate_hz);
     b.ExportInput(plant->torque(), "torque");
     b.ExportOutput(plant->encoders(), "encoders");
     b.ExportOutput(sensor.frame(), "frame");

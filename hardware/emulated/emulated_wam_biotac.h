@@ -36,6 +36,7 @@
 #include "hardware/timing_histogram.h"
 #include "hardware/trace_source.h"
 #include "systems/analysis/simulator.h"
+#include "systems/sensors/biotac_sensor.h"
 #include "systems/sensors/biotac_sensor_model.h"
 
 namespace palpate {
@@ -48,7 +49,7 @@ struct EmulatedWamBioTacConfig {
   BioTacSensorModelConfig sensor;
   /// The sensor's pressure knots (BioTacSensor; Scenario::pac_knot_rate_hz): PAC interpolated between the plant's
   /// pressure at this rate instead of a contact solve at each of the 2200 PAC samples; 0: a solve at each.
-  double pac_knot_rate_hz = 500.0;
+  double pac_knot_rate_hz = BioTacSensor::kDefaultKnotRateHz;
   SimulatorOptions simulator;
   /// The world's step: how often the emulation publishes arm states. Set it to the controller's period (`palpate
   /// deploy` does): in lockstep each ReadArm advances the world by exactly this much.

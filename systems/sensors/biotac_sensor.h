@@ -44,6 +44,10 @@ class BioTacSensor final : public LeafSystem {
  public:
   /// Most knots per frame (pressure_knot_rate_hz up to 1600 Hz).
   static constexpr int kMaxKnotsPerFrame = 16;
+  /// The knot rate the simulated experiment and the emulated WAM use: the WAM's 500 Hz control ticks, where a
+  /// simulated plant solves its contact anyway. A rate that does not divide the control rate puts knots between
+  /// ticks, each a contact solve at an interpolated state.
+  static constexpr double kDefaultKnotRateHz = 500.0;
   /// Whether pressure_knot_rate_hz is a multiple of the 100 Hz frame rate, 100 Hz to 100 kMaxKnotsPerFrame Hz (0,
   /// no knots, is not one).
   static bool IsValidKnotRate(double pressure_knot_rate_hz);
