@@ -63,7 +63,7 @@ Scenario LoadScenario(const std::string& path) {
       "material", "modulus_MPa", "object", "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
       "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "integrator", "rtol",
       "atol", "max_step", "trace_rate_hz", "pac_knot_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
-      "force_ki", "force_window_s"};
+      "align_imbalance", "align_max_wait_s", "force_ki", "force_window_s"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
@@ -99,6 +99,8 @@ Scenario LoadScenario(const std::string& path) {
     else if (key == "servo_step_deg") s.servo_step_deg = Read<double>(path, key, v, "a number");
     else if (key == "servo_deadband_counts") s.servo_deadband_counts = Read<double>(path, key, v, "a number");
     else if (key == "force_ki") s.force_ki = Read<double>(path, key, v, "a number");
+    else if (key == "align_imbalance") s.align_imbalance = Read<double>(path, key, v, "a number");
+    else if (key == "align_max_wait_s") s.align_max_wait_s = Read<double>(path, key, v, "a number");
     else if (key == "force_window_s") s.force_window_s = Read<double>(path, key, v, "a number");
   }
   try {
@@ -146,6 +148,10 @@ void ValidateScenario(const Scenario& s) {
   require(s.control_rate_hz >= 100 && s.control_rate_hz <= 2000, "control_rate_hz", "must be in [100, 2000] Hz");
   require(s.servo_step_deg > 0 && s.servo_step_deg < 1, "servo_step_deg", "must be in (0, 1) degrees per tick");
   require(s.servo_deadband_counts >= 0, "servo_deadband_counts", "must be >= 0");
+  // |r_a - r_b| / mean(r_a, r_b) of two drops from rest is at most 2.
+  require(s.align_imbalance >= 0 && s.align_imbalance <= 2, "align_imbalance",
+          "must be in [0, 2] (0: no wait for the facet to align)");
+  require(s.align_max_wait_s >= 0 && s.align_max_wait_s <= 30, "align_max_wait_s", "must be in [0, 30] s");
   require(s.force_ki >= 0, "force_ki", "must be >= 0");
   require(s.estimator_frame == "B" || s.estimator_frame == "P", "estimator_frame",
           "must be B (the sensor frame) or P (the facet frame)");

@@ -74,6 +74,11 @@ struct Scenario {
   double control_rate_hz = 500.0;
   double servo_step_deg = 0.01;
   double servo_deadband_counts = 4.0;
+  /// The press's wait for the facet to align (ExplorationSupervisorConfig::align_imbalance and align_max_wait_s):
+  /// F_des stops rising while an electrode pair's relative imbalance exceeds align_imbalance, for at most
+  /// align_max_wait_s per press. 0 disables the wait. summary.json's align.paused_s says how long a press waited.
+  double align_imbalance = ExplorationSupervisorConfig{}.align_imbalance;
+  double align_max_wait_s = ExplorationSupervisorConfig{}.align_max_wait_s;
   /// K_I of equation 5 (1/s). With the windowed integral (0.5 s) and the feedforward, the static loop gain is
   /// 1 + K_F + K_I window, and the static error (F_needed - F_des) / (that gain) where the estimate reads below the
   /// force the arm must apply. With the electrodes alone (estimator_pdc_fusion false) the soft samples need more: at

@@ -44,9 +44,9 @@ struct ExplorationSupervisorConfig {
   /// Press: F_des stops rising while the facet is not yet normal to the surface, i.e. while an electrode pair
   /// (E8/E9, E7/E10) is out of balance by more than this: |r_a - r_b| / mean(r_a, r_b), r the drop from rest as a
   /// fraction of the resting count. The paper: the robot "took longer to reach 10 N on soft materials because it
-  /// needed to constantly adjust its fingertip orientation". Without the wait, from a surface tilted 10 deg the force
-  /// loop pressed the facet's edge to 30 N (the edge reads low) before the servo, at 5 deg/s, had turned the facet,
-  /// and the press was lost. 0 disables the wait.
+  /// needed to constantly adjust its fingertip orientation". Without the wait, from aluminium tilted 20 deg the force
+  /// loop pressed the facet's edge to 35-43 N (the edge reads low) before the servo, at 5 deg/s, had turned the
+  /// facet, and the press was lost (diagrams/scenarios/no_align_wait.yaml). 0 disables the wait.
   double align_imbalance = 0.25;
   double align_min_force_N = 1.0;       ///< ... once F_des has reached this (drops at the first touch are noise)
   double align_min_drop = 0.02;         ///< ... with mean(r_a, r_b) floored here (2% of rest)

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "diagrams/exploration_diagram.h"
+#include "systems/controllers/exploration_supervisor.h"
+
 namespace palpate {
 namespace {
 
@@ -31,6 +34,9 @@ TEST(ScenarioTest, ThePaperScenarioLoads) {
   const Scenario s = LoadScenario(std::string(PALPATE_SOURCE_DIR) + "/diagrams/scenarios/paper.yaml");
   EXPECT_EQ(s.target_force_N, 10.0);
   EXPECT_EQ(s.object, "slab");
+  const Scenario n = LoadScenario(std::string(PALPATE_SOURCE_DIR) + "/diagrams/scenarios/no_align_wait.yaml");
+  EXPECT_EQ(n.align_imbalance, 0.0);
+  ValidateScenario(n);
 }
 
 TEST(ScenarioTest, FieldsAreRead) {
@@ -58,6 +64,24 @@ TEST(ScenarioTest, SimulationAndEstimatorFieldsAreReadAndChecked) {
   EXPECT_NE(LoadError("estimator_frame: Q\n").find("estimator_frame"), std::string::npos);
   EXPECT_NE(LoadError("patches: 400\ndynamics_patches: 500\n").find("dynamics_patches"), std::string::npos);
   EXPECT_NE(LoadError("force_window_s: 0\n").find("force_window_s"), std::string::npos);
+}
+
+// The press's align wait is the scenario's to set (0 disables it), and reaches the supervisor of the controller
+// subdiagram, the one that also runs on hardware.
+TEST(ScenarioTest, AlignWaitFieldsAreReadCheckedAndReachTheSupervisor) {
+  const Scenario s = LoadScenario(Write("align.yaml", "align_imbalance: 0\nalign_max_wait_s: 1.5\n"));
+  EXPECT_EQ(s.align_imbalance, 0.0);
+  EXPECT_EQ(s.align_max_wait_s, 1.5);
+  std::shared_ptr<const RobotModel> model;
+  const std::unique_ptr<Diagram> controller = BuildControllerForDeployment(s, &model);
+  const auto& supervisor = dynamic_cast<const ExplorationSupervisor&>(controller->GetSubsystemByName("supervisor"));
+  EXPECT_EQ(supervisor.config().align_imbalance, 0.0);
+  EXPECT_EQ(supervisor.config().align_max_wait_s, 1.5);
+  EXPECT_EQ(Scenario{}.align_imbalance, ExplorationSupervisorConfig{}.align_imbalance);
+  const std::string e = LoadError("align_imbalance: 2.5\n");
+  EXPECT_NE(e.find("align_imbalance"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 2]"), std::string::npos) << e;
+  EXPECT_NE(LoadError("align_max_wait_s: -1\n").find("align_max_wait_s"), std::string::npos);
 }
 
 TEST(ScenarioTest, UnknownFieldNamesLineAndKnownFields) {
