@@ -57,8 +57,9 @@ std::string ExplorationTrace::CsvHeader() {
   for (int i = 1; i <= 19; ++i) h += fmt::format(",E{}", i);
   h += ",PDC,PAC,TDC,TAC,Fx_ref,Fy_ref,Fz_ref";
   h += ",phase,stop_reason,F_normal_true,F_lateral_true,F_axial_true,F_est_Px,F_est_Py,F_est_Pz,F_est_Bx,F_est_By,"
-       "F_est_Bz,F_des_Pz,pitch_beta_deg,roll_gamma_deg,E8_minus_E9,E7_minus_E10,facet_x,facet_y,facet_z,facet_nx,facet_ny,"
-       "facet_nz,tilt_error_deg,tilt_error_encoders_deg,indentation_encoder_mm,object_indentation_max_mm,object_indentation_mean_mm";
+       "F_est_Bz,F_des_Pz,pitch_beta_deg,roll_gamma_deg,E8_minus_E9,E7_minus_E10,facet_x,facet_y,facet_z,facet_nx,"
+       "facet_ny,facet_nz,tilt_error_deg,tilt_error_encoders_deg,indentation_encoder_mm,object_indentation_max_mm,"
+       "object_indentation_mean_mm";
   for (int i = 1; i <= 7; ++i) h += fmt::format(",q{}", i);
   return h;
 }

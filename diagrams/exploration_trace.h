@@ -9,7 +9,7 @@
 //   encoders (14) ------------------+
 //   force_P_est (3), force_B_est (3)+--> ExplorationTrace --> trace.csv, rows()
 //   phase (1), stop_reason (1) -----+
-//   force_d (3, P: the press's F_des)+
+//   force_d (3, P: F_des) ----------+
 //   servo_angles (2: beta, gamma) --+
 //   contact_wrench_B (6: truth) ----+
 //   object_indentation (2: truth) --+
@@ -77,7 +77,8 @@ class ExplorationTrace final : public LeafSystem {
   ExplorationTraceOptions options_;
   RobotModelAccess model_;
   int storage_ = -1;
-  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_fd_, in_angles_, in_wrench_, in_indent_, in_normal_, in_pose_;
+  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_fd_, in_angles_, in_wrench_, in_indent_,
+      in_normal_, in_pose_;
 };
 
 }  // namespace palpate

@@ -1,5 +1,6 @@
 #include "diagrams/press.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,7 +15,7 @@
 namespace palpate {
 namespace {
 
-constexpr double kPress = 2.0, kHold = 3.0;
+constexpr double kPress = 2.0, kHold = 3.0, kRetract = 4.0, kDone = 5.0;
 
 double WallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -112,23 +113,28 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     if (first_crossing == 0 && f >= 5.0) first_crossing = d;
     if (std::abs(rows[i].phase - kPress) < 0.5 && f >= 4.0 && f <= 6.0) d_on_f.Add(f, d);
   }
-  // Alignment: the ramp's pauses and the servo's turning. F_des rises by force_rate dt per row while it ramps; a
-  // row where it rose by less than half that (and is below the target) is a pause.
-  bool has_fdes = false;
-  double paused = 0;
+  // Alignment: the ramp's pauses and the servo's turning. F_des ramps at force_rate whenever it does not pause, so
+  // the pauses are the press's duration less the time its rise took at that rate (from the first press row to the
+  // first hold row, or the last press row if the press never reached the hold). Independent of the trace and
+  // control rates: with more rows than control ticks, F_des is flat between ticks.
+  bool has_fdes = false, held = false;
+  int press_end = contact;
   for (int i = contact + 1; i < static_cast<int>(rows.size()); ++i) {
     const TraceRow &a = rows[i - 1], &b = rows[i];
-    const double dt = b.t - a.t, turn = std::abs(b.beta - a.beta) + std::abs(b.gamma - a.gamma);
+    const double turn_deg = (std::abs(b.beta - a.beta) + std::abs(b.gamma - a.gamma)) * 180.0 / M_PI;
     if (std::abs(b.phase - kPress) < 0.5) {
-      p.align.servo_turn_press_deg += turn * 180.0 / M_PI;
+      p.align.servo_turn_press_deg += turn_deg;
       has_fdes = has_fdes || b.F_des_P.z() > 0;
-      if (b.F_des_P.z() - a.F_des_P.z() < 0.5 * s.force_rate_N_per_s * dt && b.F_des_P.z() < s.target_force_N)
-        paused += dt;
+      press_end = i;
     } else if (std::abs(b.phase - kHold) < 0.5) {
-      p.align.servo_turn_hold_deg += turn * 180.0 / M_PI;
+      if (!held) press_end = i;  // the first hold row: F_des at the target
+      held = true;
+      p.align.servo_turn_hold_deg += turn_deg;
     }
   }
-  p.align.paused_s = has_fdes ? paused : -1;
+  const double rise = rows[press_end].F_des_P.z() - rows[contact].F_des_P.z();
+  p.align.paused_s =
+      has_fdes ? std::max(0.0, rows[press_end].t - rows[contact].t - rise / s.force_rate_N_per_s) : -1.0;
   const double d5 = d_on_f.At(5.0);
   p.indentation_encoder_at_5N_mm = d_on_f.n >= 5 && std::isfinite(d5) ? d5 : first_crossing;
   // Hold window: the last second of the hold phase.
@@ -186,22 +192,30 @@ SimulatorOptions PressSimulatorOptions(const Scenario& s) {
 
 void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim, const PressChunkCallback& chunk) {
   double end = e.duration_s;
-  bool hold_seen = false;
-  for (double t = 0.25;; t += 0.25) {
-    const double target = std::min(t, end);
-    sim.AdvanceTo(target);
+  bool end_known = !e.stop_at_hold_end;
+  std::size_t scanned = 0;  // trace rows already looked at for the hold's start
+  // Chunks of 0.25 s; in contact, while the hold's end is not known, at most half the hold, so that a short hold
+  // cannot begin and end within one chunk (the run would go past its end).
+  const double contact_chunk = std::clamp(0.5 * s.hold_s, 0.01, 0.25);
+  double phase = 0.0, t = 0.0;
+  for (;;) {
+    t = std::min(t + (phase >= kPress && !end_known ? contact_chunk : 0.25), end);
+    sim.AdvanceTo(t);
     const auto& rows = e.trace->rows(sim.context());
-    const double phase = rows.empty() ? 0.0 : rows.back().phase;
+    phase = rows.empty() ? 0.0 : rows.back().phase;
     // Automatic duration: end where the hold does. The first hold row is at most one trace period after the hold
-    // began, so the run ends within that period of the hold's end.
-    if (e.stop_at_hold_end && !hold_seen && std::abs(phase - kHold) < 0.5) {
-      hold_seen = true;
-      for (auto r = rows.rbegin(); r != rows.rend() && std::abs(r->phase - kHold) < 0.5; ++r)
-        end = std::min(e.duration_s, r->t + s.hold_s);
+    // began, so the run ends within that period of the hold's end. A hold shorter than a trace period may have no
+    // row: the run then ends at the first row after it.
+    for (; !end_known && scanned < rows.size(); ++scanned) {
+      const double p = rows[scanned].phase;
+      if (std::abs(p - kHold) < 0.5 || (p >= kRetract - 0.5 && p < kDone - 0.5)) {
+        end = std::min(e.duration_s, rows[scanned].t + (p < kRetract - 0.5 ? s.hold_s : 0.0));
+        end_known = true;
+      }
     }
-    if (chunk) chunk(target, end, phase);
+    if (chunk) chunk(t, end, phase);
     // Stop early once the supervisor is done or stopped.
-    if ((phase >= 5.0 && target > 1.0) || target >= end) break;
+    if ((phase >= kDone && t > 1.0) || t >= end) break;
   }
 }
 

@@ -316,8 +316,9 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
                    {"trace_rate_hz", b.trace_rate_hz}, {"pac_knot_rate_hz", b.pac_knot_rate_hz},
                    {"control_rate_hz", b.control_rate_hz},
                    {"servo_step_deg", b.servo_step_deg}, {"servo_deadband_counts", b.servo_deadband_counts},
+                   {"align_imbalance", b.align_imbalance}, {"align_max_wait_s", b.align_max_wait_s},
                    {"force_ki", b.force_ki}, {"force_window_s", b.force_window_s},
-                   {"estimator_frame", b.estimator_frame}};
+                   {"estimator_frame", b.estimator_frame}, {"estimator_pdc_fusion", b.estimator_pdc_fusion}};
   return j;
 }
 

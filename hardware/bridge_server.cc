@@ -149,10 +149,18 @@ bool BridgeServer::SendFault(const std::string& message) {
 
 BridgeServer::Command BridgeServer::Poll(double timeout_s) {
   Command c;
+  Poll(timeout_s, &c);
+  return c;
+}
+
+void BridgeServer::Poll(double timeout_s, Command* out) {
+  Command& c = *out;
+  c.kind = Command::Kind::kNone;
+  c.text.clear();
   c.tau = last_tau_;
   if (client_fd_ < 0) {
     c.kind = Command::Kind::kClosed;
-    return c;
+    return;
   }
   int wait_ms = static_cast<int>(timeout_s * 1000.0);
   for (;;) {
@@ -188,7 +196,6 @@ BridgeServer::Command BridgeServer::Poll(double timeout_s) {
     }
   }
   c.torque_commands = torque_commands_;
-  return c;
 }
 
 }  // namespace palpate

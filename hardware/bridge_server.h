@@ -71,6 +71,9 @@ class BridgeServer {
   /// Reads everything the client sent (waiting up to timeout_s for the first packet) and returns the latest:
   /// a stop or a closed socket win over torques.
   Command Poll(double timeout_s);
+  /// The same into *out, reusing its storage: allocation-free once out->tau has the joints' size (a stop's or an
+  /// error's text longer than the string's capacity aside). For a loop that polls every period.
+  void Poll(double timeout_s, Command* out);
 
  private:
   BridgeServer() = default;

@@ -5,7 +5,7 @@
 //   WamBioTacPlant                       BioTacSensor
 //     skin_state ----------------------> skin_state      (read at the 100 Hz frames only)
 //     fluid_pressure ------------------> fluid_pressure  (PAC's pressure)
-//     fluid_pressure_rate -------------> fluid_pressure_rate  (only with pressure knots)
+//     fluid_pressure_rate -------------> fluid_pressure_rate (only with pressure knots)
 
 #include "plant/wam_biotac_plant.h"
 #include "systems/framework/diagram_builder.h"

@@ -23,7 +23,8 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   csv << "material,modulus_MPa,tilt_A_deg,tilt_B_deg,offset_x_mm,offset_y_mm,reached_target,time_to_target_s,"
          "normal_force_est_N,normal_force_true_N,lateral_force_true_N,axial_tangential_true_N,facet_tilt_error_deg,"
          "indentation_encoder_mm,indentation_encoder_at_5N_mm,object_indentation_true_mm,pdc_rise_counts,"
-         "e17_drop_counts,e7_10_drop_counts,compliance_index,align_paused_s,servo_turn_press_deg,servo_turn_hold_deg,"
+         "e17_drop_counts,e7_10_drop_counts,compliance_index,align_paused_s,align_servo_turn_press_deg,"
+         "align_servo_turn_hold_deg,"
          "realtime_factor,integrator\n";
   std::ofstream md(std::filesystem::path(dir) / "results.md");
   md << "# palpate experiment: the seed paper's five materials\n\n"
@@ -77,24 +78,23 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
         "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
         "rubbers themselves indent about 0.4 (neoprene) to 4.5 mm (30 00) at 10 N.\n";
-  md << "\nThe paper explains its soft samples' slower rise by the fingertip re-aligning on them. This run's "
-        "alignment, hard to soft: the ramp paused ";
-  for (std::size_t i = 0; i < aligned.size(); ++i)
-    md << fmt::format("{}{:.2f}", i ? ", " : "", aligned[i]->align.paused_s);
-  md << " s; the servo turned ";
-  for (std::size_t i = 0; i < aligned.size(); ++i)
-    md << fmt::format("{}{:.1f}", i ? ", " : "", aligned[i]->align.servo_turn_press_deg);
-  md << " deg during the press and ";
-  for (std::size_t i = 0; i < aligned.size(); ++i)
-    md << fmt::format("{}{:.1f}", i ? ", " : "", aligned[i]->align.servo_turn_hold_deg);
-  md << " deg during the hold.\n";
-  if (!slower)
-    md << "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. The pauses and "
-          "the servo's turning above say why: the press waits while an electrode pair is out of balance "
-          "(align_imbalance), and a tilt unbalances the facet's electrodes most on the hard samples, where the "
-          "servo also keeps stepping back and forth in the hold. On the soft samples both electrodes of a pair are "
-          "compressed, so their relative imbalance stays below align_imbalance and the ramp goes on while the servo "
-          "turns (README.md, Status).\n";
+  md << "\nThe paper explains its soft samples' slower rise by the fingertip re-aligning on them. The table's "
+        "\"paused to align\" is how long each press's force ramp waited for the facet to align, and \"servo turn\" "
+        "how far the orientation servo stepped during the press and during the hold (summary.json's align).\n";
+  // The model's explanation, where this run's numbers bear it out: the hardest press paused longer than the softest.
+  if (!slower && aligned.size() >= 2 && aligned.front()->align.paused_s > aligned.back()->align.paused_s)
+    md << fmt::format(
+        "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. Here the time to "
+        "target is the force ramp plus the pauses, and the hardest, {}, paused {:.2f} s against {:.2f} s on the "
+        "softest, {}: the "
+        "press waits while an electrode pair is out of balance (align_imbalance), and a tilt unbalances the facet's "
+        "electrodes most against a hard surface. On the soft samples both electrodes of a pair are compressed, so "
+        "their relative imbalance stays below align_imbalance and the ramp goes on while the servo turns (README.md, "
+        "Status).\n",
+        aligned.front()->material, aligned.front()->align.paused_s, aligned.back()->align.paused_s,
+        aligned.back()->material);
+  else if (!slower)
+    md << "\n\"Softer materials take longer\" does not show in this run.\n";
   if (!deeper)
     md << "\nThe indentation does not grow monotonically in this run. The hard three differ by only a few tenths "
           "of a millimetre, less than the cables' stretch changes between poses (README.md, Status).\n";

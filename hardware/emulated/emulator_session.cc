@@ -113,14 +113,13 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
   };
   // Real time: whatever came within a millisecond, so the loop goes on sending the states the world publishes
   // without a command. Lockstep: the command that answers the state just sent (the world does not move without it),
-  // or none after kLockstepCommandTimeoutS.
+  // or none after kLockstepCommandTimeoutS. Into c, whose storage every period reuses.
+  BridgeServer::Command c;
   auto next_command = [&] {
-    if (!lockstep) return server.Poll(0.001);
+    if (!lockstep) return server.Poll(0.001, &c);
     const double give_up = MonotonicS() + kLockstepCommandTimeoutS;
-    for (;;) {
-      BridgeServer::Command c = server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())));
-      if (c.kind != BridgeServer::Command::Kind::kNone || MonotonicS() >= give_up) return c;
-    }
+    do server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())), &c);
+    while (c.kind == BridgeServer::Command::Kind::kNone && MonotonicS() < give_up);
   };
   // Real time: the world steps when a command arrives (sync_to_commands) or, without one, half a period after the
   // step's wall time; each state is sent as soon as the world published it, so the client's next tick reads the
@@ -147,7 +146,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
       ++r.arm_states_sent;
       truth.Row(arm.t);
     }
-    const BridgeServer::Command c = next_command();
+    next_command();
     if (lockstep && c.kind == BridgeServer::Command::Kind::kNone) {
       device.SafeStop("client silent");
       r.end = fmt::format("client silent: no torque command for {} s (lockstep)", kLockstepCommandTimeoutS);

@@ -54,7 +54,8 @@ struct PressFeatures {
   double hysteresis = NAN;              ///< loop work / loading work: (int F dd over the whole contact) divided by
                                         ///< int F dd up to the end of the hold; 0 elastic, 1 fully dissipative.
                                         ///< Negative when the force estimate leads the encoders around the loop
-                                        ///< (arm vibration, estimator lag), as on the simulated arm today
+                                        ///< (arm vibration, estimator lag). NaN without the unload: a simulated
+                                        ///< press reaches it only with a scenario duration_s past the hold
   double force_exponent = NAN;          ///< d ln F / d ln indentation over the band (1 linear, 1.5 Hertz sphere)
   // PDC (fluid pressure), tared.
   double pdc_rise_rate_counts_per_s = NAN;  ///< loading, least squares of PDC on t over the band

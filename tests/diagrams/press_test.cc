@@ -15,6 +15,20 @@
 namespace palpate {
 namespace {
 
+// The automatic duration ends the run where the hold ends (AdvancePress), whenever the hold began: the hold's rows
+// span hold_s, and at most the first row of the unload follows them.
+void ExpectRunEndsWithTheHold(const Scenario& s, const std::vector<TraceRow>& rows) {
+  int first_hold = -1, last_hold = -1;
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i)
+    if (std::abs(rows[i].phase - 3.0) < 0.5) {
+      if (first_hold < 0) first_hold = i;
+      last_hold = i;
+    }
+  ASSERT_GE(first_hold, 0) << "no hold";
+  EXPECT_NEAR(rows[last_hold].t - rows[first_hold].t, s.hold_s, 1.5 / s.trace_rate_hz);
+  EXPECT_LE(static_cast<int>(rows.size()) - 1 - last_hold, 1) << "the run went on after the hold";
+}
+
 TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   Scenario s;
   s.material = "neoprene_50a";
@@ -32,17 +46,7 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   for (const auto& row : r.rows) max_true = std::max(max_true, row.F_true_P.z());
   EXPECT_GT(max_true, 1.0);
   EXPECT_GT(r.summary.pdc_rise_counts, 20.0);
-  // The automatic duration ends the run where the hold ends (AdvancePress), whenever the hold began: the hold's
-  // rows span hold_s, and at most the first row of the unload follows them.
-  int first_hold = -1, last_hold = -1;
-  for (int i = 0; i < static_cast<int>(r.rows.size()); ++i)
-    if (std::abs(r.rows[i].phase - 3.0) < 0.5) {
-      if (first_hold < 0) first_hold = i;
-      last_hold = i;
-    }
-  ASSERT_GE(first_hold, 0) << "no hold";
-  EXPECT_NEAR(r.rows[last_hold].t - r.rows[first_hold].t, s.hold_s, 1.5 / s.trace_rate_hz);
-  EXPECT_LE(static_cast<int>(r.rows.size()) - 1 - last_hold, 1);
+  ExpectRunEndsWithTheHold(s, r.rows);
   // trace.csv is a recording palpate calibrate / features accept, with the true force columns.
   const BioTacRecording rec = BioTacRecording::Read(dir + "/trace.csv");
   EXPECT_TRUE(rec.has_force_ref);
@@ -52,6 +56,18 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   for (const char* field : {"\"material\"", "\"reached_target\"", "\"hold\"", "\"indentation_encoder_mm\"",
                             "\"pdc_rise_counts\"", "\"e17_drop_counts\"", "\"realtime_factor\""})
     EXPECT_NE(text.find(field), std::string::npos) << field;
+}
+
+// A hold far shorter than the run's 0.25 s chunks still ends the run (the chunks shrink in contact).
+TEST(PressTest, AHoldShorterThanAChunkStillEndsTheRun) {
+  Scenario s;
+  s.material = "neoprene_50a";
+  s.patches = 200;
+  s.target_force_N = 2.0;
+  s.hold_s = 0.05;
+  s.surface_gap_mm = 2.0;
+  const PressResult r = RunPress(s, "");
+  ExpectRunEndsWithTheHold(s, r.rows);
 }
 
 // Summarize's indentation at 5 N is the line of encoder indentation against estimated force over 4-6 N of the

@@ -34,9 +34,13 @@ TEST(ScenarioTest, ThePaperScenarioLoads) {
   const Scenario s = LoadScenario(std::string(PALPATE_SOURCE_DIR) + "/diagrams/scenarios/paper.yaml");
   EXPECT_EQ(s.target_force_N, 10.0);
   EXPECT_EQ(s.object, "slab");
+}
+
+TEST(ScenarioTest, TheNoAlignWaitScenarioLoads) {
   const Scenario n = LoadScenario(std::string(PALPATE_SOURCE_DIR) + "/diagrams/scenarios/no_align_wait.yaml");
   EXPECT_EQ(n.align_imbalance, 0.0);
-  ValidateScenario(n);
+  EXPECT_EQ(n.tilt_deg[0], 6.0);
+  EXPECT_NO_THROW(ValidateScenario(n));
 }
 
 TEST(ScenarioTest, FieldsAreRead) {

@@ -317,6 +317,7 @@ TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
     Pair p;
     BridgeServerOptions so;
     so.lockstep = driver_lockstep;
+    so.arm_period_s = 0.004;  // not the default, so that the device's reading of the ack is seen
     auto server = BridgeServer::FromConnectedSocket(p.server, so);
     std::thread driver([&] { server->Handshake(2.0); });
     BridgeDeviceOptions bo;
@@ -328,8 +329,9 @@ TEST(BridgeDevice, LockstepMustBeAgreedInTheHandshake) {
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find("lockstep"), std::string::npos) << e.what();
     }
-    // The driver's own mode, not the one asked for.
+    // The driver's own mode, not the one asked for, and its arm period: read from the ack before the refusal.
     EXPECT_EQ(device.driver_lockstep(), driver_lockstep);
+    EXPECT_DOUBLE_EQ(device.driver_arm_period(), 0.004);
     driver.join();
   }
 }

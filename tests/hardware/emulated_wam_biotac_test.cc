@@ -11,6 +11,7 @@
 #include "hardware/bridge_device.h"
 #include "hardware/emulated/emulator_session.h"
 #include "hardware/hardware_clock_executor.h"
+#include "hardware/realtime_platform.h"
 #include "hardware/tactile_device_source.h"
 #include "plant/compliant_object.h"
 #include "plant/wam_biotac_plant.h"
@@ -169,6 +170,41 @@ TEST(EmulatedWamBioTac, StepsOnEachCommand) {
   EXPECT_NEAR(st.sim_time_s, 0.05 * static_cast<double>(st.steps), 1e-9);
 }
 
+// WaitPublished (what the emulator session waits on after a command, instead of polling): it wakes for the state a
+// command started, one period on, and times out when nothing publishes (after Deactivate).
+TEST(EmulatedWamBioTac, WaitPublishedWakesForTheCommandedStateAndTimesOutWithoutOne) {
+  EmulatedWamBioTacConfig c = FreeSpaceWorld();
+  c.arm_period_s = 0.05;
+  EmulatedWamBioTac device(c);
+  device.Configure();
+  ArmReading a;
+  a.q = Eigen::VectorXd::Zero(7);
+  a.qdot = Eigen::VectorXd::Zero(7);
+  ASSERT_TRUE(device.ReadArm(&a));
+  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
+  Eigen::VectorXd g(7);
+  model.SetState(a.q, Eigen::VectorXd::Zero(7));
+  model.CalcGravityTorques(g);
+  auto now_s = [] { return 1e-9 * static_cast<double>(realtime::MonotonicNs()); };
+  device.Activate();
+  ASSERT_TRUE(device.WaitPublished(now_s() + 5.0)) << "no first state within 5 s";
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(device.ReadArm(&a)) << device.fault();
+    const double t_before = a.t;
+    ASSERT_TRUE(device.WriteTorque(g));
+    ArmReading next = a;
+    // A wake-up may be for a state published before the command: wait until ReadArm shows a newer one.
+    const double give_up = now_s() + 5.0;
+    while (device.ReadArm(&next) && next.t == t_before && device.WaitPublished(give_up)) {
+    }
+    EXPECT_NEAR(next.t, t_before + c.arm_period_s, 1e-9) << "command " << i;
+  }
+  device.Deactivate();
+  const double t0 = now_s();
+  EXPECT_FALSE(device.WaitPublished(t0 + 0.02));
+  EXPECT_GE(now_s() - t0, 0.019);
+}
+
 // A world that cannot keep the wall clock faults and says so, instead of feeding the controller old states: with
 // a lag limit below any step's compute time the first step already trips it.
 TEST(EmulatedWamBioTac, FallingBehindRealTimeIsAFault) {
@@ -181,9 +217,10 @@ TEST(EmulatedWamBioTac, FallingBehindRealTimeIsAFault) {
   ArmReading a;
   a.q = Eigen::VectorXd::Zero(7);
   a.qdot = Eigen::VectorXd::Zero(7);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (device.fault() == nullptr && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // The fault wakes a waiter at once (WaitPublished), with ReadArm then saying why.
+  const double until = 1e-9 * static_cast<double>(realtime::MonotonicNs()) + 5.0;
+  while (device.fault() == nullptr && device.WaitPublished(until)) {
+  }
   ASSERT_NE(device.fault(), nullptr);
   EXPECT_NE(std::string(device.fault()).find("fell behind real time"), std::string::npos) << device.fault();
   EXPECT_NE(std::string(device.fault()).find("--lockstep"), std::string::npos) << device.fault();
