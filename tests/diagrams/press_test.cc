@@ -29,13 +29,19 @@ void ExpectRunEndsWithTheHold(const Scenario& s, const std::vector<TraceRow>& ro
   EXPECT_LE(static_cast<int>(rows.size()) - 1 - last_hold, 1) << "the run went on after the hold";
 }
 
-TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
+// A short press: 2 N on neoprene with a 200-patch sensor, the surface 2 mm below the nominal pose.
+Scenario ShortPress(double hold_s) {
   Scenario s;
   s.material = "neoprene_50a";
   s.patches = 200;
   s.target_force_N = 2.0;
-  s.hold_s = 0.3;
+  s.hold_s = hold_s;
   s.surface_gap_mm = 2.0;
+  return s;
+}
+
+TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
+  const Scenario s = ShortPress(0.3);
   const std::string dir = testing::TempDir() + "/press";
   std::filesystem::remove_all(dir);
   const PressResult r = RunPress(s, dir);
@@ -60,12 +66,7 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
 
 // A hold far shorter than the run's 0.25 s chunks still ends the run (the chunks shrink in contact).
 TEST(PressTest, AHoldShorterThanAChunkStillEndsTheRun) {
-  Scenario s;
-  s.material = "neoprene_50a";
-  s.patches = 200;
-  s.target_force_N = 2.0;
-  s.hold_s = 0.05;
-  s.surface_gap_mm = 2.0;
+  const Scenario s = ShortPress(0.05);
   const PressResult r = RunPress(s, "");
   ExpectRunEndsWithTheHold(s, r.rows);
 }

@@ -37,12 +37,26 @@ EmulatedWamBioTacConfig FreeSpaceWorld() {
   return c;
 }
 
-TEST(EmulatedWamBioTac, StreamsArmStatesAndFramesAndHolds) {
-  EmulatedWamBioTac device(FreeSpaceWorld());
-  device.Configure();
+ArmReading EmptyArmReading() {
   ArmReading a;
   a.q = Eigen::VectorXd::Zero(7);
   a.qdot = Eigen::VectorXd::Zero(7);
+  return a;
+}
+
+// The torques that hold the arm still at q (the controller's model, drive-side angles as link angles).
+Eigen::VectorXd GravityTorques(const Eigen::VectorXd& q) {
+  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
+  Eigen::VectorXd g(7);
+  model.SetState(q, Eigen::VectorXd::Zero(7));
+  model.CalcGravityTorques(g);
+  return g;
+}
+
+TEST(EmulatedWamBioTac, StreamsArmStatesAndFramesAndHolds) {
+  EmulatedWamBioTac device(FreeSpaceWorld());
+  device.Configure();
+  ArmReading a = EmptyArmReading();
   ASSERT_TRUE(device.ReadArm(&a));
   const Eigen::VectorXd q0 = a.q;
   // Drive side: the cables are wound up against gravity, so the encoders differ a little from the link angles.
@@ -70,9 +84,7 @@ TEST(EmulatedWamBioTac, LockstepAdvancesOneArmPeriodPerRead) {
   EmulatedWamBioTac device(c);
   device.Configure();
   device.Activate();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   for (int i = 0; i < 50; ++i) ASSERT_TRUE(device.ReadArm(&a)) << device.fault();
   EXPECT_EQ(device.steps(), 50);
   EXPECT_NEAR(device.sim_time(), 0.1, 1e-9);
@@ -142,14 +154,9 @@ TEST(EmulatedWamBioTac, StepsOnEachCommand) {
   c.max_lag_s = 0.0;
   EmulatedWamBioTac device(c);
   device.Configure();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   ASSERT_TRUE(device.ReadArm(&a));
-  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
-  Eigen::VectorXd g(7);
-  model.SetState(a.q, Eigen::VectorXd::Zero(7));
-  model.CalcGravityTorques(g);
+  const Eigen::VectorXd g = GravityTorques(a.q);
   device.Activate();
   auto wait_for_step = [&](long before) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -177,14 +184,9 @@ TEST(EmulatedWamBioTac, WaitPublishedWakesForTheCommandedStateAndTimesOutWithout
   c.arm_period_s = 0.05;
   EmulatedWamBioTac device(c);
   device.Configure();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   ASSERT_TRUE(device.ReadArm(&a));
-  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
-  Eigen::VectorXd g(7);
-  model.SetState(a.q, Eigen::VectorXd::Zero(7));
-  model.CalcGravityTorques(g);
+  const Eigen::VectorXd g = GravityTorques(a.q);
   auto now_s = [] { return 1e-9 * static_cast<double>(realtime::MonotonicNs()); };
   device.Activate();
   ASSERT_TRUE(device.WaitPublished(now_s() + 5.0)) << "no first state within 5 s";
@@ -214,9 +216,7 @@ TEST(EmulatedWamBioTac, FallingBehindRealTimeIsAFault) {
   EmulatedWamBioTac device(c);
   device.Configure();
   device.Activate();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   // The fault wakes a waiter at once (WaitPublished), with ReadArm then saying why.
   const double until = 1e-9 * static_cast<double>(realtime::MonotonicNs()) + 5.0;
   while (device.fault() == nullptr && device.WaitPublished(until)) {
@@ -241,9 +241,7 @@ TEST(EmulatedWamBioTac, FillsItsTraceColumns) {
   EXPECT_EQ(cols[3], "true_normal_force_N");
   device.Configure();
   device.Activate();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(device.ReadArm(&a));
   std::vector<double> row(cols.size(), -1.0);
   device.FillTraceRow(row.data());
@@ -261,9 +259,7 @@ TEST(EmulatedWamBioTac, FillsItsTraceColumns) {
 TEST(EmulatedWamBioTac, PerTickCallsAllocateNothing) {
   EmulatedWamBioTac device(FreeSpaceWorld());
   device.Configure();
-  ArmReading a;
-  a.q = Eigen::VectorXd::Zero(7);
-  a.qdot = Eigen::VectorXd::Zero(7);
+  ArmReading a = EmptyArmReading();
   TactileReading f;
   ASSERT_TRUE(device.ReadArm(&a));
   const Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
