@@ -113,16 +113,24 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   std::ofstream gp(script);
   gp << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset key outside right\n";
   gp << "set terminal pngcairo size 1400,900 font ',10' noenhanced\n";
+  // One line per material; y2 (optional): a second, dashed line per material in the same colour, titled
+  // "<material> <y2_title>".
   auto multi = [&](const std::string& file, const std::string& title, const std::string& y,
-                   const std::string& ylabel, const std::string& x = "t_s", const std::string& xlabel = "time (s)") {
+                   const std::string& ylabel, const std::string& x = "t_s", const std::string& xlabel = "time (s)",
+                   const std::string& y2 = "", const std::string& y2_title = "") {
     gp << fmt::format("set output '{}/{}'\nset xlabel '{}'\nset ylabel '{}'\nset title '{}'\nplot ", dir, file,
                       xlabel, ylabel, title);
     bool first = true;
+    int colour = 0;
     for (const auto& m : materials) {
       const fs::path t = fs::path(dir) / m / "trace.csv";
       if (!fs::exists(t)) continue;
-      gp << (first ? "" : ", ") << fmt::format("'{}' using (column('{}')):({}) with lines lw 2 title '{}'",
-                                               t.string(), x, y, m);
+      ++colour;
+      gp << (first ? "" : ", ") << fmt::format("'{}' using (column('{}')):({}) with lines lw 2 lc {} title '{}'",
+                                               t.string(), x, y, colour, m);
+      if (!y2.empty())
+        gp << fmt::format(", '{}' using (column('{}')):({}) with lines lw 1 dt 2 lc {} title '{} {}'", t.string(), x,
+                          y2, colour, m, y2_title);
       first = false;
     }
     gp << "\n";
@@ -145,8 +153,9 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
                     "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
                     "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
                     dir, example, ex);
+  // With the press's F_des dashed: its flat steps are the pauses to align the facet (results.md).
   multi("fig07_normal_force.png", "Figure 7: normal force from the BioTac, five materials", "column('F_est_Pz')",
-        "estimated normal force (N)");
+        "estimated normal force (N)", "t_s", "time (s)", "column('F_des_Pz')", "F_des");
   multi("fig08_indentation.png", "Figure 8: indentation from the joint encoders", "column('indentation_encoder_mm')",
         "encoder indentation (mm)");
   multi("fig09_force_vs_indentation.png", "Figure 9: force vs indentation", "column('F_est_Pz')",
