@@ -219,7 +219,6 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   // + a margin + hold. Without the wait budget a press that paused to align lost the end of its hold.
   const ExplorationSupervisorConfig supervisor = MakeControllerConfig(s, e.geometry).supervisor;
   const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / supervisor.approach_speed;
-  e.stop_at_hold_end = !(s.duration_s > 0);
   e.duration_s = s.duration_s > 0 ? s.duration_s
                                    : std::min(40.0, supervisor.reach_duration_s + approach +
                                                         s.target_force_N / s.force_rate_N_per_s +

@@ -57,11 +57,9 @@ struct ExplorationDiagram {
   std::shared_ptr<const RobotModel> robot_model;
   ExplorationGeometry geometry;
   ForceCalibration calibration;
-  /// How long to simulate at most: the scenario's duration_s, or (automatic) a limit from the supervisor's phases.
+  /// How long to simulate at most: the scenario's duration_s, or (automatic, duration_s 0) a limit from the
+  /// supervisor's phases; the automatic run ends at the end of the hold (AdvancePress).
   double duration_s = 0;
-  /// Automatic duration: RunPress ends the run at the end of the hold (every press's trace then stops at the same
-  /// point of its movement, whatever it waited to align). A scenario duration runs that long, or until done.
-  bool stop_at_hold_end = false;
 };
 
 /// Builds the diagram; trace_csv empty: the trace stays in memory.

@@ -191,8 +191,10 @@ SimulatorOptions PressSimulatorOptions(const Scenario& s) {
 }
 
 void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim, const PressChunkCallback& chunk) {
+  // Automatic duration (s.duration_s 0): the run ends at the end of the hold, so every press's trace stops at the
+  // same point of its movement whatever it waited to align. A scenario duration runs that long, or until done.
   double end = e.duration_s;
-  bool end_known = !e.stop_at_hold_end;
+  bool end_known = s.duration_s > 0;
   std::size_t scanned = 0;  // trace rows already looked at for the hold's start
   // Chunks of 0.25 s; in contact, while the hold's end is not known, at most half the hold, so that a short hold
   // cannot begin and end within one chunk (the run would go past its end).

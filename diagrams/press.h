@@ -73,12 +73,12 @@ struct PressResult {
 /// The simulator settings of a scenario (integrator, tolerances, maximum step).
 SimulatorOptions PressSimulatorOptions(const Scenario& s);
 
-/// Called after each 0.25 s chunk of a press: simulated time, the end the run is heading for (the hold's end once
-/// known), and the supervisor's phase in the last trace row.
+/// Called after each chunk of a press (0.25 s; shorter in contact until the hold's end is known): simulated time,
+/// the end the run is heading for (the hold's end once known), and the supervisor's phase in the last trace row.
 using PressChunkCallback = std::function<void(double t, double end, double phase)>;
 
 /// Simulates an initialized press to its end: the supervisor done or stopped, the end of the hold (automatic
-/// duration, ExplorationDiagram::stop_at_hold_end) or e.duration_s. RunPress and press_benchmark both run this.
+/// duration, s.duration_s 0) or e.duration_s. RunPress and press_benchmark both run this.
 void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim,
                   const PressChunkCallback& chunk = nullptr);
 

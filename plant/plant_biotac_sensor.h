@@ -14,7 +14,8 @@
 namespace palpate {
 
 /// Adds a BioTacSensor named `name` reading `plant`: PAC from the plant's fluid pressure, interpolated between knots
-/// at pac_knot_rate_hz (BioTacSensor::kDefaultKnotRateHz; 0: the pressure at every 2200 Hz PAC sample), and the fine skin state only at the frames.
+/// at pac_knot_rate_hz (BioTacSensor::kDefaultKnotRateHz; 0: the pressure at every 2200 Hz PAC sample), and the
+/// fine skin state only at the frames.
 /// Throws std::invalid_argument (from BioTacSensor) for a knot rate it cannot use.
 BioTacSensor& AddPlantBioTacSensor(DiagramBuilder& builder, const WamBioTacPlant& plant,
                                    const BioTacSensorModelConfig& config, double pac_knot_rate_hz,

@@ -9,9 +9,11 @@
 namespace palpate {
 namespace {
 
-bool Monotone(const std::vector<double>& v, bool increasing) {
-  for (std::size_t i = 1; i < v.size(); ++i)
-    if (increasing ? v[i] < v[i - 1] : v[i] > v[i - 1]) return false;
+// Whether field(press) never falls from one press to the next (the presses that ran, hard to soft).
+template <typename Field>
+bool Grows(const std::vector<const PressSummary*>& presses, Field field) {
+  for (std::size_t i = 1; i < presses.size(); ++i)
+    if (field(*presses[i]) < field(*presses[i - 1])) return false;
   return true;
 }
 
@@ -35,8 +37,7 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
         "tilt err (deg) | indent (mm) | indent at 5 N (mm) | PDC rise | E17 drop | E7-10 drop | index | "
         "paused to align (s) | servo turn press / hold (deg) | RT factor |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::vector<double> t_target, indent5, pdc, e17, index;
-  std::vector<const PressSummary*> aligned;  // the presses that ran, hard to soft
+  std::vector<const PressSummary*> ran;  // the presses that ran, hard to soft
   for (std::size_t i = 0; i < presses.size(); ++i) {
     const PressSummary& s = presses[i];
     if (!errors[i].empty()) {
@@ -60,21 +61,17 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
                       s.indentation_encoder_at_5N_mm, s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts,
                       s.compliance_index, s.align.paused_s, s.align.servo_turn_press_deg,
                       s.align.servo_turn_hold_deg, s.sim.realtime_factor);
-    t_target.push_back(s.time_to_target_s);
-    indent5.push_back(s.indentation_encoder_at_5N_mm);
-    pdc.push_back(s.pdc_rise_counts);
-    e17.push_back(s.e17_drop_counts);
-    index.push_back(s.compliance_index);
-    aligned.push_back(&s);
+    ran.push_back(&s);
   }
   auto yes = [](bool b) { return b ? "yes" : "no"; };
-  const bool slower = Monotone(t_target, true), deeper = Monotone(indent5, true);
+  const bool slower = Grows(ran, [](const PressSummary& s) { return s.time_to_target_s; });
+  const bool deeper = Grows(ran, [](const PressSummary& s) { return s.indentation_encoder_at_5N_mm; });
   md << "\n## The paper's findings, from hard (aluminium) to soft (30 00)\n\n";
   md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(slower));
   md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(deeper));
-  md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Monotone(pdc, true)));
-  md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Monotone(e17, true)));
-  md << fmt::format("- the compliance index orders all five: {}\n", yes(Monotone(index, true)));
+  md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.pdc_rise_counts; })));
+  md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.e17_drop_counts; })));
+  md << fmt::format("- the compliance index orders all five: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.compliance_index; })));
   md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
         "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
         "rubbers themselves indent about 0.4 (neoprene) to 4.5 mm (30 00) at 10 N.\n";
@@ -82,17 +79,15 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
         "\"paused to align\" is how long each press's force ramp waited for the facet to align, and \"servo turn\" "
         "how far the orientation servo stepped during the press and during the hold (summary.json's align).\n";
   // The model's explanation, where this run's numbers bear it out: the hardest press paused longer than the softest.
-  if (!slower && aligned.size() >= 2 && aligned.front()->align.paused_s > aligned.back()->align.paused_s)
+  if (!slower && ran.size() >= 2 && ran.front()->align.paused_s > ran.back()->align.paused_s)
     md << fmt::format(
         "\n\"Softer materials take longer\" is not what this model gives, and not a failed run. Here the time to "
         "target is the force ramp plus the pauses, and the hardest, {}, paused {:.2f} s against {:.2f} s on the "
-        "softest, {}: the "
-        "press waits while an electrode pair is out of balance (align_imbalance), and a tilt unbalances the facet's "
-        "electrodes most against a hard surface. On the soft samples both electrodes of a pair are compressed, so "
-        "their relative imbalance stays below align_imbalance and the ramp goes on while the servo turns (README.md, "
-        "Status).\n",
-        aligned.front()->material, aligned.front()->align.paused_s, aligned.back()->align.paused_s,
-        aligned.back()->material);
+        "softest, {}: the press waits while an electrode pair is out of balance (align_imbalance), and a tilt "
+        "unbalances the facet's electrodes most against a hard surface. On the soft samples both electrodes of a "
+        "pair are compressed, so their relative imbalance stays below align_imbalance and the ramp goes on while "
+        "the servo turns (README.md, Status).\n",
+        ran.front()->material, ran.front()->align.paused_s, ran.back()->align.paused_s, ran.back()->material);
   else if (!slower)
     md << "\n\"Softer materials take longer\" does not show in this run.\n";
   if (!deeper)

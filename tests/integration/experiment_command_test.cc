@@ -26,11 +26,16 @@ int RunCommand(const std::string& command, std::string* out) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Runs `palpate experiment --out DIR ARGS` into a fresh DIR under the test's temp dir; returns the exit code.
+int RunExperimentCommand(const std::string& name, const std::string& args, std::string* dir, std::string* out) {
+  *dir = testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(*dir);
+  return RunCommand(std::string(PALPATE_EXE) + " experiment --out " + *dir + " " + args, out);
+}
+
 TEST(ExperimentCommand, UnreachableTiltIsRefusedBeforeAnyPress) {
-  const std::string dir = testing::TempDir() + "/experiment_unreachable";
-  std::filesystem::remove_all(dir);
-  std::string out;
-  const int code = RunCommand(std::string(PALPATE_EXE) + " experiment --out " + dir + " --tilt-deg 60,0", &out);
+  std::string dir, out;
+  const int code = RunExperimentCommand("experiment_unreachable", "--tilt-deg 60,0", &dir, &out);
   EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("--tilt-deg 60,0"), std::string::npos) << out;
   EXPECT_NE(out.find("beyond what the arm can follow"), std::string::npos) << out;
@@ -39,10 +44,8 @@ TEST(ExperimentCommand, UnreachableTiltIsRefusedBeforeAnyPress) {
 }
 
 TEST(ExperimentCommand, UnknownMaterialIsRefusedBeforeAnyPress) {
-  const std::string dir = testing::TempDir() + "/experiment_unknown_material";
-  std::filesystem::remove_all(dir);
-  std::string out;
-  const int code = RunCommand(std::string(PALPATE_EXE) + " experiment --out " + dir + " --materials aluminum,jelly", &out);
+  std::string dir, out;
+  const int code = RunExperimentCommand("experiment_unknown_material", "--materials aluminum,jelly", &dir, &out);
   EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("material jelly"), std::string::npos) << out;
   EXPECT_NE(out.find("polyurethane_30oo"), std::string::npos) << out;  // the known ones are listed
