@@ -1,5 +1,7 @@
 # systems/: the framework and the blocks. Includes nothing of plant/, hardware/ or diagrams/.
-palpate_add_library(NAME palpate_framework DIR framework DEPS Eigen3::Eigen fmt::fmt)
+# Strict parsing of values from text, shared by every reader of options and files.
+palpate_add_library(NAME palpate_common DIR common DEPS fmt::fmt)
+palpate_add_library(NAME palpate_framework DIR framework DEPS Eigen3::Eigen fmt::fmt palpate_common)
 palpate_add_library(NAME palpate_primitives DIR primitives DEPS palpate_framework)
 # The integrators, with SUNDIALS linked statically inside and hidden (DEBIAN-PITFALLS.md, trap 3).
 palpate_add_library(NAME palpate_integrators DIR analysis/integrators SHARED DEPS fmt::fmt)

@@ -5,6 +5,7 @@ add_library(palpate_test_support OBJECT support/alloc_counter.cc)
 target_include_directories(palpate_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(palpate_test_support PUBLIC GTest::gtest)
 
+palpate_add_test(DIR common DEPS palpate_common)
 palpate_add_test(DIR framework DEPS palpate_framework palpate_primitives)
 palpate_add_test(DIR primitives DEPS palpate_primitives)
 palpate_add_test(DIR analysis/integrators DEPS palpate_integrators palpate::simbody)
