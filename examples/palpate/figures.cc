@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "systems/common/subprocess.h"
+
 namespace palpate {
 namespace {
 
@@ -95,9 +97,26 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
           "of a millimetre, less than the cables' stretch changes between poses (README.md, Status).\n";
 }
 
+std::string GnuplotString(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    out += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? ' ' : c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string RunGnuplot(const std::string& dir, const std::string& script) {
+  try {
+    const SubprocessResult r = RunSubprocess({"gnuplot", script}, {"", dir});
+    return DescribeFailure("gnuplot", r);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {
   namespace fs = std::filesystem;
-  std::string traces;
   std::string example;  // the press for the single-press figures (5 and 6): the paper's "compliant surface"
   for (const auto& m : materials)
     if (fs::exists(fs::path(dir) / m / "trace.csv")) {
@@ -106,6 +125,10 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   if (example.empty()) return 0;
   const fs::path script = fs::path(dir) / "figures.gp";
   std::ofstream gp(script);
+  // Every file the script names is relative to dir (gnuplot runs there), and every text in it is quoted by
+  // GnuplotString: neither --out nor a material name can become part of a gnuplot command.
+  const auto q = [](const std::string& text) { return GnuplotString(text); };
+  const auto trace_of = [&](const std::string& m) { return q((fs::path(m) / "trace.csv").string()); };
   gp << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset key outside right\n";
   gp << "set terminal pngcairo size 1400,900 font ',10' noenhanced\n";
   // One line per material; y2 (optional): a second, dashed line per material in the same colour, titled
@@ -113,41 +136,40 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   auto multi = [&](const std::string& file, const std::string& title, const std::string& y,
                    const std::string& ylabel, const std::string& x = "t_s", const std::string& xlabel = "time (s)",
                    const std::string& y2 = "", const std::string& y2_title = "") {
-    gp << fmt::format("set output '{}/{}'\nset xlabel '{}'\nset ylabel '{}'\nset title '{}'\nplot ", dir, file,
-                      xlabel, ylabel, title);
+    gp << fmt::format("set output {}\nset xlabel {}\nset ylabel {}\nset title {}\nplot ", q(file), q(xlabel),
+                      q(ylabel), q(title));
     bool first = true;
     int colour = 0;
     for (const auto& m : materials) {
-      const fs::path t = fs::path(dir) / m / "trace.csv";
-      if (!fs::exists(t)) continue;
+      if (!fs::exists(fs::path(dir) / m / "trace.csv")) continue;
       ++colour;
-      gp << (first ? "" : ", ") << fmt::format("'{}' using (column('{}')):({}) with lines lw 2 lc {} title '{}'",
-                                               t.string(), x, y, colour, m);
+      gp << (first ? "" : ", ") << fmt::format("{} using (column({})):({}) with lines lw 2 lc {} title {}",
+                                               trace_of(m), q(x), y, colour, q(m));
       if (!y2.empty())
-        gp << fmt::format(", '{}' using (column('{}')):({}) with lines lw 1 dt 2 lc {} title '{} {}'", t.string(), x,
-                          y2, colour, m, y2_title);
+        gp << fmt::format(", {} using (column({})):({}) with lines lw 1 dt 2 lc {} title {}", trace_of(m), q(x), y2,
+                          colour, q(m + " " + y2_title));
       first = false;
     }
     gp << "\n";
   };
-  const std::string ex = (fs::path(dir) / example / "trace.csv").string();
-  gp << fmt::format("set output '{}/fig05_electrodes_and_orientation.png'\nset multiplot layout 3,2 title "
-                    "'Figure 5: electrode pairs and orientation corrections ({})'\n",
-                    dir, example);
-  gp << fmt::format("set xlabel 'time (s)'\nset ylabel 'counts'\nplot '{0}' using 't_s':'E8' w l title 'E8', '{0}' "
+  const std::string ex = trace_of(example);
+  gp << fmt::format("set output 'fig05_electrodes_and_orientation.png'\nset multiplot layout 3,2 title "
+                    "{}\n",
+                    q("Figure 5: electrode pairs and orientation corrections (" + example + ")"));
+  gp << fmt::format("set xlabel 'time (s)'\nset ylabel 'counts'\nplot {0} using 't_s':'E8' w l title 'E8', {0} "
                     "using 't_s':'E9' w l title 'E9'\n",
                     ex);
-  gp << fmt::format("plot '{0}' using 't_s':'E7' w l title 'E7', '{0}' using 't_s':'E10' w l title 'E10'\n", ex);
-  gp << fmt::format("plot '{0}' using 't_s':'E8_minus_E9' w l title 'E8 - E9'\n", ex);
-  gp << fmt::format("plot '{0}' using 't_s':'E7_minus_E10' w l title 'E7 - E10'\n", ex);
-  gp << fmt::format("set ylabel 'deg'\nplot '{0}' using 't_s':'roll_gamma_deg' w l title 'roll correction'\n", ex);
-  gp << fmt::format("plot '{0}' using 't_s':'pitch_beta_deg' w l title 'pitch correction'\nunset multiplot\n", ex);
-  gp << fmt::format("set output '{}/fig06_forces.png'\nset title 'Figure 6: forces during the press ({})'\n"
-                    "set ylabel 'N'\nplot '{}' using 't_s':'F_lateral_true' w l lw 2 title 'lateral (x_P), true', "
+  gp << fmt::format("plot {0} using 't_s':'E7' w l title 'E7', {0} using 't_s':'E10' w l title 'E10'\n", ex);
+  gp << fmt::format("plot {0} using 't_s':'E8_minus_E9' w l title 'E8 - E9'\n", ex);
+  gp << fmt::format("plot {0} using 't_s':'E7_minus_E10' w l title 'E7 - E10'\n", ex);
+  gp << fmt::format("set ylabel 'deg'\nplot {0} using 't_s':'roll_gamma_deg' w l title 'roll correction'\n", ex);
+  gp << fmt::format("plot {0} using 't_s':'pitch_beta_deg' w l title 'pitch correction'\nunset multiplot\n", ex);
+  gp << fmt::format("set output 'fig06_forces.png'\nset title {}\n"
+                    "set ylabel 'N'\nplot {} using 't_s':'F_lateral_true' w l lw 2 title 'lateral (x_P), true', "
                     "'' using 't_s':'F_axial_true' w l lw 2 title 'axial (x_B), true', "
                     "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
                     "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
-                    dir, example, ex);
+                    q("Figure 6: forces during the press (" + example + ")"), ex);
   // With the press's F_des dashed: its flat steps are the pauses to align the facet (results.md).
   multi("fig07_normal_force.png", "Figure 7: normal force from the BioTac, five materials", "column('F_est_Pz')",
         "estimated normal force (N)", "t_s", "time (s)", "column('F_des_Pz')", "F_des");
@@ -158,17 +180,9 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   multi("fig10_pdc.png", "Figure 10: fluid pressure PDC", "column('PDC')", "PDC (counts)");
   multi("fig11_e17.png", "Figure 11: lateral electrode E17", "column('E17')", "E17 (counts)");
   gp.close();
-  const std::string cmd = fmt::format("gnuplot '{}' 2>&1", script.string());
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) {
-    fmt::print("palpate: could not run gnuplot; the figures' script is {}\n", script.string());
-    return 0;
-  }
-  char buf[256];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  if (pclose(pipe) != 0) {
-    fmt::print("palpate: gnuplot failed ({}); the figures' script is {}\n", out, script.string());
+  const std::string failed = RunGnuplot(dir, script.filename().string());
+  if (!failed.empty()) {
+    fmt::print("palpate: {}; the figures' script is {} (run it in that folder)\n", failed, script.string());
     return 0;
   }
   int n = 0;

@@ -15,4 +15,13 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
 /// Returns how many were drawn; prints why if gnuplot is missing or fails (the table stays valid).
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials);
 
+/// text as a gnuplot single-quoted string: '...' with each ' doubled (gnuplot substitutes nothing inside single
+/// quotes, backquotes included). Control characters (a line break ends a gnuplot command) become spaces: the
+/// texts are titles and labels, the script's file names are the program's own.
+std::string GnuplotString(const std::string& text);
+/// Runs `gnuplot SCRIPT` in the folder dir (SCRIPT a file name in dir; the script names its data and outputs
+/// relative to dir, so no path of the user's is ever part of the script's text), without a shell. Returns "" on
+/// success, else what went wrong, naming gnuplot (not installed, its exit status and what it printed).
+std::string RunGnuplot(const std::string& dir, const std::string& script);
+
 }  // namespace palpate

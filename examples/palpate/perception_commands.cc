@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "examples/palpate/commands.h"
+#include "examples/palpate/figures.h"
 #include "systems/perception/compliance_classifier.h"
 #include "systems/perception/compliance_evaluation.h"
 #include "systems/perception/feature_table.h"
@@ -45,37 +46,32 @@ bool DrawClassifyFigure(const fs::path& out, const ComplianceEvaluation& e, cons
       if (std::isfinite(v)) ix << test.modulus_MPa[i] << " " << v << " " << mark << "\n";
     }
   }
+  // Gnuplot runs in out: the script names its files relative to it and quotes every text (GnuplotString), so
+  // neither the folder's name nor a class name from the CSV can become a gnuplot command.
   const fs::path script = out / "classify.gp";
   std::ofstream gp(script);
   gp << "set terminal pngcairo size 1400,600 font ',10' noenhanced\n";
-  gp << fmt::format("set output '{}'\n", (out / "classify.png").string());
+  gp << "set output 'classify.png'\n";
   gp << "set multiplot layout 1,2\n";
   gp << fmt::format("set title 'confusion matrix: accuracy {:.3f} ({} of {})'\n", e.accuracy, e.correct, e.tested);
   std::string tics;
   for (std::size_t i = 0; i < e.classes.size(); ++i)
-    tics += fmt::format("{}'{}' {}", i ? ", " : "", e.classes[i], i);
+    tics += fmt::format("{}{} {}", i ? ", " : "", GnuplotString(e.classes[i]), i);
   gp << fmt::format("set xtics ({}) rotate by 30 right\nset ytics ({})\n", tics, tics);
   gp << "set xlabel 'predicted'\nset ylabel 'true'\nset yrange [] reverse\nset palette gray negative\n";
-  gp << fmt::format("plot '{}' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%d',$3)) with labels "
-                    "notitle\n",
-                    (out / "classify_confusion.dat").string());
+  gp << "plot 'classify_confusion.dat' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%d',$3)) with labels "
+        "notitle\n";
   gp << "unset xtics\nunset ytics\nset xtics\nset ytics\nset yrange [*:*] noreverse\nset logscale x\n";
   gp << fmt::format("set title 'compliance index vs modulus: Spearman rho {:.3f}'\n", e.spearman_index_vs_modulus);
   gp << "set xlabel 'true modulus (MPa)'\nset ylabel 'compliance index (higher = softer)'\n";
-  gp << fmt::format("plot '{}' using 1:($3==1?$2:1/0) with points pt 7 title 'classified right', '' using "
-                    "1:($3==0?$2:1/0) with points pt 6 title 'classified wrong', '' using 1:($3==2?$2:1/0) with points pt 4 "
-                    "title 'not trained on'\n",
-                    (out / "classify_index.dat").string());
+  gp << "plot 'classify_index.dat' using 1:($3==1?$2:1/0) with points pt 7 title 'classified right', '' using "
+        "1:($3==0?$2:1/0) with points pt 6 title 'classified wrong', '' using 1:($3==2?$2:1/0) with points pt 4 "
+        "title 'not trained on'\n";
   gp << "unset multiplot\n";
   gp.close();
-  const std::string cmd = fmt::format("gnuplot '{}' 2>&1", script.string());
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return false;
-  char buf[256];
-  std::string text;
-  while (fgets(buf, sizeof buf, pipe)) text += buf;
-  if (pclose(pipe) != 0) {
-    fmt::print(stderr, "palpate classify: gnuplot failed ({}); the script is {}\n", text, script.string());
+  const std::string failed = RunGnuplot(out.string(), script.filename().string());
+  if (!failed.empty()) {
+    fmt::print(stderr, "palpate classify: {}; the script is {} (run it in that folder)\n", failed, script.string());
     return false;
   }
   return true;
