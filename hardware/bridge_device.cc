@@ -123,8 +123,11 @@ void BridgeDevice::Configure() {
   std::uint8_t buf[bridge::kMaxRecordBytes + 64];
   const long n = ReceivePacket(fd_, buf, sizeof(buf), options_.connect_timeout_s);
   if (n <= 0)
-    throw std::runtime_error(fmt::format("BridgeDevice: no hello_ack from the driver within {} s ({})",
-                                         options_.connect_timeout_s, n == 0 ? "it closed the connection" : "timeout"));
+    throw std::runtime_error(fmt::format("BridgeDevice: no hello_ack from the driver at '{}' within {} s ({})",
+                                         options_.socket_path, options_.connect_timeout_s,
+                                         n == 0 ? "it closed the connection"
+                                                : "timeout: the driver is stuck, or busy with a client that does "
+                                                  "not speak the protocol"));
   bridge::RecordHeader h;
   const bridge::DecodeError e = bridge::DecodeRecord(buf, static_cast<std::size_t>(n), &h);
   if (e != bridge::DecodeError::kOk)

@@ -2,7 +2,9 @@
 // BridgeServer: the driver side of the bridge protocol (bridge_protocol.h), for a process that owns a WAM and a
 // BioTac, real or emulated (`palpate emulator`). It creates the socket file with permissions 0600, accepts one
 // client whose uid it checks with SO_PEERCRED, answers the handshake, and then sends arm states and frames and
-// polls torque commands. Not real-time itself: a driver calls it from its own loop.
+// polls torque commands. Not real-time itself: a driver calls it from its own loop. It refuses to replace a socket
+// another server still listens on (it connects to it first), and removes its socket file when destroyed. A torque
+// command that is not finite is an error, never applied; finite ones are clamped to the torque limits if given.
 //
 //   BridgeServer server("/run/user/1000/palpate.sock", {.driver_name = "wam-driver"});
 //   server.Accept(10.0);                          // blocks until a client said hello (throws on refusal/timeout)
@@ -14,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
@@ -31,12 +34,23 @@ struct BridgeServerOptions {
   /// The world advances one arm period per torque command (kHelloAckLockstep: an emulated world only); the
   /// driver's loop must then keep the lockstep order of bridge_protocol.h.
   bool lockstep = false;
+  /// The joints' torque limits (N m, num_joints values), as the arm's own safety applies them: a finite command
+  /// beyond one is clamped to it (Command::clamped counts them). Empty: commands are passed on as they came. A
+  /// command that is not finite is refused either way: Poll returns kError naming the joint.
+  Eigen::VectorXd torque_limit;
+};
+
+/// Accept gave up because its should_stop said so (a signal).
+class AcceptInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class BridgeServer {
  public:
-  /// Creates and listens on the socket file path (0600; a stale socket file there is replaced, any other file
-  /// is refused). Throws std::runtime_error saying what failed.
+  /// Creates and listens on the socket file path (0600). A stale socket file there (no server behind it) is
+  /// replaced; a live one (a server accepts connections on it) or any other file is refused. Throws
+  /// std::runtime_error saying what failed.
   BridgeServer(const std::string& path, BridgeServerOptions options = {});
   /// Over an already-connected SOCK_SEQPACKET socket (one end of a socketpair); takes ownership of fd.
   static std::unique_ptr<BridgeServer> FromConnectedSocket(int fd, BridgeServerOptions options = {});
@@ -45,11 +59,19 @@ class BridgeServer {
   BridgeServer& operator=(const BridgeServer&) = delete;
 
   const std::string& path() const { return path_; }
-  /// Waits for a client (socket file servers), checks its uid, and does the handshake. Throws
-  /// std::runtime_error on timeout, a foreign uid or a bad hello.
-  void Accept(double timeout_s);
+  /// Waits up to timeout_s for a client (socket file servers), checks its uid, and does the handshake, giving the
+  /// client hello_timeout_s to say hello. Throws std::runtime_error on timeout, a foreign uid or a bad hello;
+  /// after a refused client the server still listens (call Accept again). should_stop (may be null) is polled
+  /// every 50 ms: when it returns true Accept throws AcceptInterrupted.
+  void Accept(double timeout_s, double hello_timeout_s = 2.0, bool (*should_stop)() = nullptr);
   /// The handshake alone (for FromConnectedSocket).
   void Handshake(double timeout_s);
+  /// Drops the client (Accept may take another).
+  void DropClient();
+  /// Answers every client waiting to connect with a refusing hello_ack ("busy: serving another client") and
+  /// closes it, so it hears why at once instead of timing out. Non-blocking; a serving loop calls it each period.
+  void RefuseWaitingClients();
+  std::int64_t refused_clients() const { return refused_; }
   bool connected() const { return client_fd_ >= 0; }
 
   /// False if the client is gone (the socket closed).
@@ -67,6 +89,7 @@ class BridgeServer {
     Eigen::VectorXd tau;   ///< kTorque: the latest command
     std::string text;      ///< kStop: the reason; kError: what was wrong
     std::int64_t torque_commands = 0;  ///< received so far
+    std::int64_t clamped = 0;          ///< of those, limited to BridgeServerOptions.torque_limit
   };
   /// Reads everything the client sent (waiting up to timeout_s for the first packet) and returns the latest:
   /// a stop or a closed socket win over torques.
@@ -86,6 +109,8 @@ class BridgeServer {
   std::uint32_t tx_sequence_ = 0;
   std::uint32_t rx_sequence_ = 0;
   std::int64_t torque_commands_ = 0;
+  std::int64_t clamped_ = 0;
+  std::int64_t refused_ = 0;
   Eigen::VectorXd last_tau_;
 };
 

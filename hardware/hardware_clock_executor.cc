@@ -197,6 +197,8 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
                                             trace_columns_.size(), TraceWriter::kMaxColumns));
   row_.assign(trace_columns_.size(), 0.0);
 
+  if (arm != nullptr) arm_name_ = arm->name();
+  if (devices_.tactile != nullptr) tactile_name_ = devices_.tactile->name();
   if (arm != nullptr) lifecycle_.push_back(arm);
   if (devices_.tactile != nullptr) {
     Device* d = devices_.tactile;
@@ -249,7 +251,8 @@ void HardwareClockExecutor::StartImpl(double duration_s, bool activate) {
   controller_.Clear();
   stats_ = ExecutorStats{};
   stats_.period_s = T;
-  StopSignals::Clear();
+  // A signal recorded while a caller's own StopSignals are installed is for this run (it came during set-up).
+  if (!StopSignals::Installed()) StopSignals::Clear();
 
   // Devices: configure each once, then activate them (here for manual ticks; Run() activates them in its
   // real-time thread just before the first release); on failure deactivate what was brought up.
@@ -347,19 +350,28 @@ void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
       }
       if (stop_requested_.load(std::memory_order_acquire)) Trigger(StopReason::kRequested, "RequestStop()");
     }
-    // Read the devices.
-    if (devices_.arm != nullptr && !devices_.arm->ReadArm(&arm_reading_)) {
-      arm_faulted_ = true;
-      Trigger(StopReason::kDeviceFault, devices_.arm->fault() ? devices_.arm->fault() : "arm device fault");
+    // Read the devices, and check what they read before any block sees it (SafetyMonitor's device values).
+    if (devices_.arm != nullptr) {
+      if (!devices_.arm->ReadArm(&arm_reading_)) {
+        arm_faulted_ = true;
+        Trigger(StopReason::kDeviceFault, devices_.arm->fault() ? devices_.arm->fault() : "arm device fault");
+      } else if (safety_->CheckArmReading(arm_name_.c_str(), arm_reading_) != StopReason::kNone) {
+        // The executor's hold would close its loop on the same readings: the arm holds on its own at once.
+        arm_faulted_ = true;
+        Trigger(StopReason::kDeviceFault, safety_->detail());
+      }
     }
     if (devices_.tactile != nullptr) {
       if (!devices_.tactile->ReadFrame(&tactile_reading_))
         Trigger(StopReason::kDeviceFault,
                 devices_.tactile->fault() ? devices_.tactile->fault() : "tactile device fault");
+      else if (safety_->CheckTactileReading(tactile_name_.c_str(), tactile_reading_) != StopReason::kNone)
+        Trigger(StopReason::kDeviceFault, safety_->detail());
       frame_age_ms_ = tactile_reading_.valid ? (static_cast<double>(MonotonicNs()) * 1e-9 - tactile_reading_.received_s) * 1e3
                                              : -1.0;
     }
     if (!stopping_ && latch_.triggered()) BeginSafeStop(t);
+    if (stopping_ && arm_faulted_) done_ = true;  // a dead arm, or one whose readings cannot be held on
 
     if (!stopping_) {
       const std::int64_t c0 = MonotonicNs();

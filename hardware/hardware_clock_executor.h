@@ -11,7 +11,10 @@
 //   for k = 0, 1, ...:                                   release time r_k = r_0 + k T (CLOCK_MONOTONIC)
 //     clock_nanosleep(TIMER_ABSTIME, r_k)               absolute deadlines: no drift
 //     Tick(k):
-//       read devices        ArmDevice::ReadArm, TactileDevice::ReadFrame (a fault -> safe stop)
+//       read devices        ArmDevice::ReadArm, TactileDevice::ReadFrame (a fault -> safe stop); each reading
+//                           checked before any block sees it (SafetyMonitor::CheckArmReading, CheckTactileReading):
+//                           a non-finite or impossible value is a device fault (an arm reading: the arm goes to its
+//                           own hold at once, since the executor's hold would close its loop on the same readings)
 //       feed the diagram    ArmDeviceSource / TactileDeviceSource state := the readings
 //       time := k T; discrete updates due at tick k (all read the same state, committed together), per-step
 //       updates, then the publishes due at tick k
@@ -218,6 +221,7 @@ class HardwareClockExecutor {
   ExecutorStats stats_;
   std::unique_ptr<TraceWriter> trace_;
   std::vector<Device*> lifecycle_;  // distinct devices, in activation order
+  std::string arm_name_, tactile_name_;  // for fault details, named without allocating in a tick
   std::string activate_error_;      // Run(): why activation in the real-time thread failed
 };
 

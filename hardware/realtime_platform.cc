@@ -34,7 +34,7 @@ std::atomic<int> g_signal{0};
 extern "C" void OnStopSignal(int sig) { g_signal.store(sig); }
 
 struct sigaction g_old_int {}, g_old_term {};
-bool g_installed = false;
+int g_depth = 0;  // Install() calls not yet matched by Restore()
 
 }  // namespace
 
@@ -66,22 +66,23 @@ std::string TryLockMemory() {
 void UnlockMemory() { munlockall(); }
 
 void StopSignals::Install() {
-  if (g_installed) return;
+  if (g_depth++ > 0) return;
+  g_signal.store(0);
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: clock_nanosleep returns EINTR and SleepUntilNs sleeps again
   sigaction(SIGINT, &sa, &g_old_int);
   sigaction(SIGTERM, &sa, &g_old_term);
-  g_installed = true;
 }
 
 void StopSignals::Restore() {
-  if (!g_installed) return;
+  if (g_depth == 0 || --g_depth > 0) return;
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
-  g_installed = false;
 }
+
+bool StopSignals::Installed() { return g_depth > 0; }
 
 int StopSignals::Received() noexcept { return g_signal.load(std::memory_order_relaxed); }
 void StopSignals::Clear() noexcept { g_signal.store(0); }

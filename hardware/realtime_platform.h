@@ -25,12 +25,16 @@ std::string TrySchedFifo(int priority);
 std::string TryLockMemory();
 void UnlockMemory();
 
-/// SIGINT and SIGTERM while installed: the handler only records the signal; the loop polls Received().
+/// SIGINT and SIGTERM while installed: the handler only records the signal; the loop polls Received(). Install
+/// and Restore nest (a command installs them for its whole run, the executor again for its loop): the outermost
+/// Install clears the recorded signal and replaces the dispositions, the matching Restore puts them back, and a
+/// signal that came in between stays recorded for whoever polls next.
 class StopSignals {
  public:
   static void Install();
-  /// Puts back the dispositions Install() replaced.
+  /// Puts back the dispositions the outermost Install() replaced, once every Install() has its Restore().
   static void Restore();
+  static bool Installed();
   /// The last stop signal received since Clear() (0: none). Async-signal-safe, allocation-free.
   static int Received() noexcept;
   static void Clear() noexcept;

@@ -20,6 +20,13 @@ SafetyLimits SafetyLimits::ForWam(const WamConfig& config) {
     s.hold_kd[i] = config.kd[static_cast<std::size_t>(i)];
   }
   s.force_limit_N = 25.0;
+  s.q_min.resize(7);
+  s.q_max.resize(7);
+  for (int i = 0; i < 7; ++i) {
+    s.q_min[i] = config.q_min[static_cast<std::size_t>(i)] - kWamReadingMargin;
+    s.q_max[i] = config.q_max[static_cast<std::size_t>(i)] + kWamReadingMargin;
+  }
+  s.qdot_max = kWamMaxRate;
   return s;
 }
 
@@ -43,6 +50,13 @@ SafetyMonitor::SafetyMonitor(SafetyLimits limits, double frame_period)
                                             n, limits_.hold_kp.size(), limits_.hold_kd.size()));
   if (!(limits_.torque_over_limit_s >= 0.0))
     throw std::invalid_argument("SafetyMonitor: torque_over_limit_s must be >= 0 (s)");
+  if (limits_.q_min.size() != limits_.q_max.size() || (limits_.q_min.size() != 0 && limits_.q_min.size() != n))
+    throw std::invalid_argument(fmt::format("SafetyMonitor: q_min and q_max need {} angles each (one per joint) or "
+                                            "none, got {} and {}",
+                                            n, limits_.q_min.size(), limits_.q_max.size()));
+  if (limits_.q_min.size() != 0 && !(limits_.q_min.array() < limits_.q_max.array()).all())
+    throw std::invalid_argument("SafetyMonitor: every q_min must be below its q_max (rad)");
+  if (std::isnan(limits_.qdot_max)) throw std::invalid_argument("SafetyMonitor: qdot_max is NaN");
   if (limits_.require_tactile && !(frame_period > 0.0 && limits_.stale_frame_periods > 0.0))
     throw std::invalid_argument("SafetyMonitor: the frame period and stale_frame_periods must be positive");
   over_since_ = Eigen::VectorXd::Constant(n, std::nan(""));
@@ -56,7 +70,80 @@ void SafetyMonitor::Reset(double t) noexcept {
   over_time_.setZero();
   have_frame_ = false;
   last_new_frame_t_ = t;
+  have_arm_t_ = false;
+  last_arm_t_ = 0.0;
   detail_[0] = '\0';
+}
+
+StopReason SafetyMonitor::CheckArmReading(const char* device, const ArmReading& reading) noexcept {
+  const int n = num_joints();
+  const bool bounded = limits_.q_min.size() == n;
+  for (int i = 0; i < n && i < reading.q.size(); ++i) {
+    const double q = reading.q[i], qdot = reading.qdot[i];
+    if (!std::isfinite(q)) {
+      std::snprintf(detail_, sizeof(detail_), "arm device '%s' read q%d = %g: not a finite joint angle", device, i + 1,
+                    q);
+      return StopReason::kDeviceFault;
+    }
+    if (bounded && !(q >= limits_.q_min[i] && q <= limits_.q_max[i])) {
+      std::snprintf(detail_, sizeof(detail_),
+                    "arm device '%s' read q%d = %.4g rad: outside the joint's possible range [%.3g, %.3g] rad", device,
+                    i + 1, q, limits_.q_min[i], limits_.q_max[i]);
+      return StopReason::kDeviceFault;
+    }
+    if (!std::isfinite(qdot)) {
+      std::snprintf(detail_, sizeof(detail_), "arm device '%s' read qdot%d = %g: not a finite joint rate", device,
+                    i + 1, qdot);
+      return StopReason::kDeviceFault;
+    }
+    if (limits_.qdot_max > 0.0 && std::abs(qdot) > limits_.qdot_max) {
+      std::snprintf(detail_, sizeof(detail_), "arm device '%s' read qdot%d = %.4g rad/s: faster than any joint moves "
+                    "(%.3g rad/s)", device, i + 1, qdot, limits_.qdot_max);
+      return StopReason::kDeviceFault;
+    }
+  }
+  if (!std::isfinite(reading.t)) {
+    std::snprintf(detail_, sizeof(detail_), "arm device '%s' read time stamp t = %g: not finite", device, reading.t);
+    return StopReason::kDeviceFault;
+  }
+  if (have_arm_t_ && reading.t < last_arm_t_) {
+    std::snprintf(detail_, sizeof(detail_), "arm device '%s' read time stamp t = %.6f s, behind the previous %.6f s",
+                  device, reading.t, last_arm_t_);
+    return StopReason::kDeviceFault;
+  }
+  have_arm_t_ = true;
+  last_arm_t_ = reading.t;
+  return StopReason::kNone;
+}
+
+StopReason SafetyMonitor::CheckTactileReading(const char* device, const TactileReading& reading) noexcept {
+  if (!reading.valid) return StopReason::kNone;
+  const BioTacFrame& f = reading.frame;
+  if (!std::isfinite(f.t)) {
+    std::snprintf(detail_, sizeof(detail_), "tactile device '%s' frame %u: time stamp t = %g is not finite", device,
+                  static_cast<unsigned>(f.sequence), f.t);
+    return StopReason::kDeviceFault;
+  }
+  auto bad = [&](const char* field, int index, unsigned value) {
+    char name[16];
+    if (index > 0)
+      std::snprintf(name, sizeof(name), "%s%d", field, index);
+    else
+      std::snprintf(name, sizeof(name), "%s", field);
+    std::snprintf(detail_, sizeof(detail_),
+                  "tactile device '%s' frame %u: %s = %u counts, outside the 12-bit range 0..4095", device,
+                  static_cast<unsigned>(f.sequence), name, value);
+    return StopReason::kDeviceFault;
+  };
+  constexpr unsigned kMax = 4095;
+  for (int k = 0; k < BioTacFrame::kNumElectrodes; ++k)
+    if (f.electrodes[static_cast<std::size_t>(k)] > kMax) return bad("E", k + 1, f.electrodes[static_cast<std::size_t>(k)]);
+  if (f.pdc > kMax) return bad("PDC", 0, f.pdc);
+  for (int k = 0; k < BioTacFrame::kPacPerFrame; ++k)
+    if (f.pac[static_cast<std::size_t>(k)] > kMax) return bad("PAC", k + 1, f.pac[static_cast<std::size_t>(k)]);
+  if (f.tdc > kMax) return bad("TDC", 0, f.tdc);
+  if (f.tac > kMax) return bad("TAC", 0, f.tac);
+  return StopReason::kNone;
 }
 
 StopReason SafetyMonitor::CheckAndSaturateTorque(double t, Eigen::Ref<Eigen::VectorXd> tau,

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 
@@ -116,6 +117,7 @@ void EmulatedWamBioTac::Activate() {
   steps_.store(0);
   late_.store(0);
   commanded_.store(0);
+  clamped_.store(0);
   step_hist_.Clear();
   max_lag_s_ = max_lag_at_ = last_lag_s_ = last_step_s_ = 0.0;
   sim0_ = world_->simulator->context().time();  // the world's time at this activation
@@ -313,7 +315,24 @@ bool EmulatedWamBioTac::ReadArm(ArmReading* out) noexcept {
 bool EmulatedWamBioTac::WriteTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
   if (fault_.triggered()) return false;
   Command c;
-  for (int i = 0; i < 7; ++i) c.tau[i] = tau[i];
+  bool clamped = false;
+  for (int i = 0; i < 7; ++i) {
+    // As the WAM's own safety: a command that is not a number is a fault (the arm then holds), a finite one is
+    // limited to the joint's continuous torque.
+    if (!std::isfinite(tau[i])) {
+      char text[128];
+      std::snprintf(text, sizeof(text), "torque command tau%d = %g is not finite: refused (the arm holds)", i + 1,
+                    tau[i]);
+      fault_.Trigger(StopReason::kDeviceFault, text);
+      holding_.store(true, std::memory_order_release);
+      sem_post(&command_posted_);
+      return false;
+    }
+    const double limit = config_.plant->arm.continuous_torque[static_cast<std::size_t>(i)];
+    c.tau[i] = std::clamp(tau[i], -limit, limit);
+    clamped = clamped || c.tau[i] != tau[i];
+  }
+  if (clamped) clamped_.fetch_add(1, std::memory_order_relaxed);
   command_.Write(c);
   sem_post(&command_posted_);  // async-signal-safe, never blocks or allocates
   return true;
@@ -348,6 +367,7 @@ EmulationStats EmulatedWamBioTac::stats() const {
   s.steps = steps_.load();
   s.late_steps = late_.load();
   s.commanded_steps = commanded_.load();
+  s.clamped_commands = clamped_.load();
   s.max_lag_ms = max_lag_s_ * 1e3;
   s.max_lag_at_s = max_lag_at_;
   s.final_lag_ms = last_lag_s_ * 1e3;

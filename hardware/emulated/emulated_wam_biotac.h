@@ -18,7 +18,9 @@
 // since a controller fed states that old is no longer tested at its period. The real world does not stop on a
 // fault: the emulation thread goes on stepping, and after SafeStop the arm holds itself.
 // After SafeStop the emulated WAM holds its position itself (libbarrett's joint PD gains with gravity
-// compensation, as the WAM's own hold would). A simulation failure becomes fault().
+// compensation, as the WAM's own hold would). A simulation failure becomes fault(). WriteTorque acts as the WAM's
+// own safety: a torque that is not finite is a fault (and the arm holds), a finite one is limited to the joint's
+// continuous torque (WamConfig::continuous_torque; stats().clamped_commands counts them).
 //
 // This is the one place in hardware/ that needs plant/ (ARCHITECTURE.md): it lives alone in hardware/emulated.
 
@@ -84,6 +86,7 @@ struct EmulationStats {
   long steps = 0;
   long late_steps = 0;          ///< steps that started more than one arm period after their due wall time
   long commanded_steps = 0;     ///< sync_to_commands: steps a command started (the others held the last one)
+  long clamped_commands = 0;    ///< torque commands limited to the joints' continuous torques (WriteTorque)
   double max_lag_ms = 0.0;      ///< largest lag of a published state behind the wall clock
   double max_lag_at_s = 0.0;    ///< the world time where it occurred
   double final_lag_ms = 0.0;
@@ -184,7 +187,7 @@ class EmulatedWamBioTac final : public ArmDevice, public TactileDevice, public T
   double max_lag_s_ = 0.0, max_lag_at_ = 0.0, last_lag_s_ = 0.0, last_step_s_ = 0.0;
   StopLatch fault_;
   std::atomic<double> sim_time_{0.0};
-  std::atomic<long> steps_{0}, late_{0}, commanded_{0};
+  std::atomic<long> steps_{0}, late_{0}, commanded_{0}, clamped_{0};
   std::string sched_note_;
 };
 

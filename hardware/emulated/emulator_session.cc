@@ -74,6 +74,7 @@ bool Apply(const BridgeServer::Command& c, EmulatedWamBioTac& device, EmulatorSe
     case BridgeServer::Command::Kind::kError:
       device.SafeStop("client error");
       r->end = "client error: " + c.text;
+      r->failed = true;
       return false;
   }
   return true;
@@ -82,7 +83,7 @@ bool Apply(const BridgeServer::Command& c, EmulatedWamBioTac& device, EmulatorSe
 }  // namespace
 
 EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s,
-                                    const std::string& truth_csv) {
+                                    const std::string& truth_csv, const char* (*should_stop)()) {
   EmulatorSessionResult r;
   TruthWriter truth(truth_csv, device);
   if (device.state() == DeviceState::kUnconfigured) device.Configure();
@@ -109,6 +110,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
     const std::string why = device.fault() ? device.fault() : "unknown";
     server.SendFault(why);
     r.end = "emulation fault: " + why;
+    r.failed = true;
     return false;
   };
   // Real time: whatever came within a millisecond, so the loop goes on sending the states the world publishes
@@ -118,8 +120,11 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
   auto next_command = [&] {
     if (!lockstep) return server.Poll(0.001, &c);
     const double give_up = MonotonicS() + kLockstepCommandTimeoutS;
-    do server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())), &c);
-    while (c.kind == BridgeServer::Command::Kind::kNone && MonotonicS() < give_up);
+    do {
+      server.Poll(std::min(0.1, std::max(0.0, give_up - MonotonicS())), &c);
+      server.RefuseWaitingClients();
+    } while (c.kind == BridgeServer::Command::Kind::kNone && MonotonicS() < give_up &&
+             !(should_stop != nullptr && should_stop() != nullptr));
   };
   // Real time: the world steps when a command arrives (sync_to_commands) or, without one, half a period after the
   // step's wall time; each state is sent as soon as the world published it, so the client's next tick reads the
@@ -135,6 +140,13 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
       r.end = "max time";
       break;
     }
+    if (const char* why = should_stop != nullptr ? should_stop() : nullptr) {
+      device.SafeStop(why);
+      server.SendFault(fmt::format("the driver stopped ({})", why));
+      r.end = fmt::format("stopped: {}", why);
+      break;
+    }
+    server.RefuseWaitingClients();
     if (!read_world()) break;
     if (arm.t != sent_t) {  // always, in lockstep
       sent_t = arm.t;
@@ -147,12 +159,17 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
       truth.Row(arm.t);
     }
     next_command();
+    if (lockstep && c.kind == BridgeServer::Command::Kind::kNone && should_stop != nullptr && should_stop())
+      continue;  // the check at the top of the loop ends the session with the reason
     if (lockstep && c.kind == BridgeServer::Command::Kind::kNone) {
       device.SafeStop("client silent");
       r.end = fmt::format("client silent: no torque command for {} s (lockstep)", kLockstepCommandTimeoutS);
       break;
     }
-    if (!Apply(c, device, &r)) break;
+    if (!Apply(c, device, &r)) {
+      if (r.failed) server.SendFault(r.end);  // the client hears why its session ended
+      break;
+    }
     if (lockstep || c.kind != BridgeServer::Command::Kind::kTorque) continue;
     // Real time: the command starts the world's next step: wait for its state (the step takes well under a period
     // where the world keeps real time; the world's own lag limit faults it where it does not). A wake-up may be for
@@ -162,6 +179,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
     }
   }
   device.Deactivate();
+  r.refused_clients = static_cast<long>(server.refused_clients());
   truth.Close();
   r.truth_rows = truth.rows();
   return r;

@@ -1,7 +1,8 @@
 #pragma once
 // ServeEmulator: the loop of `palpate emulator`: an EmulatedWamBioTac served over the bridge protocol as a stand-in
 // for a real driver. A stop record makes the emulated WAM hold its position; the session ends when the client stops
-// or disconnects, or after max_s of wall time.
+// or disconnects, or after max_s of wall time. Clients that connect meanwhile are told it is busy. A client's
+// malformed record or non-finite torque command ends the session as failed, the arm holding and the client told.
 //
 // Real time (the device's config().lockstep false): it applies each torque command as it arrives (the world then
 // steps: EmulatedWamBioTac's sync_to_commands) and sends each arm state, and each new BioTac frame (before it, as
@@ -31,8 +32,12 @@ struct EmulatorSessionResult {
   long arm_states_sent = 0, frames_sent = 0;
   long torque_commands = 0;
   long truth_rows = 0;
+  long refused_clients = 0;  ///< clients that connected during the session and were told "busy"
   std::string end;  ///< "stop: <reason>", "client closed", "client error: ...", "max time", "emulation fault: ...",
-                    ///< "client silent" (lockstep)
+                    ///< "client silent" (lockstep), "stopped: <why>" (should_stop)
+  /// The session ended on something wrong: a malformed or out-of-order record or a torque command that is not
+  /// finite from the client (then told so with a fault record), or an emulation fault.
+  bool failed = false;
 };
 
 /// Lockstep: the longest wall time the world waits for the client's next command.
@@ -40,7 +45,9 @@ constexpr double kLockstepCommandTimeoutS = 10.0;
 
 /// server must have accepted its client (BridgeServer::Accept or Handshake); device is configured and activated
 /// here and deactivated at the end. Throws std::runtime_error if truth_csv cannot be written.
+/// should_stop (may be null): polled every period; when it returns a reason (non-null) the session ends there, the
+/// arm holds, and the client gets a fault record with that reason (e.g. "SIGTERM received").
 EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& device, double max_s,
-                                    const std::string& truth_csv = "");
+                                    const std::string& truth_csv = "", const char* (*should_stop)() = nullptr);
 
 }  // namespace palpate

@@ -6,8 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -23,7 +26,11 @@
 namespace palpate {
 namespace {
 
-enum class Inject { kNone, kBadCrc, kBadMagic, kBadVersion, kOutOfOrder, kTruncated, kDriverFault };
+enum class Inject {
+  kNone, kBadCrc, kBadMagic, kBadVersion, kOutOfOrder, kTruncated, kDriverFault,
+  // Well-formed records carrying values no arm or sensor can have, from iteration 25 on:
+  kNanQ, kInfQdot, kInfTime, kTimeBackwards, kAbsurdQ, kFrameCounts, kFrameNanTime
+};
 
 struct ServerResult {
   long torque_commands = 0;
@@ -54,17 +61,34 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
         case Inject::kTruncated: server.SendRaw(buf, n - 7); break;
         case Inject::kOutOfOrder: server.set_next_sequence(server.next_sequence() - 2); break;
         case Inject::kDriverFault: server.SendFault("motor 3 overheated"); break;
-        case Inject::kNone: break;
+        default: break;  // none, or a value fault (below)
       }
     }
-    if (!server.SendArmState(t, q, qdot)) {
+    Eigen::VectorXd q_sent = q, qdot_sent = qdot;
+    double t_sent = t;
+    BioTacFrame frame_sent = frame;
+    if (i >= 25) {
+      switch (inject) {
+        case Inject::kNanQ: q_sent[2] = std::nan(""); break;
+        case Inject::kInfQdot: qdot_sent[4] = -std::numeric_limits<double>::infinity(); break;
+        case Inject::kInfTime: t_sent = std::numeric_limits<double>::infinity(); break;
+        case Inject::kTimeBackwards: t_sent = t - 1.0; break;
+        case Inject::kAbsurdQ: q_sent[0] = 1e6; break;
+        case Inject::kFrameCounts: frame_sent.electrodes[9] = 40000; break;
+        case Inject::kFrameNanTime: frame_sent.t = std::nan(""); break;
+        default: break;
+      }
+    }
+    if (!server.SendArmState(t_sent, q_sent, qdot_sent)) {
       out->closed = true;
       break;
     }
     if (i % 5 == 0) {
       frame.sequence = static_cast<std::uint32_t>(i / 5 + 1);
       frame.t = t;
-      server.SendFrame(frame);
+      frame_sent.sequence = frame.sequence;
+      if (inject != Inject::kFrameNanTime || i < 25) frame_sent.t = t;
+      server.SendFrame(frame_sent);
     }
     const BridgeServer::Command c = server.Poll(0.002);
     out->torque_commands = c.torque_commands;
@@ -196,6 +220,77 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{Inject::kTruncated, "length does not match"},
                       FaultCase{Inject::kOutOfOrder, "out-of-order"},
                       FaultCase{Inject::kDriverFault, "motor 3 overheated"}));
+
+// Values from the driver are checked before the controller sees them: the stop is a device fault naming the
+// field, at the first tick that read the value (the controller here computes tau = -q + 0.5, so a NaN angle that
+// got through would have ended as a torque_limit instead), and the controller never commanded from it.
+struct ValueCase {
+  Inject inject;
+  std::vector<std::string> expected;
+};
+
+class BridgeValueFaults : public ::testing::TestWithParam<ValueCase> {};
+
+TEST_P(BridgeValueFaults, AreADeviceFaultBeforeTheController) {
+  ServerResult r;
+  const std::string trace = "bridge_value_fault_trace.csv";
+  const ExecutorStats s = RunAgainstThreadServer(GetParam().inject, 1.0, &r, trace);
+  EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault) << StopReasonName(s.stop_reason) << ": " << s.stop_detail;
+  for (const auto& w : GetParam().expected) EXPECT_NE(s.stop_detail.find(w), std::string::npos) << s.stop_detail;
+  EXPECT_NE(s.stop_detail.find("bridge"), std::string::npos) << s.stop_detail;
+  EXPECT_GT(s.ticks, 10);
+  EXPECT_LT(s.ticks, 60);
+  EXPECT_FALSE(r.stop_reason.empty());  // the driver was told to hold
+  // The trace is on disk, and every torque it records (all that was sent) is finite.
+  const DeployTrace t = ReadDeployTrace(::testing::TempDir() + "/" + trace);
+  ASSERT_GT(t.rows, 10u);
+  for (int j = 1; j <= 7; ++j) {
+    const std::vector<double>* tau = t.get("tau" + std::to_string(j));
+    ASSERT_NE(tau, nullptr);
+    for (double v : *tau) EXPECT_TRUE(std::isfinite(v)) << "tau" << j;
+  }
+  ASSERT_EQ(r.last_tau.size(), 7);
+  EXPECT_TRUE(r.last_tau.allFinite());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Values, BridgeValueFaults,
+    ::testing::Values(ValueCase{Inject::kNanQ, {"q3", "nan"}}, ValueCase{Inject::kInfQdot, {"qdot5", "inf"}},
+                      ValueCase{Inject::kInfTime, {"time stamp", "inf"}},
+                      ValueCase{Inject::kTimeBackwards, {"time stamp", "behind"}},
+                      ValueCase{Inject::kAbsurdQ, {"q1", "range"}},
+                      ValueCase{Inject::kFrameCounts, {"E10 = 40000", "0..4095"}},
+                      ValueCase{Inject::kFrameNanTime, {"frame", "time stamp"}}));
+
+// The driver side refuses a torque command that is not finite (an error, never applied) and clamps finite ones
+// to its torque limits, as the arm's own safety would.
+TEST(BridgeServer, RefusesNonFiniteTorqueAndClampsToTheLimits) {
+  Pair p;
+  BridgeServerOptions so;
+  so.torque_limit = Eigen::VectorXd::Constant(7, 5.0);
+  auto server = BridgeServer::FromConnectedSocket(p.server, so);
+  std::uint32_t seq = 0;
+  auto send_tau = [&](const std::array<double, 7>& tau) {
+    bridge::TorqueCommandPayload c{};
+    c.num_joints = 7;
+    for (int i = 0; i < 7; ++i) c.tau[i] = tau[static_cast<std::size_t>(i)];
+    std::uint8_t buf[bridge::kMaxRecordBytes];
+    const std::size_t n = bridge::Encode(bridge::RecordType::kTorqueCommand, ++seq, c, buf);
+    ASSERT_EQ(send(p.client, buf, n, 0), static_cast<ssize_t>(n));
+  };
+  send_tau({1, -2, 30, -1e6, 0, 4.5, -5});
+  BridgeServer::Command c = server->Poll(1.0);
+  ASSERT_EQ(c.kind, BridgeServer::Command::Kind::kTorque) << c.text;
+  EXPECT_EQ(c.tau, (Eigen::VectorXd(7) << 1, -2, 5, -5, 0, 4.5, -5).finished());
+  EXPECT_EQ(c.clamped, 1);
+  send_tau({1, 1, 1, std::nan(""), 1, 1, 1});
+  c = server->Poll(1.0);
+  EXPECT_EQ(c.kind, BridgeServer::Command::Kind::kError);
+  EXPECT_NE(c.text.find("tau4"), std::string::npos) << c.text;
+  EXPECT_NE(c.text.find("not finite"), std::string::npos) << c.text;
+  EXPECT_EQ(c.tau[3], -5.0);  // the last finite command stays; the NaN was never taken
+  close(p.client);
+}
 
 TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   Pair p;

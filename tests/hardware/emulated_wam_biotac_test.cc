@@ -2,6 +2,7 @@
 
 #include <sys/socket.h>
 
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -256,6 +257,31 @@ TEST(EmulatedWamBioTac, FillsItsTraceColumns) {
 
 // What the real-time loop calls on the emulated device every tick (real time: the world steps on its own thread)
 // allocates nothing in the caller's thread.
+// As the WAM's own safety: a torque command that is not finite is refused as a fault (the arm then holds), a
+// finite one beyond a joint's continuous torque is limited to it.
+TEST(EmulatedWamBioTac, RefusesNonFiniteTorqueAndClampsToTheJointLimits) {
+  EmulatedWamBioTacConfig c = FreeSpaceWorld();
+  c.lockstep = true;
+  EmulatedWamBioTac device(c);
+  device.Configure();
+  device.Activate();
+  ArmReading a = EmptyArmReading();
+  ASSERT_TRUE(device.ReadArm(&a));
+  Eigen::VectorXd tau = GravityTorques(a.q);
+  ASSERT_TRUE(device.WriteTorque(tau));
+  EXPECT_EQ(device.stats().clamped_commands, 0);
+  tau[1] = 1e6;  // far beyond J2's continuous torque
+  ASSERT_TRUE(device.WriteTorque(tau));
+  EXPECT_EQ(device.stats().clamped_commands, 1);
+  tau[1] = std::nan("");
+  EXPECT_FALSE(device.WriteTorque(tau));
+  ASSERT_NE(device.fault(), nullptr);
+  EXPECT_NE(std::string(device.fault()).find("tau2"), std::string::npos) << device.fault();
+  EXPECT_NE(std::string(device.fault()).find("not finite"), std::string::npos) << device.fault();
+  EXPECT_FALSE(device.ReadArm(&a));  // a fault stays until Configure()
+  device.Deactivate();
+}
+
 TEST(EmulatedWamBioTac, PerTickCallsAllocateNothing) {
   EmulatedWamBioTac device(FreeSpaceWorld());
   device.Configure();
