@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -18,6 +19,7 @@
 
 #include "diagrams/exploration_diagram.h"
 #include "examples/palpate/commands.h"
+#include "examples/palpate/option_checks.h"
 #include "hardware/bridge_device.h"
 #include "hardware/bridge_server.h"
 #include "hardware/deploy_trace.h"
@@ -25,6 +27,7 @@
 #include "hardware/emulated/emulated_wam_biotac.h"
 #include "hardware/emulated/emulator_session.h"
 #include "hardware/hardware_clock_executor.h"
+#include "hardware/realtime_platform.h"
 #include "plant/wam_biotac_plant.h"
 #include "systems/controllers/exploration_supervisor.h"
 #include "systems/robot/dh_robot_model.h"
@@ -32,8 +35,25 @@
 namespace palpate {
 namespace {
 
-// `palpate deploy`'s exit code when the run ended in a safe stop (executor.stop_reason in summary.json).
+// `palpate deploy`'s exit code when the run ended in a safe stop (executor.stop_reason in summary.json): a fault,
+// a limit, the watchdog, or SIGINT / SIGTERM.
 constexpr int kSafeStopExitCode = 3;
+
+// The longest deploy and emulator session (s): a press takes seconds; anything near this is a mistyped value.
+constexpr double kMaxDeployS = 3600.0;
+constexpr double kMaxEmulatorS = 86400.0;
+
+// SIGINT and SIGTERM recorded (not fatal) for as long as the command runs, so that what it wrote is finished:
+// the executor's loop and the emulator's poll the flag.
+class CommandSignals {
+ public:
+  CommandSignals() { realtime::StopSignals::Install(); }
+  ~CommandSignals() { realtime::StopSignals::Restore(); }
+  CommandSignals(const CommandSignals&) = delete;
+  CommandSignals& operator=(const CommandSignals&) = delete;
+  static int received() { return realtime::StopSignals::Received(); }
+  static const char* Name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
+};
 
 struct WorldOptions {
   std::string material = "polyurethane_30a";
@@ -52,9 +72,14 @@ struct DeployOptions {
   WorldOptions world;
 };
 
+// A client says hello as soon as it connects; one silent this long is dropped (BridgeServer::Accept).
+constexpr double kHelloTimeoutS = 0.5;
+
 struct EmulatorOptions {
   std::string socket;
   double max_s = 120.0;
+  double accept_s = 60.0;  ///< how long to wait for a client
+  double max_lag_ms = EmulatedWamBioTacConfig{}.max_lag_s * 1e3;
   bool lockstep = false;
   std::string truth_csv;
   WorldOptions world;
@@ -90,8 +115,14 @@ std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep
 
 void AddWorldOptions(CLI::App* cmd, WorldOptions* w) {
   cmd->add_option("--material", w->material, "the emulated object's material");
-  cmd->add_option("--tilt-deg", w->tilt, "A,B: the emulated surface's tilt")->delimiter(',')->expected(2);
-  cmd->add_option("--offset-mm", w->offset, "X,Y: the emulated object's offset")->delimiter(',')->expected(2);
+  cmd->add_option("--tilt-deg", w->tilt, "A,B: the emulated surface's tilt")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(NumberIn(ValueRange::Any()));
+  cmd->add_option("--offset-mm", w->offset, "X,Y: the emulated object's offset")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(NumberIn(ValueRange::Any()));
   cmd->add_option("--integrator", w->integrator,
                   "the emulated world's integrator (default: the scenario's, as `palpate press` uses)");
 }
@@ -140,9 +171,10 @@ nlohmann::json MergeDriverTruth(const std::string& path, double period_s, Deploy
 }
 
 int Deploy(const DeployOptions& o) {
+  const CommandSignals signals;  // a signal from here on ends the run in a safe stop, with its trace written
   const Scenario s = WorldScenario(o.world);  // the controller uses only its gains and target, not the world
-  if (!(o.period_ms >= 0.5 && o.period_ms <= 10))
-    throw std::invalid_argument(fmt::format("--period-ms {} must be in [0.5, 10]", o.period_ms));
+  if (o.device != "emulated" && (o.device.rfind("bridge:", 0) != 0 || o.device.size() == 7))
+    throw CLI::ValidationError("--device", fmt::format("'{}' is not a device: use emulated or bridge:PATH", o.device));
   std::filesystem::create_directories(o.out);
   std::shared_ptr<const RobotModel> model;
   auto controller = BuildControllerForDeployment(s, &model);
@@ -172,8 +204,6 @@ int Deploy(const DeployOptions& o) {
     bridge = std::make_unique<BridgeDevice>(b);
     arm = bridge.get();
     tactile = bridge.get();
-  } else {
-    throw std::invalid_argument(fmt::format("--device '{}': use emulated or bridge:PATH", o.device));
   }
   DhRobotModel gravity(DefaultWamConfig());
   ExecutorOptions options;
@@ -239,6 +269,7 @@ int Deploy(const DeployOptions& o) {
                       {"steps", e.steps},
                       {"late_steps", e.late_steps},
                       {"commanded_steps", e.commanded_steps},
+                      {"clamped_commands", e.clamped_commands},
                       {"sync_to_commands", emulated->config().sync_to_commands},
                       {"max_lag_ms", e.max_lag_ms},
                       {"max_lag_at_s", e.max_lag_at_s},
@@ -264,14 +295,16 @@ int Deploy(const DeployOptions& o) {
              IsFault(stats.stop_reason) ? " (" + stats.stop_detail + ")" : std::string(), stats.ticks,
              press.final_phase, press.hold_from, press.window_start_s, press.normal_force_est_N, truth, lag,
              press.reached_target ? "REACHED the target" : "MISSED the target", o.out);
-  // A safe stop (a fault, the watchdog, a limit) is not a normal end: scripts see it in the exit code, after the
-  // trace and the summary are on disk.
-  return IsFault(stats.stop_reason) ? kSafeStopExitCode : 0;
+  // A safe stop (a fault, the watchdog, a limit, a signal) is not a normal end: scripts see it in the exit code,
+  // after the trace and the summary are on disk.
+  return IsFault(stats.stop_reason) || stats.stop_reason == StopReason::kSignal ? kSafeStopExitCode : 0;
 }
 
 int Emulator(const EmulatorOptions& o) {
+  const CommandSignals signals;  // SIGINT / SIGTERM end the session: the arm holds, the client is told, the socket
+                                 // file is removed (the server's destructor), exit 130 / 143
   const Scenario s = WorldScenario(o.world);
-  auto device = MakeEmulated(s, o.lockstep);
+  auto device = MakeEmulated(s, o.lockstep, o.max_lag_ms * 1e-3);
   // Build the world before the socket exists: a client that connects gets its hello_ack and first arm state
   // within its connect timeout (2 s), not after the plant's set-up.
   device->Configure();
@@ -280,12 +313,26 @@ int Emulator(const EmulatorOptions& o) {
   so.frame_period_s = device->frame_period();
   so.driver_name = o.lockstep ? "palpate-emulator (lockstep)" : "palpate-emulator";
   so.lockstep = o.lockstep;
+  // As the WAM's own safety would: finite commands limited to the joints' continuous torques (non-finite ones
+  // end the session).
+  so.torque_limit = Eigen::Map<const Eigen::VectorXd>(device->config().plant->arm.continuous_torque.data(), 7);
   BridgeServer server(o.socket, so);
   fmt::print("palpate emulator: {} ({}, tilt {},{} deg){} on {}; waiting for a client\n", s.material, s.object,
              s.tilt_deg[0], s.tilt_deg[1], o.lockstep ? " in lockstep" : "", o.socket);
   std::fflush(stdout);
-  server.Accept(60.0);
-  const EmulatorSessionResult r = ServeEmulator(server, *device, o.max_s, o.truth_csv);
+  try {
+    server.Accept(o.accept_s, kHelloTimeoutS, [] { return CommandSignals::received() != 0; });
+  } catch (const AcceptInterrupted&) {
+    const int sig = CommandSignals::received();
+    fmt::print("palpate emulator: {} received while waiting for a client; {} removed\n", CommandSignals::Name(sig),
+               o.socket);
+    return 128 + sig;
+  }
+  const EmulatorSessionResult r =
+      ServeEmulator(server, *device, o.max_s, o.truth_csv, []() -> const char* {
+        const int sig = CommandSignals::received();
+        return sig == 0 ? nullptr : sig == SIGINT ? "SIGINT received" : "SIGTERM received";
+      });
   const EmulationStats e = device->stats();
   fmt::print("palpate emulator: {} ({} arm states, {} frames, {} torque commands; world {:.3f} s in {} steps, step "
              "p50/p99/max {:.0f}/{:.0f}/{:.0f} us{}){}\n",
@@ -293,6 +340,15 @@ int Emulator(const EmulatorOptions& o) {
              e.step_compute.p99_us, e.step_compute.max_us,
              o.lockstep ? "" : fmt::format(", lag max {:.1f} ms", e.max_lag_ms),
              o.truth_csv.empty() ? "" : fmt::format("; {} truth rows in {}", r.truth_rows, o.truth_csv));
+  if (r.refused_clients > 0)
+    fmt::print("palpate emulator: {} other client(s) connected during the session and were told it was busy\n",
+               r.refused_clients);
+  std::fflush(stdout);
+  if (const int sig = CommandSignals::received()) return 128 + sig;
+  if (r.failed) {
+    std::fprintf(stderr, "palpate emulator: error: the session failed: %s\n", r.end.c_str());
+    return 1;
+  }
   return 0;
 }
 
@@ -301,12 +357,15 @@ int Emulator(const EmulatorOptions& o) {
 void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   static DeployOptions deploy;
   auto* d = app.add_subcommand("deploy", "run the exploration controller on the hardware-clock executor");
-  d->footer("Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog; executor.stop_reason in "
-            "summary.json says which), 1 on an error before the run.");
+  d->footer("Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog, SIGINT or SIGTERM; "
+            "executor.stop_reason in summary.json says which; the trace and summary are written first), 1 on an error "
+            "before the run, 2 for a wrong command line.");
   d->add_option("--device", deploy.device, "emulated | bridge:PATH (a driver's Unix-domain socket)");
-  d->add_option("--duration", deploy.duration, "seconds to run");
+  d->add_option("--duration", deploy.duration, fmt::format("seconds to run, in (0, {}] (default 12)", kMaxDeployS))
+      ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxDeployS)));
   d->add_option("--out", deploy.out, "output directory (trace.csv, summary.json)")->required();
-  d->add_option("--period-ms", deploy.period_ms, "control period (ms), default 2");
+  d->add_option("--period-ms", deploy.period_ms, "control period (ms) in [0.5, 10], default 2")
+      ->check(NumberIn(ValueRange::Closed(0.5, 10.0)));
   d->add_flag("--lockstep", deploy.lockstep,
               "advance the world one period per tick instead of in real time (for machines too slow to simulate the "
               "contact in real time); with bridge:PATH the driver must run in lockstep too (`palpate emulator "
@@ -314,16 +373,27 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   d->add_option("--truth", deploy.truth,
                 "bridge: the driver's ground-truth CSV (`palpate emulator --truth-csv`), merged into the analysis "
                 "(true force, facet tilt error)");
-  d->add_option("--max-lag-ms", deploy.max_lag_ms,
-                 "emulated, real time: stop (device_fault) when the emulated world falls this far behind the wall "
-                 "clock; <= 0: no limit (the lag is still reported)");
+  const ValueRange lag_range{-std::numeric_limits<double>::infinity(), 1000.0};
+  const char* lag_help = "real time: the emulated world faults (device_fault) when it falls this far behind the wall "
+                         "clock (ms, at most 1000); <= 0: no limit (the lag is still reported)";
+  d->add_option("--max-lag-ms", deploy.max_lag_ms, std::string("emulated, ") + lag_help)->check(NumberIn(lag_range));
   AddWorldOptions(d, &deploy.world);
   registry->Add(d, [] { return Deploy(deploy); });
 
   static EmulatorOptions emulator;
   auto* e = app.add_subcommand("emulator", "serve palpate's plant and sensor model as a driver over a socket");
-  e->add_option("--socket", emulator.socket, "socket path to create (0600)")->required();
-  e->add_option("--max-s", emulator.max_s, "end the session after this many seconds");
+  e->add_option("--socket", emulator.socket,
+                "socket path to create (0600; refused while another driver serves it; removed at the end)")
+      ->required();
+  e->footer("Exit code: 0 after a session that ended normally, 1 if it failed (a malformed record or a non-finite "
+            "torque command from the client, an emulation fault) or could not start, 2 for a wrong command line, "
+            "130 / 143 after SIGINT / SIGTERM.");
+  e->add_option("--max-s", emulator.max_s,
+                fmt::format("end the session after this many seconds, in (0, {}] (default 120)", kMaxEmulatorS))
+      ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxEmulatorS)));
+  e->add_option("--max-lag-ms", emulator.max_lag_ms, lag_help)->check(NumberIn(lag_range));
+  e->add_option("--accept-s", emulator.accept_s, "how long to wait for a client (s, default 60)")
+      ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxEmulatorS)));
   e->add_flag("--lockstep", emulator.lockstep,
               "advance the world one arm period per torque command (the client must run `palpate deploy "
               "--lockstep`)");

@@ -3,6 +3,19 @@
 //   graph       the exploration diagram as DOT      calibrate, features   BioTac recordings
 //   deploy      the controller on the hardware-clock executor     emulator   a stand-in driver over a socket
 // Run `palpate <subcommand> --help` for the options of each.
+//
+// Exit codes, the same for every command (README.md, "Exit codes"):
+//   0    ok (also --help)
+//   1    the run failed, or an input file (scenario, CSV, JSON, recording) is bad
+//   2    the command line is wrong: an unknown or missing option, or an option value that is malformed or out of
+//        range (CLI11's parse and validation errors, and a CLI::ValidationError thrown by a command)
+//   3    `deploy` ended in a safe stop (a device fault, a safety limit, the watchdog, SIGINT or SIGTERM)
+//   130  another command interrupted by SIGINT, 143 by SIGTERM, after flushing the output it had written
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +32,37 @@
 using namespace palpate;  // NOLINT: a program's main file
 
 namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+// SIGINT / SIGTERM for the commands that do not handle them themselves (all but deploy and emulator): blocked in
+// every thread (the threads a command starts inherit the mask), and taken by one thread that flushes every stdio
+// stream, so rows already written (a sweep's results.csv, progress on stdout) reach their files, says so, and
+// exits with 128 + the signal. What was written row by row and flushed (a sweep's results.csv) stays whole up to
+// its last row; a file still being written through a C++ stream when the signal came may end short.
+void ExitCleanlyOnSignals() {
+  static sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  pthread_t thread;
+  pthread_create(
+      &thread, nullptr,
+      [](void*) -> void* {
+        int sig = 0;
+        while (sigwait(&set, &sig) != 0) {
+        }
+        std::fflush(nullptr);
+        std::fprintf(stderr, "palpate: %s received: stopped; output written so far is kept\n",
+                     sig == SIGINT ? "SIGINT" : "SIGTERM");
+        std::fflush(stderr);
+        _exit(128 + sig);
+      },
+      nullptr);
+  pthread_detach(thread);
+}
 
 // Options shared by press-like commands: they override the scenario file's values.
 struct PressOptions {
@@ -105,8 +149,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are CLI11 "errors" with exit code 0; every real one is a wrong command line.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
   }
+  // deploy and emulator record the signals themselves, to end their runs safely (examples/palpate/
+  // hardware_commands.cc).
+  if (!app.got_subcommand("deploy") && !app.got_subcommand("emulator")) ExitCleanlyOnSignals();
   try {
     if (*press_cmd) {
       const Scenario s = MakeScenario(press);
@@ -132,8 +181,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     return extra.Run();
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "palpate: error: %s\n", e.what());
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "palpate: error: %s\n", e.what());
-    return 1;
+    return kExitFailed;
   }
 }
