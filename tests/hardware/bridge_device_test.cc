@@ -233,7 +233,9 @@ class BridgeValueFaults : public ::testing::TestWithParam<ValueCase> {};
 
 TEST_P(BridgeValueFaults, AreADeviceFaultBeforeTheController) {
   ServerResult r;
-  const std::string trace = "bridge_value_fault_trace.csv";
+  // One file per case and process: ctest runs the cases (and other checkouts their own) side by side.
+  const std::string trace = "bridge_value_fault_" + std::to_string(static_cast<int>(GetParam().inject)) + "_" +
+                            std::to_string(::getpid()) + ".csv";
   const ExecutorStats s = RunAgainstThreadServer(GetParam().inject, 1.0, &r, trace);
   EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault) << StopReasonName(s.stop_reason) << ": " << s.stop_detail;
   for (const auto& w : GetParam().expected) EXPECT_NE(s.stop_detail.find(w), std::string::npos) << s.stop_detail;
