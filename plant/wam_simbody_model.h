@@ -38,6 +38,8 @@ class WamSimbodyModel {
   WamSimbodyModel& operator=(const WamSimbodyModel&) = delete;
 
   SimTK::MultibodySystem& system() { return system_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::GeneralForceSubsystem& forces() const { return forces_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
   SimTK::State& state() { return state_; }
   const SimTK::State& state() const { return state_; }
