@@ -5,13 +5,29 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "plant/articulated_body_dynamics.h"
 #include "plant/wam_simbody_model.h"
+#include "systems/common/text_parse.h"
 
 namespace palpate {
 
+WamDynamics ParseWamDynamics(const std::string& text, const std::string& what) {
+  return ParseChoice(text, what, {"simbody", "fast"}) == "fast" ? WamDynamics::kFast : WamDynamics::kSimbody;
+}
+
+const char* WamDynamicsName(WamDynamics dynamics) {
+  return dynamics == WamDynamics::kFast ? "fast" : "simbody";
+}
+
 struct WamMultibody::Impl {
-  explicit Impl(const WamConfig& c) : model(c) {}
+  explicit Impl(const WamConfig& c) : model(c), fast(model) {
+    biotac_frame = c.include_hand ? fast.FrameIndex("biotac") : -1;
+  }
   WamSimbodyModel model;
+  // Compiled from `model` (so it must follow it here); used when options.dynamics is kFast.
+  ArticulatedBodyDynamics fast;
+  int biotac_frame = -1;
+  std::array<double, kNumJoints> link_force{};
   SimTK::Vector_<SimTK::SpatialVec> gravity;
   SimTK::Vector tau;
   // The q and u last written into the Simbody state (valid once set): writing them again, even unchanged, would
@@ -19,6 +35,9 @@ struct WamMultibody::Impl {
   // of the same state.
   std::array<double, 2 * kNumJoints> qu{};
   bool qu_valid = false;
+  // The same for the fast recursion's state.
+  std::array<double, 2 * kNumJoints> fast_qu{};
+  bool fast_qu_valid = false;
 };
 
 WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& options)
@@ -49,6 +68,13 @@ void WamMultibody::SetSimbodyState(const double* x) {
   for (int j = 0; j < kNumJoints; ++j) u[j] = x[kNumJoints + j];
 }
 
+void WamMultibody::SetFastState(const double* x) {
+  if (impl_->fast_qu_valid && std::memcmp(impl_->fast_qu.data(), x, sizeof(double) * 2 * kNumJoints) == 0) return;
+  std::memcpy(impl_->fast_qu.data(), x, sizeof(double) * 2 * kNumJoints);
+  impl_->fast_qu_valid = true;
+  impl_->fast.SetState(x, x + kNumJoints);
+}
+
 void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen::VectorXd>& tau_cmd,
                                    const Vector6d& F_Bo_W, double* xdot) {
   const double* q = x;
@@ -64,10 +90,17 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
       link -= config_.viscous_friction[j] * u[j] +
               config_.coulomb_friction[j] * std::tanh(u[j] / config_.coulomb_velocity_scale);
     }
-    f.mobility[j] = link;
+    impl_->link_force[j] = link;
     xdot[14 + j] = om[j];
     xdot[21 + j] = (tau_cmd[j] - cable) / config_.reflected_inertia[j];
   }
+  for (int j = 0; j < kNumJoints; ++j) xdot[j] = u[j];  // pin joints: qdot = u
+  if (options_.dynamics == WamDynamics::kFast) {
+    SetFastState(x);
+    impl_->fast.CalcForwardDynamics(impl_->link_force.data(), impl_->biotac_frame, F_Bo_W, xdot + 7);
+    return;
+  }
+  for (int j = 0; j < kNumJoints; ++j) f.mobility[j] = impl_->link_force[j];
   f.biotac = SimTK::SpatialVec(SimTK::Vec3(F_Bo_W[0], F_Bo_W[1], F_Bo_W[2]),
                                SimTK::Vec3(F_Bo_W[3], F_Bo_W[4], F_Bo_W[5]));
   SetSimbodyState(x);
@@ -75,13 +108,16 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
   impl_->model.state().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
   impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Acceleration);
   const SimTK::Vector& udot = impl_->model.state().getUDot();
-  for (int j = 0; j < kNumJoints; ++j) {
-    xdot[j] = u[j];  // pin joints: qdot = u
-    xdot[7 + j] = udot[j];
-  }
+  for (int j = 0; j < kNumJoints; ++j) xdot[7 + j] = udot[j];
 }
 
 Eigen::Isometry3d WamMultibody::CalcBioTacPose(const double* x) {
+  if (options_.dynamics == WamDynamics::kFast) {
+    Eigen::Isometry3d X_WB;
+    Vector6d V_WB;
+    CalcBioTacKinematics(x, &X_WB, &V_WB);
+    return X_WB;
+  }
   SetSimbodyState(x);
   impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Position);
   const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());
@@ -89,6 +125,12 @@ Eigen::Isometry3d WamMultibody::CalcBioTacPose(const double* x) {
 }
 
 WamMultibody::Vector6d WamMultibody::CalcBioTacVelocity(const double* x) {
+  if (options_.dynamics == WamDynamics::kFast) {
+    Eigen::Isometry3d X_WB;
+    Vector6d V_WB;
+    CalcBioTacKinematics(x, &X_WB, &V_WB);
+    return V_WB;
+  }
   SetSimbodyState(x);
   impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Velocity);
   const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());
@@ -99,6 +141,13 @@ WamMultibody::Vector6d WamMultibody::CalcBioTacVelocity(const double* x) {
 }
 
 void WamMultibody::CalcBioTacKinematics(const double* x, Eigen::Isometry3d* X_WB, Vector6d* V_WB) {
+  if (options_.dynamics == WamDynamics::kFast) {
+    SetFastState(x);
+    // Without the hand the BioTac "body" is Ground, as in the Simbody model.
+    *X_WB = impl_->biotac_frame >= 0 ? impl_->fast.CalcFramePose(impl_->biotac_frame) : Eigen::Isometry3d::Identity();
+    *V_WB = impl_->biotac_frame >= 0 ? impl_->fast.CalcFrameVelocity(impl_->biotac_frame) : Vector6d::Zero();
+    return;
+  }
   SetSimbodyState(x);
   impl_->model.system().realize(impl_->model.state(), SimTK::Stage::Velocity);
   const auto& b = impl_->model.matter().getMobilizedBody(impl_->model.biotac_body());

@@ -39,6 +39,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -47,9 +48,20 @@
 
 namespace palpate {
 
+/// Who computes the link dynamics in CalcDerivatives and the BioTac kinematics.
+enum class WamDynamics {
+  kSimbody,  ///< Simbody's realization (the reference)
+  kFast,     ///< ArticulatedBodyDynamics, compiled from the same Simbody model (agrees to ~1e-13)
+};
+
+/// Parses "simbody" / "fast"; throws ParseError (systems/common/text_parse.h) naming `what` otherwise.
+WamDynamics ParseWamDynamics(const std::string& text, const std::string& what);
+const char* WamDynamicsName(WamDynamics dynamics);
+
 struct WamMultibodyOptions {
   bool friction = true;  ///< viscous + smoothed Coulomb joint friction
   bool damping = true;   ///< cable damping d_j
+  WamDynamics dynamics = WamDynamics::kSimbody;
 };
 
 class WamMultibody {
@@ -69,7 +81,7 @@ class WamMultibody {
   const std::array<double, 7>& damping() const { return d_; }
 
   /// xdot = f(x, tau_cmd, F_Bo_W). F_Bo_W: spatial force [torque; force] on the BioTac body at B's origin, in W.
-  /// Allocation-free apart from what Simbody allocates inside realize().
+  /// Allocation-free apart from what Simbody allocates inside realize() (none with WamDynamics::kFast).
   void CalcDerivatives(const double* x, const Eigen::Ref<const Eigen::VectorXd>& tau_cmd, const Vector6d& F_Bo_W,
                        double* xdot);
   /// X_WB and V_WB = [w; v] of the BioTac frame B.
@@ -77,7 +89,7 @@ class WamMultibody {
   Vector6d CalcBioTacVelocity(const double* x);
   /// Both at once, from one realization (what a right-hand side needs).
   void CalcBioTacKinematics(const double* x, Eigen::Isometry3d* X_WB, Vector6d* V_WB);
-  /// Kinetic energy of links and rotors + gravity potential + cable spring energy (J).
+  /// Kinetic energy of links and rotors + gravity potential + cable spring energy (J). Always from Simbody.
   double CalcTotalEnergy(const double* x);
   /// A state at rest at link angles q with the drives wound up to hold the arm against gravity; tau_hold receives
   /// the drive torques that keep it there (= the gravity torques). The cable stretch is (theta_m - q) = g(q) / k.
@@ -86,6 +98,7 @@ class WamMultibody {
  private:
   struct Impl;
   void SetSimbodyState(const double* x);
+  void SetFastState(const double* x);
   WamConfig config_;
   WamMultibodyOptions options_;
   std::array<double, 7> k_{}, d_{};

@@ -11,6 +11,7 @@
 
 #include "systems/analysis/integrator.h"
 #include "systems/robot/dh_robot_model.h"
+#include "tests/support/alloc_counter.h"
 
 namespace palpate {
 namespace {
@@ -207,6 +208,83 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
   // stricter, to the kinetic energy that sloshes between the modes.
   EXPECT_LT(worst / std::abs(E0), 1e-6);
   EXPECT_LT(worst / ke0, 1e-5);
+}
+
+}  // namespace
+}  // namespace palpate
+
+namespace palpate {
+namespace {
+
+// The fast recursion in place of Simbody's realization: the same 28 derivatives and BioTac kinematics at random
+// states, forces and torques, with and without the hand (whose BioTac "body" is then Ground in both).
+TEST(WamMultibodyFastDynamicsTest, FastAndSimbodyDerivativesAgree) {
+  for (bool hand : {true, false}) {
+    WamConfig c = DefaultWamConfig();
+    c.include_hand = hand;
+    WamMultibodyOptions fast_options;
+    fast_options.dynamics = WamDynamics::kFast;
+    WamMultibody simbody(c), fast(c, fast_options);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    double worst = 0.0, worst_kinematics = 0.0;
+    for (int trial = 0; trial < 30; ++trial) {
+      Eigen::Matrix<double, 28, 1> x, xdot_s, xdot_f;
+      for (int j = 0; j < 7; ++j) {
+        x[j] = std::uniform_real_distribution<double>(c.q_min[j], c.q_max[j])(rng);
+        x[7 + j] = unit(rng);
+        x[14 + j] = x[j] + 0.02 * unit(rng);
+        x[21 + j] = unit(rng);
+      }
+      Eigen::VectorXd tau(7);
+      for (int j = 0; j < 7; ++j) tau[j] = 5.0 * unit(rng);
+      Eigen::Matrix<double, 6, 1> F;
+      for (int k = 0; k < 6; ++k) F[k] = 3.0 * unit(rng);
+      simbody.CalcDerivatives(x.data(), tau, F, xdot_s.data());
+      fast.CalcDerivatives(x.data(), tau, F, xdot_f.data());
+      worst = std::max(worst, (xdot_f - xdot_s).cwiseAbs().maxCoeff() / xdot_s.cwiseAbs().maxCoeff());
+      Eigen::Isometry3d X_s, X_f;
+      Eigen::Matrix<double, 6, 1> V_s, V_f;
+      simbody.CalcBioTacKinematics(x.data(), &X_s, &V_s);
+      fast.CalcBioTacKinematics(x.data(), &X_f, &V_f);
+      worst_kinematics = std::max(worst_kinematics, (X_f.matrix() - X_s.matrix()).cwiseAbs().maxCoeff());
+      worst_kinematics = std::max(worst_kinematics, (V_f - V_s).cwiseAbs().maxCoeff() / (1.0 + V_s.norm()));
+      EXPECT_LT((fast.CalcBioTacPose(x.data()).matrix() - X_s.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((fast.CalcBioTacVelocity(x.data()) - V_s).cwiseAbs().maxCoeff(), 1e-12);
+    }
+    std::printf("%s: max relative |xdot(fast) - xdot(Simbody)| = %.2e, BioTac pose/velocity %.2e\n",
+                hand ? "with hand" : "bare arm", worst, worst_kinematics);
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_LT(worst_kinematics, 1e-12);
+  }
+  EXPECT_EQ(ParseWamDynamics("fast", "test"), WamDynamics::kFast);
+  EXPECT_EQ(ParseWamDynamics("simbody", "test"), WamDynamics::kSimbody);
+  EXPECT_THROW(ParseWamDynamics("mujoco", "test"), std::invalid_argument);
+}
+
+// A right-hand side on the fast path allocates nothing, at new states and at a repeated state with new forces.
+TEST(WamMultibodyFastDynamicsTest, RightHandSideDoesNotAllocate) {
+  WamMultibodyOptions options;
+  options.dynamics = WamDynamics::kFast;
+  WamMultibody plant(DefaultWamConfig(), options);
+  Eigen::Matrix<double, 28, 1> x, xdot;
+  Eigen::VectorXd tau(7);
+  plant.MakeRestState(WamPressingPose(), x.data(), tau);
+  Eigen::Matrix<double, 6, 1> F;
+  F << 0.0, 0.01, 0.0, 0.0, 0.0, 10.0;
+  Eigen::Isometry3d X_WB;
+  Eigen::Matrix<double, 6, 1> V_WB;
+  double sink = 0.0;
+  test::AllocationCounter counter;
+  for (int k = 0; k < 100; ++k) {
+    if (k % 2 == 0) x[7 + k % 7] += 1e-3;
+    F[5] += 0.01;
+    plant.CalcBioTacKinematics(x.data(), &X_WB, &V_WB);
+    plant.CalcDerivatives(x.data(), tau, F, xdot.data());
+    sink += xdot[7] + X_WB.translation().x() + V_WB[0];
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 }  // namespace
