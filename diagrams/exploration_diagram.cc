@@ -11,6 +11,7 @@
 
 #include "diagrams/force_plate_calibration.h"
 #include "plant/materials.h"
+#include "plant/wam_multibody.h"
 #include "plant/plant_biotac_sensor.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/robot/dh_robot_model.h"
@@ -151,6 +152,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   plant_config.object = MakeObject(s, e.geometry.X_WO);
   plant_config.mesh.num_patches = s.patches;
   plant_config.dynamics_patches = s.dynamics_patches;
+  plant_config.multibody.dynamics = ParseWamDynamics(s.plant, "field 'plant'");
   // Start about 4 cm above the nominal pose: the reach brings the facet to the approach pose.
   plant_config.q0 = WamPressingPose();
   plant_config.q0[1] -= 0.04;

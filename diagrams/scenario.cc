@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "plant/materials.h"
+#include "plant/wam_multibody.h"
 #include "systems/analysis/integrator.h"
 #include "systems/sensors/biotac_sensor.h"
 
@@ -61,7 +62,7 @@ Scenario LoadScenario(const std::string& path) {
                                             path));
   static const std::set<std::string> known = {
       "material", "modulus_MPa", "object", "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
-      "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "integrator", "rtol",
+      "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "plant", "integrator", "rtol",
       "atol", "max_step", "trace_rate_hz", "pac_knot_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
       "align_imbalance", "align_max_wait_s", "force_ki", "force_window_s"};
   for (const auto& kv : root) {
@@ -89,6 +90,7 @@ Scenario LoadScenario(const std::string& path) {
     else if (key == "estimator_frame") s.estimator_frame = Read<std::string>(path, key, v, "B or P");
     else if (key == "estimator_pdc_fusion") s.estimator_pdc_fusion = Read<bool>(path, key, v, "true or false");
     else if (key == "dynamics_patches") s.dynamics_patches = Read<int>(path, key, v, "an integer");
+    else if (key == "plant") s.plant = Read<std::string>(path, key, v, "simbody or fast");
     else if (key == "integrator") s.integrator = Read<std::string>(path, key, v, "an integrator name");
     else if (key == "rtol") s.rtol = Read<double>(path, key, v, "a number");
     else if (key == "atol") s.atol = Read<double>(path, key, v, "a number");
@@ -156,6 +158,7 @@ void ValidateScenario(const Scenario& s) {
   require(s.estimator_frame == "B" || s.estimator_frame == "P", "estimator_frame",
           "must be B (the sensor frame) or P (the facet frame)");
   require(s.force_window_s >= 0.01 && s.force_window_s <= 30.0, "force_window_s", "must be in [0.01, 30] s");
+  ParseWamDynamics(s.plant, "field 'plant'");
   const auto& names = IntegratorNames();
   if (std::find(names.begin(), names.end(), s.integrator) == names.end()) {
     std::string list;

@@ -58,6 +58,9 @@ struct Scenario {
   int dynamics_patches = 200;
 
   // The simulation.
+  /// Who computes the arm's link dynamics (WamMultibodyOptions::dynamics): simbody (Simbody's realization, the
+  /// reference) | fast (the recursion compiled from the same Simbody model).
+  std::string plant = "simbody";
   std::string integrator = "arkode-erk";
   double rtol = 1e-5;
   double atol = 1e-7;

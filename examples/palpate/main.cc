@@ -23,7 +23,7 @@ namespace {
 // Options shared by press-like commands: they override the scenario file's values.
 struct PressOptions {
   std::string scenario_file;
-  std::string material, integrator, object;
+  std::string material, integrator, object, plant;
   std::vector<double> tilt, offset;
   double target_force = 0, rtol = 0, modulus = 0;
   long seed = -1;
@@ -46,6 +46,8 @@ void AddPressOptions(CLI::App* cmd, PressOptions* o, bool with_out = true) {
   cmd->add_option("--target-force", o->target_force, "target normal force (N)");
   cmd->add_option("--integrator", o->integrator, "cvode-bdf | cvode-adams | arkode-erk | arkode-dirk | euler | rk4");
   cmd->add_option("--rtol", o->rtol, "relative tolerance");
+  cmd->add_option("--plant", o->plant, "simbody | fast: who computes the arm's link dynamics")
+      ->check(CLI::IsMember({"simbody", "fast"}));
   cmd->add_option("--seed", o->seed, "sensor seed (resting values and noise)");
   if (with_out) cmd->add_option("--out", o->out, "output directory")->required();
 }
@@ -60,6 +62,7 @@ Scenario MakeScenario(const PressOptions& o) {
   if (o.offset.size() == 2) s.offset_mm[0] = o.offset[0], s.offset_mm[1] = o.offset[1];
   if (o.target_force > 0) s.target_force_N = o.target_force;
   if (!o.integrator.empty()) s.integrator = o.integrator;
+  if (!o.plant.empty()) s.plant = o.plant;
   if (o.rtol > 0) s.rtol = o.rtol;
   if (o.seed >= 0) s.seed = static_cast<std::uint64_t>(o.seed);
   ValidateScenario(s);

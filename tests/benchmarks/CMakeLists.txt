@@ -1,11 +1,22 @@
 # One Google Benchmark program per file: tests/benchmarks/<name>_benchmark.cc -> <name>_benchmark.
-# Each names the libraries it needs in a comment line "// deps: a b c" at its top.
+# Each names the libraries it needs in a comment line "// deps: a b c" at its top. A benchmark that needs MuJoCo
+# (deps: mujoco, the Debian package libmujoco-dev) is skipped where MuJoCo is not installed.
+find_library(PALPATE_MUJOCO_LIBRARY mujoco)
+find_path(PALPATE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 file(GLOB _bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
 foreach(_src ${_bench_srcs})
   get_filename_component(_name ${_src} NAME_WE)
   file(STRINGS ${_src} _deps_line REGEX "^// deps:" LIMIT_COUNT 1)
   string(REPLACE "// deps:" "" _deps "${_deps_line}")
   separate_arguments(_deps)
+  if("mujoco" IN_LIST _deps)
+    if(NOT PALPATE_MUJOCO_LIBRARY OR NOT PALPATE_MUJOCO_INCLUDE_DIR)
+      message(STATUS "${_name}: MuJoCo (libmujoco-dev) not found, not built")
+      continue()
+    endif()
+    list(REMOVE_ITEM _deps mujoco)
+    list(APPEND _deps ${PALPATE_MUJOCO_LIBRARY})
+  endif()
   add_executable(${_name} ${_src} ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cc)
   target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${_name} PRIVATE ${_deps} benchmark::benchmark)
