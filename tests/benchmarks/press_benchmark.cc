@@ -119,9 +119,9 @@ int Main(int argc, char** argv) {
   std::printf("press benchmark: integrator %s, rtol %g, %d sensor patches, %d dynamics patches; one thread; CPU = "
               "thread CPU time\n", base.integrator.c_str(), base.rtol, base.patches, base.dynamics_patches);
   for (const std::string& plant : plants) ParseWamDynamics(plant, "--plants");
-  std::printf("%-18s | %-34s | %-34s | %8s %8s %8s %8s | %7s\n", "", "free motion (reach, approach)",
+  std::printf("%-20s | %-34s | %-34s | %8s %8s %8s %8s | %7s\n", "", "free motion (reach, approach)",
               "in contact (press, hold)", "", "", "", "", "");
-  std::printf("%-18s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s %8s | %7s\n", "material", "sim s",
+  std::printf("%-20s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s %8s | %7s\n", "material", "sim s",
               "cpu s", "st/t", "rhs/t", "us/rhs", "sim s", "cpu s", "st/t", "rhs/t", "us/rhs", "rt(cpu)", "rt(wall)",
               "F_true N", "F_est N", "peak MB");
   for (const std::string& material : materials) for (const double knot_rate : knot_rates)
@@ -151,7 +151,7 @@ int Main(int argc, char** argv) {
     const PressSummary summary = Summarize(s, e.trace->rows(sim.context()));
     auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };
     auto per_tick = [&](const PhaseCost& c, long n) { return c.sim_s > 0 ? n / (c.sim_s * s.control_rate_hz) : 0.0; };
-    std::printf("%-18s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.3f %8.3f | "
+    std::printf("%-20s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.3f %8.3f | "
                 "%7.1f\n",
                 RowLabel(material, knot_rates.size() > 1, knot_rate, plants.size() > 1, plant).c_str(),
                 free_motion.sim_s, free_motion.cpu_s, per_tick(free_motion, free_motion.steps),
