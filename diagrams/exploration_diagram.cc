@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "diagrams/force_plate_calibration.h"
+#include "diagrams/object_spec.h"
 #include "plant/materials.h"
 #include "plant/plant_biotac_sensor.h"
 #include "systems/framework/diagram_builder.h"
@@ -58,23 +59,16 @@ std::shared_ptr<CompliantObject> MakeObject(const Scenario& s, const Eigen::Isom
     if (m.name == "aluminum") return std::make_shared<AluminumPlate>(X_WO, thickness);
     return std::make_shared<CompliantSlab>(m, X_WO, thickness);
   }
-  if (o.rfind("sphere:", 0) == 0) {
-    const double r = std::stod(o.substr(7)) * 1e-3;
-    Eigen::Isometry3d X = X_WO;  // the sphere's centre lies one radius below the surface point
+  // The whole text is parsed (a radius followed by anything else is refused, never read as the radius alone).
+  const ObjectSpec spec = ParseObjectSpec(o, "field 'object'");
+  const double r = spec.radius_mm * 1e-3;
+  if (spec.shape == ObjectSpec::Shape::kSphere || spec.shape == ObjectSpec::Shape::kCylinder) {
+    Eigen::Isometry3d X = X_WO;  // the centre (or axis) lies one radius below the surface point
     X.translation() -= X_WO.linear().col(2) * r;
-    return std::make_shared<CompliantSphere>(m, r, X);
-  }
-  if (o.rfind("cylinder:", 0) == 0) {
-    const double r = std::stod(o.substr(9)) * 1e-3;
-    Eigen::Isometry3d X = X_WO;
-    X.translation() -= X_WO.linear().col(2) * r;
+    if (spec.shape == ObjectSpec::Shape::kSphere) return std::make_shared<CompliantSphere>(m, r, X);
     return std::make_shared<CompliantCylinder>(m, r, X);
   }
-  // lump:R:D
-  const std::size_t second = o.find(':', 5);
-  const double r = std::stod(o.substr(5, second - 5)) * 1e-3;
-  const double d = std::stod(o.substr(second + 1)) * 1e-3;
-  return std::make_shared<SlabWithBuriedLump>(m, r, d, Eigen::Vector2d::Zero(), X_WO);
+  return std::make_shared<SlabWithBuriedLump>(m, r, spec.depth_mm * 1e-3, Eigen::Vector2d::Zero(), X_WO);
 }
 
 ExplorationControllerConfig MakeControllerConfig(const Scenario& s, const ExplorationGeometry& g) {

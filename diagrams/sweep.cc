@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -15,8 +17,10 @@
 #include <fmt/format.h>
 
 #include "diagrams/exploration_diagram.h"
+#include "diagrams/object_spec.h"
 #include "diagrams/press_samples.h"
 #include "plant/materials.h"
+#include "systems/common/text_parse.h"
 #include "systems/perception/press_features.h"
 
 namespace palpate {
@@ -97,6 +101,51 @@ std::string JsonText(const nlohmann::json& v) {
   return v.dump();
 }
 
+nlohmann::json SpecJsonOfRuns(const std::vector<SweepRun>& runs, int repeats);
+
+// The hash columns at the end of every results.csv row.
+const char* const kHashColumns[] = {"spec_hash", "trace_hash", "row_hash"};
+
+std::string Hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
+
+std::string FileText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot open '{}'", path.string()));
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string FileHash(const fs::path& path) { return Hex(Fnv1a64(FileText(path))); }
+
+// Every field of a resolved scenario except where it came from: two presses with equal JSON are the same press.
+nlohmann::json ScenarioJson(const Scenario& s) {
+  return {{"material", s.material}, {"modulus_MPa", s.modulus_MPa}, {"object", s.object},
+          {"thickness_mm", s.thickness_mm}, {"tilt_deg", {s.tilt_deg[0], s.tilt_deg[1]}},
+          {"offset_mm", {s.offset_mm[0], s.offset_mm[1]}}, {"surface_gap_mm", s.surface_gap_mm},
+          {"target_force_N", s.target_force_N}, {"force_rate_N_per_s", s.force_rate_N_per_s}, {"hold_s", s.hold_s},
+          {"duration_s", s.duration_s}, {"seed", s.seed}, {"patches", s.patches},
+          {"estimator_frame", s.estimator_frame}, {"estimator_pdc_fusion", s.estimator_pdc_fusion},
+          {"dynamics_patches", s.dynamics_patches}, {"integrator", s.integrator}, {"rtol", s.rtol},
+          {"atol", s.atol}, {"max_step", s.max_step}, {"trace_rate_hz", s.trace_rate_hz},
+          {"pac_knot_rate_hz", s.pac_knot_rate_hz}, {"control_rate_hz", s.control_rate_hz},
+          {"servo_step_deg", s.servo_step_deg}, {"servo_deadband_counts", s.servo_deadband_counts},
+          {"align_imbalance", s.align_imbalance}, {"align_max_wait_s", s.align_max_wait_s},
+          {"force_ki", s.force_ki}, {"force_window_s", s.force_window_s}};
+}
+
+// The hash of a row's cells before its row_hash (so an edited cell is seen).
+std::string RowHash(const std::vector<std::string>& row) {
+  return Hex(Fnv1a64(CsvLine(std::vector<std::string>(row.begin(), row.end() - 1))));
+}
+
+// Fills the hash columns of a row whose other cells are set.
+void FinishRow(std::vector<std::string>& row, const SweepRun& run, const std::string& trace_hash) {
+  row.resize(SweepColumns().size());
+  const std::size_t n = row.size();
+  row[n - 3] = run.spec_hash;
+  row[n - 2] = trace_hash;
+  row[n - 1] = RowHash(row);
+}
+
 std::vector<std::string> InputFields(const SweepRun& run, const std::string& status) {
   const Scenario& s = run.scenario;
   const double modulus = s.modulus_MPa > 0 ? s.modulus_MPa : ScenarioMaterial(s).youngs_modulus * 1e-6;
@@ -113,7 +162,39 @@ std::string FormatDuration(double s) {
   return fmt::format("{}s", t);
 }
 
-bool RunDone(const fs::path& dir) { return fs::exists(dir / "summary.json"); }
+// The folder of one run: its id must be one safe path component, and the folder must lie under DIR/runs (also
+// after symbolic links are followed) before anything is written into it or deleted.
+fs::path RunDir(const fs::path& dir, const SweepRun& run) {
+  if (!IsSafePathComponent(run.id))
+    throw std::invalid_argument(fmt::format("run id '{}' is not a safe folder name", run.id));
+  const fs::path runs = fs::weakly_canonical(dir / "runs");
+  const fs::path d = fs::weakly_canonical(runs / run.id);
+  if (d.parent_path() != runs)
+    throw std::invalid_argument(fmt::format("the folder of run '{}' ({}) does not lie under {}", run.id, d.string(),
+                                            runs.string()));
+  return d;
+}
+
+// run.json of a finished press: the spec it was run for and the hashes of the files it wrote.
+struct RunRecord {
+  std::string spec_hash, trace_hash, summary_hash;
+};
+
+// The run's run.json; false if there is none. Throws std::runtime_error (naming the file) if it cannot be read.
+bool ReadRunRecord(const fs::path& run_dir, RunRecord* r) {
+  const fs::path path = run_dir / "run.json";
+  if (!fs::exists(path)) return false;
+  const nlohmann::json j = ReadJsonFile(path);
+  try {
+    r->spec_hash = j.at("spec_hash").get<std::string>();
+    r->trace_hash = j.at("trace_hash").get<std::string>();
+    r->summary_hash = j.at("summary_hash").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: fields spec_hash, trace_hash, summary_hash expected ({})",
+                                         path.string(), e.what()));
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -220,9 +301,12 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
                                              : M{base.material, base.material, 0.0});
   std::vector<std::string> objects = spec.objects.empty() ? std::vector<std::string>{base.object} : spec.objects;
   for (const auto& o : objects) {
+    // Strictly (the object's text becomes part of each run's folder name).
+    const std::string option = spec.objects.empty() ? "--scenario: field 'object'" : "--objects";
+    ParseObjectSpec(o, option);
     Scenario s = base;
     s.object = o;
-    Check(s, "--objects", o);
+    Check(s, option, o);
   }
   auto tilts = spec.tilts_deg.empty() ? std::vector<std::array<double, 2>>{{base.tilt_deg[0], base.tilt_deg[1]}}
                                       : spec.tilts_deg;
@@ -267,12 +351,26 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
             s.seed = run.seed;
             run.id = fmt::format("{}.{}.t{}_{}.o{}_{}.r{}", m.modulus > 0 ? "E" + Num(m.modulus) + "MPa" : m.name,
                                  ObjectIdPart(o), Num(t[0]), Num(t[1]), Num(x[0]), Num(x[1]), r);
+            if (!IsSafePathComponent(run.id))
+              throw std::invalid_argument(fmt::format("run id '{}' (from its material, object, tilt and offset) is "
+                                                      "not a safe folder name",
+                                                      run.id));
             if (!ids.insert(run.id).second)
               throw std::invalid_argument(fmt::format("the sweep has run '{}' twice: is a value listed twice in "
                                                       "--materials/--moduli/--objects/--tilts/--offsets?",
                                                       run.id));
             runs.push_back(std::move(run));
           }
+  // Each run's spec hash: the sweep's settings and the run's resolved scenario. A run folder or results row with
+  // another hash belongs to another press, whatever its id says.
+  const nlohmann::json sweep = SpecJsonOfRuns(runs, spec.repeats);
+  for (SweepRun& run : runs) {
+    const nlohmann::json j = {{"sweep", sweep},
+                              {"run", {{"index", run.index}, {"id", run.id}, {"material", run.material},
+                                       {"repeat", run.repeat}, {"canonical", run.canonical}}},
+                              {"scenario", ScenarioJson(run.scenario)}};
+    run.spec_hash = Hex(Fnv1a64(j.dump()));
+  }
   return runs;
 }
 
@@ -286,10 +384,13 @@ std::vector<SweepRun> ShardRuns(const std::vector<SweepRun>& runs, SweepShard sh
   return out;
 }
 
-nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
+nlohmann::json SweepSpecToJson(const SweepSpec& spec) { return SpecJsonOfRuns(ExpandSweep(spec), spec.repeats); }
+
+namespace {
+
+nlohmann::json SpecJsonOfRuns(const std::vector<SweepRun>& runs, int repeats) {
   // The axes as expanded (defaults filled in, so "--tilts 0:0" and no --tilts are the same sweep) and the base
   // scenario's other fields, so that a resumed sweep with, say, another hold time is refused.
-  const std::vector<SweepRun> runs = ExpandSweep(spec);
   const Scenario& b = runs.front().scenario;
   auto unique = [&](auto value) {
     nlohmann::json out = nlohmann::json::array();
@@ -306,7 +407,7 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
       unique([](const SweepRun& r) { return std::vector<double>{r.scenario.tilt_deg[0], r.scenario.tilt_deg[1]}; });
   j["offsets_mm"] =
       unique([](const SweepRun& r) { return std::vector<double>{r.scenario.offset_mm[0], r.scenario.offset_mm[1]}; });
-  j["repeats"] = spec.repeats;
+  j["repeats"] = repeats;
   j["runs"] = runs.size();
   j["scenario"] = {{"target_force_N", b.target_force_N}, {"force_rate_N_per_s", b.force_rate_N_per_s},
                    {"hold_s", b.hold_s}, {"duration_s", b.duration_s}, {"thickness_mm", b.thickness_mm},
@@ -322,18 +423,22 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
   return j;
 }
 
+}  // namespace
+
 const std::vector<std::string>& SweepColumns() {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> c(std::begin(kInputColumns), std::end(kInputColumns));
     for (const auto& s : kSummaryColumns) c.push_back(s.name);
     for (const auto& f : PressFeatures::Names()) c.push_back(f);
+    for (const char* h : kHashColumns) c.push_back(h);
     return c;
   }();
   return columns;
 }
 
 const std::vector<std::string>& SweepWallClockColumns() {
-  static const std::vector<std::string> columns = {"sim_wall_s", "sim_realtime_factor"};
+  // row_hash too: it hashes the row's cells, the wall-clock ones included.
+  static const std::vector<std::string> columns = {"sim_wall_s", "sim_realtime_factor", "row_hash"};
   return columns;
 }
 
@@ -346,9 +451,11 @@ std::vector<std::string> SweepResultRow(const SweepRun& run, const std::string& 
       throw std::runtime_error(fmt::format("{}/summary.json: field '{}' missing", run_dir, c.pointer + 1));
     row.push_back(JsonText(j.at(ptr)));
   }
-  const std::vector<TraceRow> rows = ReadTraceCsv((fs::path(run_dir) / "trace.csv").string());
+  const fs::path trace = fs::path(run_dir) / "trace.csv";
+  const std::vector<TraceRow> rows = ReadTraceCsv(trace.string());
   const PressFeatures f = ComputePressFeatures(ToPressSamples(rows), run.scenario.target_force_N);
   for (double v : f.Values()) row.push_back(Num(v));
+  FinishRow(row, run, FileHash(trace));
   return row;
 }
 
@@ -362,6 +469,7 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
   // sweep.json: a directory holds one sweep (one shard of it).
   nlohmann::json meta = {{"spec", SweepSpecToJson(spec)},
                          {"shard", fmt::format("{}/{}", options.shard.k, options.shard.K)}};
+  meta["spec_hash"] = Hex(Fnv1a64(meta["spec"].dump()));
   if (fs::exists(dir / "sweep.json")) {
     const nlohmann::json old = ReadJsonFile(dir / "sweep.json");
     // Name what differs: the shard, an axis or a scenario field.
@@ -378,11 +486,49 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
       throw std::invalid_argument(fmt::format("{}/sweep.json holds another sweep ({}): resume with the same options "
                                               "or use a new --out",
                                               out_dir, Join(diffs, "; ")));
-  } else {
-    WriteFileAtomically(dir / "sweep.json", meta.dump(2) + "\n");
   }
 
-  // Rows already written, kept if their run is still done; failed rows are dropped (the run is retried).
+  // The run folders already there. One that records another spec (sweep.json deleted or replaced, then the sweep
+  // started with other options) is refused before anything is written or deleted: its press is not this run's.
+  // A finished press whose trace or summary changed since is run again; a row is only ever built from the press
+  // of its own spec.
+  std::map<std::string, RunRecord> done;  // by run id: presses of this spec whose files are as they were written
+  {
+    std::vector<std::string> foreign;
+    for (const SweepRun& run : runs) {
+      const fs::path run_dir = RunDir(dir, run);
+      RunRecord rec;
+      try {
+        if (!ReadRunRecord(run_dir, &rec)) continue;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "sweep: %s: %s: running it again\n", run.id.c_str(), e.what());
+        continue;
+      }
+      if (rec.spec_hash != run.spec_hash) {
+        foreign.push_back(fmt::format("{}/run.json (spec_hash {}, this run's {})", run_dir.string(), rec.spec_hash,
+                                      run.spec_hash));
+        continue;
+      }
+      try {
+        if (FileHash(run_dir / "trace.csv") != rec.trace_hash || FileHash(run_dir / "summary.json") != rec.summary_hash)
+          throw std::runtime_error("its trace.csv or summary.json changed after the press");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "sweep: %s: %s: running it again\n", run.id.c_str(), e.what());
+        continue;
+      }
+      done.emplace(run.id, rec);
+    }
+    if (!foreign.empty())
+      throw std::invalid_argument(fmt::format("{} holds {} press{} of another spec (other options or scenario), e.g. "
+                                              "{}: resume with the options it was run with or use a new --out",
+                                              out_dir, foreign.size(), foreign.size() == 1 ? "" : "es",
+                                              foreign.front()));
+  }
+  if (!fs::exists(dir / "sweep.json")) WriteFileAtomically(dir / "sweep.json", meta.dump(2) + "\n");
+
+  // Rows already written are kept only if they are the row of this spec's press as it is on disk (run index,
+  // spec hash, trace hash and the row's own hash of its cells all match); any other row of a finished press is
+  // rebuilt from its folder. Failed rows are dropped (the run is retried).
   const std::string header = CsvLine(SweepColumns());
   std::map<std::string, std::vector<std::string>> kept;  // by run id
   if (fs::exists(dir / "results.csv")) {
@@ -393,20 +539,28 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
                                               out_dir));
     const int id_col = old.Column("run_id"), status_col = old.Column("status");
     for (const auto& r : old.rows)
-      if (r[status_col] == "ok" && RunDone(dir / "runs" / r[id_col])) kept.emplace(r[id_col], r);
+      if (r[status_col] == "ok" && done.count(r[id_col])) kept.emplace(r[id_col], r);
   }
   SweepReport report;
   report.total = static_cast<int>(runs.size());
   std::map<int, std::vector<std::string>> rows;  // by run index
   std::vector<const SweepRun*> todo;
+  const std::size_t n_columns = SweepColumns().size();
   for (const SweepRun& run : runs) {
-    const fs::path run_dir = dir / "runs" / run.id;
-    if (RunDone(run_dir)) {
+    const auto rec = done.find(run.id);
+    if (rec != done.end()) {
+      const fs::path run_dir = RunDir(dir, run);
       const auto it = kept.find(run.id);
-      if (it != kept.end() && it->second[0] == std::to_string(run.index)) {
-        rows[run.index] = it->second;
-        ++report.skipped;
-        continue;
+      if (it != kept.end()) {
+        const std::vector<std::string>& r = it->second;
+        if (r[0] == std::to_string(run.index) && r[n_columns - 3] == run.spec_hash &&
+            r[n_columns - 2] == rec->second.trace_hash && r[n_columns - 1] == RowHash(r)) {
+          rows[run.index] = r;
+          ++report.skipped;
+          continue;
+        }
+        std::fprintf(stderr, "sweep: %s: its results.csv row does not match its press (edited?): rebuilt from %s\n",
+                     run.id.c_str(), run_dir.c_str());
       }
       try {
         rows[run.index] = SweepResultRow(run, run_dir.string());
@@ -414,7 +568,6 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
         ++report.rebuilt;
         continue;
       } catch (const std::exception& e) {
-        // A summary cut short by a crash: run the press again.
         std::fprintf(stderr, "sweep: %s cannot be read back (%s): running it again\n", run.id.c_str(), e.what());
       }
     }
@@ -447,21 +600,27 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(todo.size()); i = next++) {
       const SweepRun& run = *todo[i];
-      const fs::path run_dir = dir / "runs" / run.id;
       const auto start = std::chrono::steady_clock::now();
       std::vector<std::string> row;
       std::string error;
+      fs::path run_dir;
       try {
+        run_dir = RunDir(dir, run);
         fs::remove_all(run_dir);  // a press cut short by a crash or a failure leaves a partial trace
         press(run.scenario, run_dir.string());
         row = SweepResultRow(run, run_dir.string());
+        // Last: the record that the folder holds this spec's finished press, with the hashes of what it wrote.
+        const nlohmann::json rec = {{"run_id", run.id}, {"run_index", run.index}, {"spec_hash", run.spec_hash},
+                                    {"trace_hash", row[n_columns - 2]},
+                                    {"summary_hash", FileHash(run_dir / "summary.json")}};
+        WriteFileAtomically(run_dir / "run.json", rec.dump(2) + "\n");
       } catch (const std::exception& e) {
         error = e.what();
         std::replace(error.begin(), error.end(), '\n', ' ');  // one line per failure in failures.csv
         row = InputFields(run, "failed");
-        row.resize(SweepColumns().size());
+        FinishRow(row, run, "");
         std::error_code ignored;
-        fs::remove(run_dir / "summary.json", ignored);  // so that a resume retries it
+        if (!run_dir.empty()) fs::remove(run_dir / "run.json", ignored);  // so that a resume retries it
       }
       const double press_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::lock_guard<std::mutex> lock(mutex);

@@ -2,14 +2,22 @@
 // A sweep of simulated presses (issue 9): the cartesian product of materials, poses, objects and repeats, run in
 // parallel, resumably and shardably, into one results table.
 //
-//   DIR/sweep.json            the spec (a resumed or merged sweep must match it)
-//   DIR/runs/<id>/trace.csv   per press (RunPress), summary.json
-//   DIR/results.csv           one row per finished press: inputs, seed, summary fields, PressFeatures columns;
-//                             appended as presses finish, rewritten in run order when the sweep ends
+//   DIR/sweep.json            the spec and its hash (spec_hash); a resumed or merged sweep must match it
+//   DIR/runs/<id>/trace.csv   per press (RunPress), summary.json, and run.json written last: the run's spec hash
+//                             and the hashes of its trace.csv and summary.json
+//   DIR/results.csv           one row per finished press: inputs, seed, summary fields, PressFeatures columns,
+//                             then spec_hash, trace_hash (of the trace the row was computed from) and row_hash (of
+//                             the row's other cells); appended as presses finish, rewritten in run order at the end
 //   DIR/failures.csv          run_index,run_id,error of the presses that threw
 //
 // Each run's id and seed are functions of its inputs only (not of its position in the list, the shard or the
 // machine), so a run is the same press wherever it runs and a shard's rows equal the unsharded sweep's.
+//
+// Resume: a run folder whose run.json records another spec hash is refused (nothing is written or deleted); a
+// finished press whose files changed since is run again; a results row is kept only if its run index and hashes
+// match its press, else it is rebuilt from the run's folder. So a killed, resumed or edited sweep never reports a
+// row of another spec. Run folder names come from values (material, object, tilt, offset): each must be one safe
+// path component (IsSafePathComponent) and the folder must lie under DIR/runs.
 
 #include <array>
 #include <cstdint>
@@ -46,6 +54,9 @@ struct SweepRun {
   int repeat = 0;
   std::uint64_t seed = 0;
   Scenario scenario;        ///< base with this run's inputs and seed
+  /// Hex FNV-1a of the sweep's settings (SweepSpecToJson) and this run's resolved scenario and inputs: results rows
+  /// and run folders carry it, so a resume never takes another spec's press for this run.
+  std::string spec_hash;
 };
 
 /// Shard k of K (1-based): the runs with index % K == k - 1. {1, 1}: all runs.
@@ -97,7 +108,8 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
 
 /// The columns of results.csv, in order.
 const std::vector<std::string>& SweepColumns();
-/// Columns that depend on the machine's speed (left out when two sweeps' rows are compared).
+/// Columns that depend on the machine's speed, and row_hash, which hashes them (left out when two sweeps' rows are
+/// compared).
 const std::vector<std::string>& SweepWallClockColumns();
 
 /// The results.csv row of a finished run, from run_dir/summary.json and run_dir/trace.csv only (the features are

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include <fmt/format.h>
@@ -275,6 +276,138 @@ TEST(SweepTest, ResumeSkipsDoneRunsAndRebuildsLostRows) {
   const std::string e = ErrorOf([&] { RunSweep(spec, dir, o); });
   EXPECT_NE(e.find("another sweep"), std::string::npos) << e;
   EXPECT_NE(e.find("/spec/repeats: 1 then, 2 now"), std::string::npos) << e;
+}
+
+// Reads a whole file.
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+SweepOptions CountingOptions(std::atomic<int>* calls) {
+  SweepOptions o;
+  o.jobs = 2;
+  o.progress = false;
+  o.press = [calls](const Scenario& s, const std::string& d) {
+    ++*calls;
+    SyntheticPress(s, d);
+  };
+  return o;
+}
+
+TEST(SweepTest, AResumeWithoutSweepJsonNeverRelabelsAnotherSpecsPresses) {
+  // sweep.json deleted, then the sweep started with --target-force 5: the 10 N presses in runs/ are not its
+  // presses (their ids are the same: the target force is not part of a run's id).
+  const std::string dir = Dir("relabel");
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;
+  std::atomic<int> calls{0};
+  const SweepOptions o = CountingOptions(&calls);
+  RunSweep(spec, dir, o);
+  const std::string results = Slurp(fs::path(dir) / "results.csv");
+  fs::remove(fs::path(dir) / "sweep.json");
+  spec.target_force_N = 5;
+  const std::string e = ErrorOf([&] { RunSweep(spec, dir, o); });
+  EXPECT_NE(e.find("of another spec"), std::string::npos) << e;
+  EXPECT_NE(e.find("run.json"), std::string::npos) << e;
+  EXPECT_EQ(calls.load(), 12);                                // nothing run or deleted
+  EXPECT_EQ(Slurp(fs::path(dir) / "results.csv"), results);  // no row labelled 5 N
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "sweep.json"));
+  // Only rows of 10 N presses, ever.
+  const SweepTable t = ReadSweepTable(dir + "/results.csv");
+  for (const auto& row : t.rows) EXPECT_EQ(row[t.Column("target_force_N")], "10");
+  // With the options it was run with, it resumes (sweep.json written again, nothing re-run).
+  spec.target_force_N = 10;
+  const SweepReport r = RunSweep(spec, dir, o);
+  EXPECT_EQ(r.skipped, 12);
+  EXPECT_EQ(calls.load(), 12);
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "sweep.json"));
+}
+
+TEST(SweepTest, TamperedCellsAndTracesAreRebuiltFromTheirPressNeverKept) {
+  const std::string dir = Dir("tampered");
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;
+  std::atomic<int> calls{0};
+  const SweepOptions o = CountingOptions(&calls);
+  RunSweep(spec, dir, o);
+  const SweepTable first = ReadSweepTable(dir + "/results.csv");
+  const int force = first.Column("hold_normal_force_true_N"), ind = first.Column("feat_indentation_per_N_mm");
+  ASSERT_GE(force, 0);
+  ASSERT_GE(ind, 0);
+
+  // Cells of rows 2 and 6 edited in results.csv: the rows are rebuilt from their presses' files.
+  {
+    SweepTable t = first;
+    t.rows[2][force] = "99";
+    t.rows[6][ind] = "0.5";
+    std::string text = CsvLine(t.header);
+    for (const auto& r : t.rows) text += CsvLine(r);
+    std::ofstream(dir + "/results.csv") << text;
+  }
+  SweepReport r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 12);
+  EXPECT_EQ(r.rebuilt, 2);
+  EXPECT_EQ(ReadSweepTable(dir + "/results.csv").rows, first.rows);
+
+  // A trace edited after its press (one column moved): the press is run again, its row is the fresh press's.
+  const SweepRun run7 = ExpandSweep(spec)[7];
+  const fs::path trace = fs::path(dir) / "runs" / run7.id / "trace.csv";
+  {
+    std::ifstream in(trace);
+    std::string line, text;
+    while (std::getline(in, line)) {
+      const std::size_t last = line.rfind(',');
+      text += line.substr(last + 1) + "," + line.substr(0, last) + "\n";  // q7 moved to the front
+    }
+    in.close();
+    std::ofstream(trace) << text;
+  }
+  r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 13);
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(Comparable(ReadSweepTable(dir + "/results.csv")), Comparable(first));
+
+  // A press killed after its summary but before its run.json: run again.
+  fs::remove(fs::path(dir) / "runs" / ExpandSweep(spec)[3].id / "run.json");
+  r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 14);
+  EXPECT_EQ(Comparable(ReadSweepTable(dir + "/results.csv")), Comparable(first));
+
+  // A run.json that records another spec: refused.
+  const fs::path rec = fs::path(dir) / "runs" / ExpandSweep(spec)[1].id / "run.json";
+  std::string text = Slurp(rec);
+  const std::size_t at = text.find("\"spec_hash\": \"") + 14;
+  text[at] = text[at] == '0' ? '1' : '0';
+  std::ofstream(rec) << text;
+  EXPECT_NE(ErrorOf([&] { RunSweep(spec, dir, o); }).find("of another spec"), std::string::npos);
+  EXPECT_EQ(calls.load(), 14);
+}
+
+TEST(SweepTest, ObjectsAreParsedStrictlyAndNoRunFolderLeavesOut) {
+  SweepSpec spec;
+  spec.materials = {"aluminum"};
+  for (const std::string bad : {"sphere:20/../../../victim", "sphere:20abc", "sphere:20:30", "cylinder:", "slab:3",
+                                "lump:3", "sphere:inf", "sphere:0x10", "box:20"}) {
+    spec.objects = {bad};
+    const std::string e = ErrorOf([&] { ExpandSweep(spec); });
+    EXPECT_NE(e.find("--objects: '" + bad + "' is not slab | sphere:R"), std::string::npos) << bad << ": " << e;
+  }
+  // Nothing is written or deleted outside --out.
+  const std::string root = Dir("traversal");
+  const fs::path victim = fs::path(root) / "victim";
+  fs::create_directories(victim);
+  std::ofstream(victim / "keep.txt") << "precious\n";
+  spec.objects = {"sphere:20/../../../victim"};
+  SweepOptions o;
+  o.progress = false;
+  o.press = SyntheticPress;
+  EXPECT_NE(ErrorOf([&] { RunSweep(spec, root + "/a/b/out", o); }).find("--objects"), std::string::npos);
+  EXPECT_TRUE(fs::exists(victim / "keep.txt"));
+  EXPECT_FALSE(fs::exists(fs::path(root) / "a"));
+  // Accepted: the whole text is the object.
+  spec.objects = {"sphere:20", "cylinder:12.5", "slab"};
+  EXPECT_EQ(ExpandSweep(spec).size(), 3u);
 }
 
 TEST(SweepTest, AFailedPressIsRecordedAndRetriedOnResume) {
