@@ -442,6 +442,8 @@ const std::vector<std::string>& SweepWallClockColumns() {
   return columns;
 }
 
+std::string SweepRowHash(const std::vector<std::string>& row) { return row.empty() ? "" : RowHash(row); }
+
 std::vector<std::string> SweepResultRow(const SweepRun& run, const std::string& run_dir) {
   const nlohmann::json j = ReadJsonFile(fs::path(run_dir) / "summary.json");
   std::vector<std::string> row = InputFields(run, "ok");

@@ -112,6 +112,9 @@ const std::vector<std::string>& SweepColumns();
 /// compared).
 const std::vector<std::string>& SweepWallClockColumns();
 
+/// The row_hash a results.csv row must carry in its last cell: the hash of its other cells.
+std::string SweepRowHash(const std::vector<std::string>& row);
+
 /// The results.csv row of a finished run, from run_dir/summary.json and run_dir/trace.csv only (the features are
 /// computed from the trace as written, so a rebuilt row equals the one written when the press finished).
 std::vector<std::string> SweepResultRow(const SweepRun& run, const std::string& run_dir);

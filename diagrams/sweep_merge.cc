@@ -3,14 +3,31 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "diagrams/sweep.h"
+#include "systems/common/text_parse.h"
 
 namespace palpate {
 namespace fs = std::filesystem;
+namespace {
+
+// A field of a shard's sweep.json; a missing field or one of another type is an error naming the file and field.
+template <typename T>
+T MetaField(const nlohmann::json& meta, const std::string& pointer, const fs::path& file) {
+  try {
+    return meta.at(nlohmann::json::json_pointer(pointer)).get<T>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("sweep-merge: {}: field '{}' is missing or not {} ({})", file.string(),
+                                            pointer.substr(1), std::is_same_v<T, std::string> ? "a string" : "a number",
+                                            e.what()));
+  }
+}
+
+}  // namespace
 
 int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw std::invalid_argument("sweep-merge: no shard directories given");
@@ -29,8 +46,18 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
                                               d));
     if (fs::exists(out_dir) && fs::equivalent(p, out_dir))
       throw std::invalid_argument(fmt::format("sweep-merge: --out {} is one of the shard directories", out_dir));
-    const nlohmann::json meta = ReadJsonFile(p / "sweep.json");
-    const SweepShard shard = ParseSweepShard(meta.at("shard").get<std::string>());
+    const fs::path meta_file = p / "sweep.json";
+    const nlohmann::json meta = ReadJsonFile(meta_file);
+    SweepShard shard;
+    try {
+      shard = ParseSweepShard(MetaField<std::string>(meta, "/shard", meta_file));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("sweep-merge: {}: field 'shard': {}", meta_file.string(), e.what()));
+    }
+    const int runs = MetaField<int>(meta, "/spec/runs", meta_file);
+    if (runs < 1)
+      throw std::invalid_argument(fmt::format("sweep-merge: {}: field 'spec/runs': {} must be >= 1", meta_file.string(),
+                                              runs));
     if (spec.is_null()) {
       spec = meta.at("spec");
       K = shard.K;
@@ -41,22 +68,39 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     }
     if (!shards_seen.insert(shard.k).second)
       throw std::invalid_argument(fmt::format("sweep-merge: shard {}/{} is given twice ({})", shard.k, K, d));
-    const SweepTable t = ReadSweepTable((p / "results.csv").string());
+    const std::string results = (p / "results.csv").string();
+    const SweepTable t = ReadSweepTable(results);
     if (t.header != SweepColumns())
       throw std::invalid_argument(fmt::format("sweep-merge: {}/results.csv has other columns", d));
-    for (const auto& r : t.rows) {
-      const int index = std::stoi(r[0]);
+    // A run index of this sweep and of this shard (index % K == k - 1), as a whole number.
+    auto run_index = [&](const std::string& text, const std::string& file, int line) {
+      const std::string where = fmt::format("sweep-merge: {}:{}: field 'run_index'", file, line);
+      const int index = static_cast<int>(ParseInteger(text, where, 0, runs - 1));
+      if (index % K != shard.k - 1)
+        throw std::invalid_argument(fmt::format("{}: run {} is not in shard {}/{} (its runs have index % {} == {})",
+                                                where, index, shard.k, K, K, shard.k - 1));
+      return index;
+    };
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const auto& r = t.rows[i];
+      const int index = run_index(r[0], results, t.lines[i]);
+      if (r.back() != SweepRowHash(r))
+        throw std::invalid_argument(fmt::format("sweep-merge: {}:{}: field 'row_hash': the row of run {} was changed "
+                                                "after it was written (resume the shard's sweep to rebuild it)",
+                                                results, t.lines[i], index));
       if (!rows.emplace(index, r).second)
         throw std::invalid_argument(fmt::format("sweep-merge: run {} ({}) is in both {} and {}", index, r[1],
                                                 from[index], d));
       from[index] = d;
     }
     if (fs::exists(p / "failures.csv")) {
-      const SweepTable f = ReadSweepTable((p / "failures.csv").string());
-      for (const auto& r : f.rows) failure_rows.emplace_back(std::stoi(r[0]), CsvLine(r));
+      const std::string failures_file = (p / "failures.csv").string();
+      const SweepTable f = ReadSweepTable(failures_file);
+      for (std::size_t i = 0; i < f.rows.size(); ++i)
+        failure_rows.emplace_back(run_index(f.rows[i][0], failures_file, f.lines[i]), CsvLine(f.rows[i]));
     }
   }
-  const int total = spec.at("runs").get<int>();
+  const int total = spec.at("runs").get<int>();  // checked above
   if (static_cast<int>(shards_seen.size()) == K && static_cast<int>(rows.size()) != total) {
     std::vector<int> missing;
     for (int i = 0; i < total && missing.size() < 5; ++i)

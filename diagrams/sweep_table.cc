@@ -85,12 +85,13 @@ SweepTable ReadSweepTable(const std::string& csv_path) {
   SweepTable t;
   std::string line;
   if (std::getline(in, line)) t.header = ParseCsvLine(line);
-  while (std::getline(in, line)) {
+  for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
     auto row = ParseCsvLine(line);
     // A row cut short by a crash mid-write is dropped (its run is rebuilt from its directory).
     if (row.size() != t.header.size()) continue;
     t.rows.push_back(std::move(row));
+    t.lines.push_back(n);
   }
   return t;
 }

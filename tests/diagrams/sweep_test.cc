@@ -471,6 +471,58 @@ TEST(SweepTest, MergedShardsEqualTheUnshardedSweep) {
   EXPECT_EQ(MergeSweepResults({shards[0], shards[2]}, Dir("m5")), 16);  // a partial merge of finished shards
 }
 
+TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;  // 12 runs
+  SweepOptions o;
+  o.progress = false;
+  o.press = SyntheticPress;
+  o.shard = {1, 2};
+  const std::string shard = Dir("merge_bad");
+  RunSweep(spec, shard, o);
+  const fs::path results = fs::path(shard) / "results.csv";
+  const std::string good = Slurp(results);
+  // Replaces the first row's run_index cell and writes the file.
+  auto with_index = [&](const std::string& index) {
+    const std::size_t row = good.find('\n') + 1;
+    std::ofstream(results) << good.substr(0, row) + index + good.substr(good.find(',', row));
+  };
+  const std::string where = results.string() + ":2: field 'run_index'";
+  for (const auto& [index, says] : std::vector<std::pair<std::string, std::string>>{
+           {"12", "12 is out of range (allowed: a whole number in [0, 11])"},
+           {"-4", "-4 is out of range"},
+           {"7", "run 7 is not in shard 1/2"},
+           {"x7", "'x7' is not a whole number"},
+           {"99999999999", "is out of range"}}) {
+    with_index(index);
+    const std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+    EXPECT_NE(e.find(where), std::string::npos) << index << ": " << e;
+    EXPECT_NE(e.find(says), std::string::npos) << index << ": " << e;
+  }
+  // An edited cell is seen by the row's hash.
+  std::string edited = good;
+  edited.replace(edited.find(",ok,"), 4, ",ok ,");
+  std::ofstream(results) << edited;
+  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); })
+                .find(results.string() + ":2: field 'row_hash'"),
+            std::string::npos);
+  std::ofstream(results) << good;
+  EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out")), 6);
+  // sweep.json without its shard, or with runs of another type.
+  const fs::path meta = fs::path(shard) / "sweep.json";
+  const std::string meta_text = Slurp(meta);
+  nlohmann::json j = nlohmann::json::parse(meta_text);
+  j.erase("shard");
+  std::ofstream(meta) << j.dump();
+  std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+  EXPECT_NE(e.find(meta.string() + ": field 'shard' is missing"), std::string::npos) << e;
+  j = nlohmann::json::parse(meta_text);
+  j["spec"]["runs"] = "twelve";
+  std::ofstream(meta) << j.dump();
+  e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+  EXPECT_NE(e.find(meta.string() + ": field 'spec/runs' is missing or not a number"), std::string::npos) << e;
+}
+
 // Three short real presses: run 0 and 1 of a two-run sweep (a slab and a sphere, run in parallel), then shard 2/2
 // presses run 1 again in a fresh directory and shard 1/2 only rebuilds run 0 from a copied run directory. The merge
 // equals the unsharded table: RunPress is deterministic given the run's seed, the object reaches the press, and
