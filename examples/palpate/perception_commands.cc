@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "examples/palpate/commands.h"
+#include "systems/common/text_parse.h"
 #include "systems/perception/compliance_classifier.h"
 #include "systems/perception/compliance_evaluation.h"
 #include "systems/perception/feature_table.h"
@@ -133,8 +134,19 @@ void RegisterPerceptionCommands(CLI::App& app, CommandRegistry* registry) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", classify.out, "where classify.json, classify.png and classifier.json go (default: the "
                                          "test directory)");
+  // Read whole and strictly: "nan", "inf", "-1" and "0.3x" are refused (exit 2), never used.
   cmd->add_option("--ridge", classify.model.ridge, "ridge term of the log-modulus regression (standardized units, "
-                                                   "per row)");
+                                                   "per row), a number >= 0 (default 0.3)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              ParseDouble(text, "", ValueRange::NonNegative());
+              return std::string();
+            } catch (const ParseError& e) {
+              return std::string(e.what()).substr(2);  // CLI11 puts the option's name before it
+            }
+          },
+          "NUMBER >= 0"));
   cmd->add_option("--label", classify.label,
                   "what the classes are: material (default), or shape, the object's kind (slab, sphere, cylinder, "
                   "lump), to see whether the features tell curvature apart from compliance")

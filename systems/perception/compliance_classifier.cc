@@ -54,12 +54,28 @@ ComplianceClassifier ComplianceClassifier::Train(const std::vector<std::string>&
       throw std::invalid_argument(
           fmt::format("ComplianceClassifier: row {} has {} values, expected {} (the columns)", i, rows[i].size(), m));
     }
-    if (!(modulus_MPa[i] > 0)) {
+    if (!(modulus_MPa[i] > 0) || !std::isfinite(modulus_MPa[i])) {
       throw std::invalid_argument(
-          fmt::format("ComplianceClassifier: row {} ({}): modulus {} MPa must be positive", i, labels[i],
-                      modulus_MPa[i]));
+          fmt::format("ComplianceClassifier: row {} ({}): modulus {} MPa must be a positive finite number", i,
+                      labels[i], modulus_MPa[i]));
     }
+    for (int j = 0; j < m; ++j)
+      if (std::isinf(rows[i][j]))
+        throw std::invalid_argument(fmt::format("ComplianceClassifier: row {} ({}): feature '{}' is {} (a feature is "
+                                                "a finite number, or NaN where it is missing)",
+                                                i, labels[i], columns[j], rows[i][j]));
   }
+  if (!(options.ridge >= 0) || !std::isfinite(options.ridge))
+    throw std::invalid_argument(fmt::format("ComplianceClassifier: ridge {} must be a finite number >= 0", options.ridge));
+  // Some feature must have been measured: with every value missing the model would predict the mean modulus and
+  // the first class for every press.
+  bool any = false;
+  for (int i = 0; i < n && !any; ++i)
+    for (int j = 0; j < m && !any; ++j) any = std::isfinite(rows[i][j]);
+  if (!any)
+    throw std::invalid_argument(fmt::format("ComplianceClassifier: every feature of the {} training rows is missing "
+                                            "(empty or nan): nothing to train on",
+                                            n));
   ComplianceClassifier c;
   c.columns_ = columns;
   const std::set<std::string> distinct(labels.begin(), labels.end());

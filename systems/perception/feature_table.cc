@@ -1,5 +1,6 @@
 #include "systems/perception/feature_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -7,20 +8,16 @@
 
 #include <fmt/format.h>
 
+#include "systems/common/text_parse.h"
 #include "systems/perception/press_features.h"
 
 namespace palpate {
 namespace {
 
-bool ParseNumber(const std::string& text, double* v) {
-  if (text.empty()) return false;
-  try {
-    std::size_t used = 0;
-    *v = std::stod(text, &used);
-    return used == text.size();
-  } catch (const std::exception&) {
-    return false;
-  }
+// A feature cell: empty or "nan" mean missing (NaN); anything else must be a whole finite number.
+double ParseFeature(const std::string& text, const std::string& what) {
+  if (text.empty() || text == "nan") return std::numeric_limits<double>::quiet_NaN();
+  return ParseDouble(text, what);
 }
 
 }  // namespace
@@ -103,21 +100,22 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
                                            header.size()));
     }
     if (c_status >= 0 && f[c_status] != "ok") continue;
+    auto where = [&](const std::string& column) {
+      return fmt::format("{}: line {}: column '{}'", csv_path, line_no, column);
+    };
     double modulus = 0;
-    if (!ParseNumber(f[c_modulus], &modulus) || !(modulus > 0)) {
-      throw std::runtime_error(fmt::format("{}: line {}: column 'modulus_MPa': '{}' is not a positive number",
-                                           csv_path, line_no, f[c_modulus]));
-    }
     std::vector<double> values;
-    for (std::size_t k = 0; k < c_feat.size(); ++k) {
-      const std::string& s = f[c_feat[k]];
-      double v = kNaN;
-      if (!s.empty() && !ParseNumber(s, &v)) {
-        throw std::runtime_error(fmt::format("{}: line {}: column '{}': '{}' is not a number", csv_path, line_no,
-                                             t.columns[k], s));
-      }
-      values.push_back(v);
+    try {
+      modulus = ParseDouble(f[c_modulus], where("modulus_MPa"), ValueRange::Positive());
+      for (std::size_t k = 0; k < c_feat.size(); ++k)
+        values.push_back(ParseFeature(f[c_feat[k]], where(t.columns[k])));
+    } catch (const ParseError& e) {
+      throw std::runtime_error(e.what());
     }
+    if (std::none_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
+      throw std::runtime_error(fmt::format("{}: line {}: every feature column is empty or nan (a press with status "
+                                           "ok has measured features)",
+                                           csv_path, line_no));
     t.rows.push_back(std::move(values));
     t.material.push_back(f[c_material].empty() ? fmt::format("E={}MPa", modulus) : f[c_material]);
     t.modulus_MPa.push_back(modulus);

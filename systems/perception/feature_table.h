@@ -27,8 +27,9 @@ struct FeatureTable {
 /// Reads a results.csv. Columns `material`, `modulus_MPa` and every PressFeatures::Names() column are required (any
 /// order, other columns ignored; `object` is read if present); with a `status` column only rows with status "ok" are read. Throws
 /// std::runtime_error naming the file (and line and column) for: a missing file, a missing column, a row with
-/// another number of fields than the header, or a value that is not a number (nan and empty mean NaN for
-/// features; the modulus must be a positive number).
+/// another number of fields than the header, a value that is not a whole finite number (empty and "nan" mean a
+/// missing feature; "inf", "0x10" and "1.5abc" are refused), a row whose features are all missing, or a modulus
+/// that is not a finite number > 0.
 FeatureTable ReadFeatureTable(const std::string& csv_path);
 
 /// The kind of an object string: "sphere" of "sphere:20", "slab" of "slab" (what `palpate classify --label shape`

@@ -1,5 +1,6 @@
 #include "systems/perception/compliance_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -86,6 +87,35 @@ TEST(ComplianceClassifierTest, RefusesGroundTruthAndBadInput) {
   std::vector<std::vector<double>> ragged = c.rows;
   ragged[1].pop_back();
   EXPECT_THROW(ComplianceClassifier::Train(c.columns, ragged, c.labels, c.modulus), std::invalid_argument);
+}
+
+// Non-finite input is refused by name, never trained on: an infinite feature or modulus, a ridge < 0 or NaN, and a
+// training set whose features are all missing (it would predict the mean modulus for every press).
+TEST(ComplianceClassifierTest, RefusesNonFiniteInputAndAllMissingFeatures) {
+  const Clusters c(5, 3);
+  auto error = [&](const std::vector<std::vector<double>>& rows, const std::vector<double>& modulus,
+                   double ridge) {
+    ComplianceClassifierOptions o;
+    o.ridge = ridge;
+    try {
+      ComplianceClassifier::Train(c.columns, rows, c.labels, modulus, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::vector<std::vector<double>> rows = c.rows;
+  rows[3][1] = INFINITY;
+  EXPECT_NE(error(rows, c.modulus, 0.3).find("feature '" + c.columns[1] + "' is inf"), std::string::npos);
+  std::vector<double> modulus = c.modulus;
+  modulus[2] = INFINITY;
+  EXPECT_NE(error(c.rows, modulus, 0.3).find("must be a positive finite number"), std::string::npos);
+  for (double ridge : {-1.0, static_cast<double>(NAN), static_cast<double>(INFINITY)})
+    EXPECT_NE(error(c.rows, c.modulus, ridge).find("ridge"), std::string::npos) << ridge;
+  rows = c.rows;
+  for (auto& r : rows) std::fill(r.begin(), r.end(), NAN);
+  EXPECT_NE(error(rows, c.modulus, 0.3).find("every feature of the"), std::string::npos);
+  EXPECT_EQ(error(c.rows, c.modulus, 0.0), "no error");  // 0: no ridge term, allowed
 }
 
 TEST(ComplianceClassifierTest, SaveLoadRoundTrip) {

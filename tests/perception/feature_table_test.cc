@@ -95,5 +95,31 @@ TEST_F(FeatureTableTest, ErrorsNameFileLineAndColumn) {
   EXPECT_NE(m.find("fields"), std::string::npos) << m;
 }
 
+// Values are read whole and finite: a modulus or feature "inf" is refused, not taken as a huge number; a row
+// whose features are all missing (empty or nan) is refused instead of training on the column means.
+TEST_F(FeatureTableTest, InfiniteOrMalformedValuesAndAllEmptyFeaturesAreRefused) {
+  auto message = [](const std::string& path) {
+    try {
+      ReadFeatureTable(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string first = PressFeatures::Names()[0];
+  std::string m = message(Write({"a,ok,cork,inf,0" + Features(1.0)}));
+  EXPECT_NE(m.find("line 2: column 'modulus_MPa': 'inf' is not a finite number"), std::string::npos) << m;
+  m = message(Write({"a,ok,cork,20,0" + Features(1.0), "b,ok,cork,20,0,inf" + Features(1.0).substr(9)}));
+  EXPECT_NE(m.find("line 3: column '" + first + "': 'inf' is not a finite number"), std::string::npos) << m;
+  m = message(Write({"a,ok,cork,0x10,0" + Features(1.0)}));
+  EXPECT_NE(m.find("'0x10' is not a number"), std::string::npos) << m;
+  m = message(Write({"a,ok,cork,20,0,1.5abc" + Features(1.0).substr(9)}));
+  EXPECT_NE(m.find("'1.5abc' is not a number"), std::string::npos) << m;
+  std::string empty;
+  for (int i = 0; i < PressFeatures::kNumColumns; ++i) empty += i % 2 ? ",nan" : ",";
+  m = message(Write({"a,ok,cork,20,0" + Features(1.0), "b,ok,cork,20,0" + empty}));
+  EXPECT_NE(m.find("line 3: every feature column is empty or nan"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace palpate
