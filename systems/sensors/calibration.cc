@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "systems/sensors/biotac_geometry.h"
 
@@ -35,7 +36,7 @@ ForceCalibration ForceCalibrationFit::Fit(const BioTacRecording& rec, const Cont
   const RecordingRest rest = RecordingRest::Find(rec, tare);
   const bool facet = frame == ForceCalibration::Frame::kFacet;
   const Eigen::Matrix3d R_PB = BioTacGeometry::R_BP().transpose();
-  Eigen::Vector3d rf = Eigen::Vector3d::Zero(), rr = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rf = Eigen::Vector3d::Zero(), rr = Eigen::Vector3d::Zero(), ff = Eigen::Vector3d::Zero();
   int n = 0;
   for (int k = rest.tare_end; k < rec.size(); ++k) {
     const auto& row = rec.rows[k];
@@ -44,6 +45,7 @@ ForceCalibration ForceCalibrationFit::Fit(const BioTacRecording& rec, const Cont
     const Eigen::Vector3d F = facet ? Eigen::Vector3d(R_PB * row.F_ref) : row.F_ref;
     rf += r.cwiseProduct(F);
     rr += r.cwiseProduct(r);
+    ff += F.cwiseProduct(F);
     ++n;
   }
   if (n < 3) {
@@ -61,7 +63,21 @@ ForceCalibration ForceCalibrationFit::Fit(const BioTacRecording& rec, const Cont
           "the press must load that axis",
           rec.source, axis[a], facet ? "P" : "B"));
     }
+    // A reference force that is zero along an axis (a recording whose Fx_ref.. columns are all 0, say) would give
+    // S = 0 there: an estimator that reads every press as no force.
+    if (!(ff[a] > 0)) {
+      throw std::invalid_argument(fmt::format(
+          "ForceCalibrationFit::Fit: recording '{}': the reference force along {}_{} is 0 in all {} frames after the "
+          "tare (Fx_ref, Fy_ref, Fz_ref): the press must load that axis and its force be recorded",
+          rec.source, axis[a], facet ? "P" : "B", n));
+    }
     cal.S[a] = rf[a] / rr[a];
+    if (!std::isfinite(cal.S[a]) || cal.S[a] == 0) {
+      throw std::invalid_argument(fmt::format(
+          "ForceCalibrationFit::Fit: recording '{}': the fitted S along {}_{} is {} (the electrode signal does not "
+          "follow the reference force)",
+          rec.source, axis[a], facet ? "P" : "B", cal.S[a]));
+    }
   }
   cal.fitted_from = rec.source;
   const CalibrationErrors e = Evaluate(rec, cal, tare);
@@ -99,6 +115,12 @@ CalibrationErrors ForceCalibrationFit::Evaluate(const BioTacRecording& rec, cons
   }
   e.rms_N = (sq / e.frames).cwiseSqrt();
   e.range_N = hi - lo;
+  if (!(e.range_N.maxCoeff() > 0)) {
+    throw std::invalid_argument(fmt::format(
+        "ForceCalibrationFit::Evaluate: recording '{}': the reference force is {} N in all {} frames after the tare "
+        "(Fx_ref, Fy_ref, Fz_ref never change): nothing to evaluate against",
+        rec.source, fmt::join(lo.data(), lo.data() + 3, ", "), e.frames));
+  }
   for (int a = 0; a < 3; ++a) {
     e.percent[a] = e.range_N[a] > 0 ? 100.0 * e.rms_N[a] / e.range_N[a] : std::numeric_limits<double>::quiet_NaN();
   }

@@ -25,10 +25,12 @@ struct CalibrationErrors {
 class ForceCalibrationFit {
  public:
   /// Throws std::invalid_argument naming the recording if it has no Fx_ref/Fy_ref/Fz_ref columns, too few frames,
-  /// or no electrode signal along an axis.
+  /// no electrode signal or no reference force along an axis (all reference forces 0), or a fitted S that is 0 or
+  /// not finite.
   static ForceCalibration Fit(const BioTacRecording& rec, const ContactDetectionConfig& tare = {},
                               ForceCalibration::Frame frame = ForceCalibration::Frame::kFacet);
-  /// Errors of calibration on rec (tared from its own pre-contact frames), per axis of the sensor frame B.
+  /// Errors of calibration on rec (tared from its own pre-contact frames), per axis of the sensor frame B. Throws
+  /// std::invalid_argument naming the recording if its reference force never changes (no load to evaluate).
   static CalibrationErrors Evaluate(const BioTacRecording& rec, const ForceCalibration& calibration,
                                     const ContactDetectionConfig& tare = {});
   /// Adds the PDC fusion (ForceCalibration::pdc_knee, pdc_scale) to a calibration whose S is fitted: the knee is the

@@ -86,6 +86,31 @@ TEST(ForceCalibrationFitTest, RefusesRecordingsWithoutForces) {
   }
 }
 
+// A recording whose reference forces are all 0 (a force plate not connected, say) is refused by name, not fitted
+// as S = (0, 0, 0) with errors of "nan%".
+TEST(ForceCalibrationFitTest, RefusesAllZeroReferenceForces) {
+  BioTacRecording rec = LinearRecording(Eigen::Vector3d::Constant(0.003), 0.0, 1);
+  const ForceCalibration good = ForceCalibrationFit::Fit(rec);
+  for (auto& row : rec.rows) row.F_ref.setZero();
+  for (auto frame : {ForceCalibration::Frame::kFacet, ForceCalibration::Frame::kSensor}) {
+    try {
+      const ForceCalibration cal = ForceCalibrationFit::Fit(rec, {}, frame);
+      FAIL() << "fitted S = " << cal.S.transpose();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("recording 'linear': the reference force along x_"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("is 0 in all"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    ForceCalibrationFit::Evaluate(rec, good);
+    FAIL() << "evaluated against a constant reference force";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'linear': the reference force is 0, 0, 0 N in all"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A simulated force plate (the paper's Figure 4 protocol) with a simple quasi-static skin instead of the plant's
 // contact solver: the facet is kept parallel to a rigid plate; a normal force Fn spreads as a Hertz-like pressure
 // p0 sqrt(1 - r^2/a^2) over a disc whose radius grows as Fn^(1/3); each facet patch compresses by SKIN-MODEL.md's law
