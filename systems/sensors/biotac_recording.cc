@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include "systems/common/text_parse.h"
 #include "systems/sensors/biotac_recording_writer.h"
 
 namespace palpate {
@@ -81,6 +84,44 @@ void Split(const std::string& line, std::vector<std::string>* fields) {
   }
 }
 
+// A gzip file must end where its last gzip member ends: bytes after it (a file appended to, or two files glued
+// together) are refused, where zlib's gzread would ignore them. Plain files are left alone.
+void CheckGzipEnd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // LineReader reports it
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (data.size() < 2 || static_cast<unsigned char>(data[0]) != 0x1f || static_cast<unsigned char>(data[1]) != 0x8b)
+    return;
+  z_stream z{};
+  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) throw std::runtime_error(fmt::format("recording '{}': zlib", path));
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  unsigned char out[1 << 15];
+  int ret = Z_OK;
+  while (true) {
+    z.next_out = out;
+    z.avail_out = sizeof(out);
+    ret = inflate(&z, Z_NO_FLUSH);
+    if (ret == Z_STREAM_END) {
+      // Another member may follow (a concatenated gzip file is one stream of its members).
+      if (z.avail_in >= 2 && z.next_in[0] == 0x1f && z.next_in[1] == 0x8b) {
+        inflateReset(&z);
+        continue;
+      }
+      break;
+    }
+    if (ret != Z_OK) break;  // damaged or truncated: LineReader reports it with its line
+  }
+  const std::size_t left = z.avail_in;
+  const std::size_t at = data.size() - left;
+  inflateEnd(&z);
+  if (ret == Z_STREAM_END && left > 0) {
+    throw std::runtime_error(fmt::format("recording '{}': {} byte{} after the end of the gzip stream (at byte {} of "
+                                         "{}): the file is not one gzip file",
+                                         path, left, left == 1 ? "" : "s", at, data.size()));
+  }
+}
+
 }  // namespace
 
 BioTacRecordingRow BioTacRecordingRow::FromFrame(const BioTacFrame& frame) {
@@ -105,6 +146,7 @@ const std::vector<std::string>& BioTacRecording::RequiredColumns() {
 }
 
 BioTacRecording BioTacRecording::Read(const std::string& path) {
+  CheckGzipEnd(path);
   LineReader reader(path);
   BioTacRecording rec;
   rec.source = path;
@@ -190,15 +232,13 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
       throw fail(ln, n_columns + 1,
                  fmt::format("surplus value '{}' (the header has {} columns)", fields[n_columns], n_columns));
     }
+    // The whole cell (spaces around it aside) as a finite decimal number: "0x10", "1.5abc", "inf" are refused.
     const auto number = [&](int c, const std::string& name) {
-      const std::string& f = fields[c];
-      char* end = nullptr;
-      errno = 0;
-      const double v = f.empty() ? NAN : std::strtod(f.c_str(), &end);
-      if (f.empty() || end != f.c_str() + f.size() || !std::isfinite(v)) {
-        throw fail(ln, c + 1, fmt::format("value '{}' of column '{}' is not a finite number", f, name));
+      try {
+        return ParseDouble(fields[c], fmt::format("column '{}'", name));
+      } catch (const ParseError& e) {
+        throw fail(ln, c + 1, e.what());
       }
-      return v;
     };
     BioTacRecordingRow row;
     for (int k = 0; k < kNumRequired; ++k) {

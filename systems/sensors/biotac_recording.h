@@ -31,8 +31,10 @@ struct BioTacRecordingRow {
 ///   t_s, E1..E19, PDC, PAC, TDC, TAC [, Fx_ref, Fy_ref, Fz_ref] [, extra columns...]
 /// Extra columns are kept verbatim as text and written back after the known ones.
 /// Reading refuses a malformed file with std::runtime_error naming file, line and column (1-based) for: a missing
-/// or duplicated column, a missing or surplus value, a value that is not a finite number, a count outside 0..4095,
-/// and a time that does not increase. Files ending in .gz are gzip (zlib); others are plain text.
+/// or duplicated column, a missing or surplus value, a value that is not wholly a finite decimal number ("0x10",
+/// "1.5abc", "inf"; spaces around a value are allowed), a count outside 0..4095, and a time that does not
+/// increase. Gzip files (zlib; concatenated members are one file) are read through; bytes after the last gzip
+/// member are refused naming the file. Others are plain text.
 class BioTacRecording {
  public:
   std::vector<BioTacRecordingRow> rows;

@@ -78,7 +78,7 @@ TEST_F(RecordingFileTest, RefusesBadValuesNamingLineAndColumn) {
   const std::string h = std::string(kHeader) + "\n";
   std::string bad = Row(0.01);
   bad.replace(bad.find(",3401,"), 6, ",34o1,");  // E8 is column 9
-  ExpectRefused(Write("nan.csv", h + Row(0.0) + "\n" + bad + "\n"), 3, 9, "'34o1' of column 'E8' is not a finite");
+  ExpectRefused(Write("nan.csv", h + Row(0.0) + "\n" + bad + "\n"), 3, 9, "column 'E8': '34o1' is not a number");
   ExpectRefused(Write("range.csv", h + Row(0.0) + "\n" + Row(0.01, 4096) + "\n"), 3, 8, "outside the 12-bit range");
   ExpectRefused(Write("neg.csv", h + Row(0.0, -1) + "\n"), 2, 8, "outside the 12-bit range");
   ExpectRefused(Write("time.csv", h + Row(0.0) + "\n" + Row(0.02) + "\n" + Row(0.01) + "\n"), 4, 1,
@@ -88,8 +88,19 @@ TEST_F(RecordingFileTest, RefusesBadValuesNamingLineAndColumn) {
   shortrow = shortrow.substr(0, shortrow.rfind(','));  // drop TAC (column 24)
   ExpectRefused(Write("short.csv", h + Row(0.0) + "\n" + shortrow + "\n"), 3, 24, "missing value for column 'TAC'");
   ExpectRefused(Write("long.csv", h + Row(0.0) + ",7\n"), 2, 25, "surplus value '7'");
-  ExpectRefused(Write("blank.csv", h + Row(0.0).replace(0, 8, "") + "\n"), 2, 1, "column 't_s' is not a finite");
+  ExpectRefused(Write("blank.csv", h + Row(0.0).replace(0, 8, "") + "\n"), 2, 1,
+                "column 't_s': an empty value is not a number");
   ExpectRefused(Write("inf.csv", h + Row(0.0).replace(0, 8, "inf") + "\n"), 2, 1, "not a finite number");
+  // Only whole decimal numbers: hex is not read as 16, trailing text is not dropped.
+  std::string hex = Row(0.01);
+  hex.replace(hex.find(",3401,"), 6, ",0x10,");
+  ExpectRefused(Write("hex.csv", h + Row(0.0) + "\n" + hex + "\n"), 3, 9, "column 'E8': '0x10' is not a number");
+  ExpectRefused(Write("suffix.csv", h + Row(0.0).replace(0, 8, "0.5s") + "\n"), 2, 1,
+                "column 't_s': '0.5s' is not a number");
+  // Spaces around a value are allowed (and only they).
+  std::string spaced = Row(0.01);
+  spaced.replace(spaced.find(",3401,"), 6, ", 3401 ,");
+  EXPECT_DOUBLE_EQ(BioTacRecording::Read(Write("spaced.csv", h + Row(0.0) + "\n" + spaced + "\n")).rows[1].E[7], 3401);
 }
 
 TEST_F(RecordingFileTest, RefusesANonexistentFile) {
@@ -168,6 +179,29 @@ TEST_F(RecordingFileTest, ACorruptGzipFileIsRefused) {
   const std::string e = Error(cut);
   EXPECT_NE(e.find("cut.csv.gz"), std::string::npos) << e;
   EXPECT_NE(e, "(accepted)");
+}
+
+// Bytes after the gzip stream are refused naming the file (zlib's gzread ignores them); a file of two gzip members,
+// which gzip itself reads as one, is read whole.
+TEST_F(RecordingFileTest, BytesAfterTheGzipStreamAreRefused) {
+  auto gz = [&](const std::string& name, const std::string& text) {
+    gzFile f = gzopen(Path(name).c_str(), "wb");
+    gzwrite(f, text.data(), static_cast<unsigned>(text.size()));
+    gzclose(f);
+    std::ifstream in(Path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string h = std::string(kHeader) + "\n";
+  const std::string one = gz("one.csv.gz", h + Row(0.0) + "\n");
+  const std::string two = gz("two.csv.gz", Row(0.01) + "\n");
+  const std::string glued = Path("glued.csv.gz");
+  std::ofstream(glued, std::ios::binary) << one << two;
+  EXPECT_EQ(BioTacRecording::Read(glued).size(), 2);
+  const std::string trailing = Path("trailing.csv.gz");
+  std::ofstream(trailing, std::ios::binary) << one << "0.02,3238,garbage\n";
+  EXPECT_EQ(Error(trailing), "recording '" + trailing + "': 18 bytes after the end of the gzip stream (at byte " +
+                                 std::to_string(one.size()) + " of " + std::to_string(one.size() + 18) +
+                                 "): the file is not one gzip file");
 }
 
 }  // namespace
