@@ -21,7 +21,7 @@ T MetaField(const nlohmann::json& meta, const std::string& pointer, const fs::pa
   try {
     return meta.at(nlohmann::json::json_pointer(pointer)).get<T>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("sweep-merge: {}: field '{}' is missing or not {} ({})", file.string(),
+    throw std::runtime_error(fmt::format("sweep-merge: {}: field '{}' is missing or not {} ({})", file.string(),
                                             pointer.substr(1), std::is_same_v<T, std::string> ? "a string" : "a number",
                                             e.what()));
   }
@@ -52,11 +52,11 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     try {
       shard = ParseSweepShard(MetaField<std::string>(meta, "/shard", meta_file));
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("sweep-merge: {}: field 'shard': {}", meta_file.string(), e.what()));
+      throw std::runtime_error(fmt::format("sweep-merge: {}: field 'shard': {}", meta_file.string(), e.what()));
     }
     const int runs = MetaField<int>(meta, "/spec/runs", meta_file);
     if (runs < 1)
-      throw std::invalid_argument(fmt::format("sweep-merge: {}: field 'spec/runs': {} must be >= 1", meta_file.string(),
+      throw std::runtime_error(fmt::format("sweep-merge: {}: field 'spec/runs': {} must be >= 1", meta_file.string(),
                                               runs));
     if (spec.is_null()) {
       spec = meta.at("spec");
@@ -75,9 +75,14 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     // A run index of this sweep and of this shard (index % K == k - 1), as a whole number.
     auto run_index = [&](const std::string& text, const std::string& file, int line) {
       const std::string where = fmt::format("sweep-merge: {}:{}: field 'run_index'", file, line);
-      const int index = static_cast<int>(ParseInteger(text, where, 0, runs - 1));
+      int index = 0;
+      try {
+        index = static_cast<int>(ParseInteger(text, where, 0, runs - 1));
+      } catch (const ParseError& e) {
+        throw std::runtime_error(e.what());  // a bad file, not a bad option
+      }
       if (index % K != shard.k - 1)
-        throw std::invalid_argument(fmt::format("{}: run {} is not in shard {}/{} (its runs have index % {} == {})",
+        throw std::runtime_error(fmt::format("{}: run {} is not in shard {}/{} (its runs have index % {} == {})",
                                                 where, index, shard.k, K, K, shard.k - 1));
       return index;
     };
@@ -85,7 +90,7 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
       const auto& r = t.rows[i];
       const int index = run_index(r[0], results, t.lines[i]);
       if (r.back() != SweepRowHash(r))
-        throw std::invalid_argument(fmt::format("sweep-merge: {}:{}: field 'row_hash': the row of run {} was changed "
+        throw std::runtime_error(fmt::format("sweep-merge: {}:{}: field 'row_hash': the row of run {} was changed "
                                                 "after it was written (resume the shard's sweep to rebuild it)",
                                                 results, t.lines[i], index));
       if (!rows.emplace(index, r).second)

@@ -27,7 +27,7 @@ std::string Dir(const std::string& name) {
 std::string ErrorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
     return e.what();
   }
   return "";
