@@ -303,7 +303,15 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   for (const auto& o : objects) {
     // Strictly (the object's text becomes part of each run's folder name).
     const std::string option = spec.objects.empty() ? "--scenario: field 'object'" : "--objects";
-    ParseObjectSpec(o, option);
+    if (spec.objects.empty()) {
+      try {
+        ParseObjectSpec(o, fmt::format("{}: field 'object'", base.source.empty() ? "the scenario" : base.source));
+      } catch (const ParseError& e) {
+        throw std::runtime_error(e.what());  // a bad scenario file, not a bad option
+      }
+    } else {
+      ParseObjectSpec(o, option);
+    }
     Scenario s = base;
     s.object = o;
     Check(s, option, o);
