@@ -211,19 +211,17 @@ std::array<double, 2> ParseSweepPair(const std::string& text, const std::string&
   const std::size_t colon = text.find(':');
   auto bad = [&] {
     const char* form = option == "--offsets" ? "X:Y in mm, e.g. 3:-2" : "A:B in degrees, e.g. 10:-5";
-    return std::invalid_argument(fmt::format("{}: '{}' is not a pair of numbers {}", option, text, form));
+    return ParseError(fmt::format("{}: '{}' is not a pair of numbers {}", option, text, form));
   };
   if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos) throw bad();
   std::array<double, 2> out{};
   const std::string parts[2] = {text.substr(0, colon), text.substr(colon + 1)};
   for (int i = 0; i < 2; ++i) {
-    std::size_t used = 0;
     try {
-      out[i] = std::stod(parts[i], &used);
-    } catch (const std::exception&) {
+      out[i] = ParseDouble(parts[i], option);  // the whole part, finite ("0x10" and "1e400" refused)
+    } catch (const ParseError&) {
       throw bad();
     }
-    if (used != parts[i].size() || !std::isfinite(out[i])) throw bad();
   }
   return out;
 }
@@ -232,17 +230,16 @@ SweepShard ParseSweepShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   SweepShard s;
   auto bad = [&](const std::string& why) {
-    return std::invalid_argument(fmt::format("--shard: '{}' {} (expected k/K with 1 <= k <= K, e.g. 1/4)", text, why));
+    return ParseError(fmt::format("--shard: '{}' {} (expected k/K with 1 <= k <= K, e.g. 1/4)", text, why));
   };
   if (slash == std::string::npos) throw bad("is not k/K");
+  // Whole decimal numbers ("+1", " 1", "1.0" refused).
+  for (const std::string& part : {text.substr(0, slash), text.substr(slash + 1)})
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) throw bad("is not k/K");
   try {
-    std::size_t used_k = 0, used_K = 0;
-    s.k = std::stoi(text.substr(0, slash), &used_k);
-    s.K = std::stoi(text.substr(slash + 1), &used_K);
-    if (used_k != slash || used_K != text.size() - slash - 1) throw bad("is not k/K");
-  } catch (const std::invalid_argument&) {
-    throw bad("is not k/K");
-  } catch (const std::out_of_range&) {
+    s.k = static_cast<int>(ParseInteger(text.substr(0, slash), "--shard", 1, 1000000));
+    s.K = static_cast<int>(ParseInteger(text.substr(slash + 1), "--shard", 1, 1000000));
+  } catch (const ParseError&) {
     throw bad("is out of range");
   }
   if (s.K < 1 || s.k < 1 || s.k > s.K) throw bad("is out of range");

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "systems/common/text_parse.h"
+
 namespace palpate {
 namespace {
 
@@ -15,17 +17,15 @@ int ExtraColumn(const BioTacRecording& rec, const char* name) {
   return -1;
 }
 
+// A trace column of a recording, read whole and finite ("0x10", "1.5abc", "inf" refused). Line numbers are
+// 1-based and line 1 is the header.
 double ExtraNumber(const BioTacRecording& rec, int row, int column) {
-  const std::string& text = rec.extra(row, column);
   try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
+    return ParseDouble(rec.extra(row, column), fmt::format("{}: line {}: column '{}'", rec.source, row + 2,
+                                                           rec.extra_columns[column]));
+  } catch (const ParseError& e) {
+    throw std::runtime_error(e.what());
   }
-  // Line numbers are 1-based and line 1 is the header.
-  throw std::runtime_error(fmt::format("{}: line {}: column '{}': '{}' is not a number", rec.source, row + 2,
-                                       rec.extra_columns[column], text));
 }
 
 }  // namespace

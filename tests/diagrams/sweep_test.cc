@@ -13,13 +13,15 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace palpate {
 namespace {
 namespace fs = std::filesystem;
 
 std::string Dir(const std::string& name) {
-  const std::string d = testing::TempDir() + "/sweep_test_" + name;
+  // The process id keeps two test runs on one machine (two build trees) out of each other's folders.
+  const std::string d = testing::TempDir() + "/sweep_test_" + std::to_string(::getpid()) + "_" + name;
   fs::remove_all(d);
   return d;
 }
@@ -99,7 +101,7 @@ std::vector<std::vector<std::string>> Comparable(const SweepTable& t) {
 TEST(SweepTest, PairsAndShardsAreParsedAndBadOnesNamed) {
   EXPECT_EQ(ParseSweepPair("10:-5", "--tilts"), (std::array<double, 2>{10, -5}));
   EXPECT_EQ(ParseSweepPair("2.5:0", "--offsets"), (std::array<double, 2>{2.5, 0}));
-  for (const char* bad : {"10:x", "10", "1:2:3", ":3", "4:", "1e999:0"}) {
+  for (const char* bad : {"10:x", "10", "1:2:3", ":3", "4:", "1e999:0", "0x10:0", "1:2 ", "inf:0", "1:nan"}) {
     const std::string e = ErrorOf([&] { ParseSweepPair(bad, "--tilts"); });
     EXPECT_NE(e.find("--tilts"), std::string::npos) << bad;
     EXPECT_NE(e.find("A:B"), std::string::npos) << bad;
@@ -107,7 +109,7 @@ TEST(SweepTest, PairsAndShardsAreParsedAndBadOnesNamed) {
   const SweepShard s = ParseSweepShard("2/3");
   EXPECT_EQ(s.k, 2);
   EXPECT_EQ(s.K, 3);
-  for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "2", "1/2x"})
+  for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "2", "1/2x", "+1/2", " 1/2", "1/+2", "1.0/2", "1/99999999999"})
     EXPECT_NE(ErrorOf([&] { ParseSweepShard(bad); }).find("--shard"), std::string::npos) << bad;
 }
 
