@@ -8,17 +8,20 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace palpate {
 namespace {
 namespace fs = std::filesystem;
 
 std::string Dir(const std::string& name) {
-  const std::string d = testing::TempDir() + "/sweep_test_" + name;
+  // The process id keeps two test runs on one machine (two build trees) out of each other's folders.
+  const std::string d = testing::TempDir() + "/sweep_test_" + std::to_string(::getpid()) + "_" + name;
   fs::remove_all(d);
   return d;
 }
@@ -26,7 +29,7 @@ std::string Dir(const std::string& name) {
 std::string ErrorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
     return e.what();
   }
   return "";
@@ -98,7 +101,7 @@ std::vector<std::vector<std::string>> Comparable(const SweepTable& t) {
 TEST(SweepTest, PairsAndShardsAreParsedAndBadOnesNamed) {
   EXPECT_EQ(ParseSweepPair("10:-5", "--tilts"), (std::array<double, 2>{10, -5}));
   EXPECT_EQ(ParseSweepPair("2.5:0", "--offsets"), (std::array<double, 2>{2.5, 0}));
-  for (const char* bad : {"10:x", "10", "1:2:3", ":3", "4:", "1e999:0"}) {
+  for (const char* bad : {"10:x", "10", "1:2:3", ":3", "4:", "1e999:0", "0x10:0", "1:2 ", "inf:0", "1:nan"}) {
     const std::string e = ErrorOf([&] { ParseSweepPair(bad, "--tilts"); });
     EXPECT_NE(e.find("--tilts"), std::string::npos) << bad;
     EXPECT_NE(e.find("A:B"), std::string::npos) << bad;
@@ -106,7 +109,7 @@ TEST(SweepTest, PairsAndShardsAreParsedAndBadOnesNamed) {
   const SweepShard s = ParseSweepShard("2/3");
   EXPECT_EQ(s.k, 2);
   EXPECT_EQ(s.K, 3);
-  for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "2", "1/2x"})
+  for (const char* bad : {"3/2", "0/2", "1/0", "a/b", "2", "1/2x", "+1/2", " 1/2", "1/+2", "1.0/2", "1/99999999999"})
     EXPECT_NE(ErrorOf([&] { ParseSweepShard(bad); }).find("--shard"), std::string::npos) << bad;
 }
 
@@ -277,6 +280,138 @@ TEST(SweepTest, ResumeSkipsDoneRunsAndRebuildsLostRows) {
   EXPECT_NE(e.find("/spec/repeats: 1 then, 2 now"), std::string::npos) << e;
 }
 
+// Reads a whole file.
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+SweepOptions CountingOptions(std::atomic<int>* calls) {
+  SweepOptions o;
+  o.jobs = 2;
+  o.progress = false;
+  o.press = [calls](const Scenario& s, const std::string& d) {
+    ++*calls;
+    SyntheticPress(s, d);
+  };
+  return o;
+}
+
+TEST(SweepTest, AResumeWithoutSweepJsonNeverRelabelsAnotherSpecsPresses) {
+  // sweep.json deleted, then the sweep started with --target-force 5: the 10 N presses in runs/ are not its
+  // presses (their ids are the same: the target force is not part of a run's id).
+  const std::string dir = Dir("relabel");
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;
+  std::atomic<int> calls{0};
+  const SweepOptions o = CountingOptions(&calls);
+  RunSweep(spec, dir, o);
+  const std::string results = Slurp(fs::path(dir) / "results.csv");
+  fs::remove(fs::path(dir) / "sweep.json");
+  spec.target_force_N = 5;
+  const std::string e = ErrorOf([&] { RunSweep(spec, dir, o); });
+  EXPECT_NE(e.find("of another spec"), std::string::npos) << e;
+  EXPECT_NE(e.find("run.json"), std::string::npos) << e;
+  EXPECT_EQ(calls.load(), 12);                                // nothing run or deleted
+  EXPECT_EQ(Slurp(fs::path(dir) / "results.csv"), results);  // no row labelled 5 N
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "sweep.json"));
+  // Only rows of 10 N presses, ever.
+  const SweepTable t = ReadSweepTable(dir + "/results.csv");
+  for (const auto& row : t.rows) EXPECT_EQ(row[t.Column("target_force_N")], "10");
+  // With the options it was run with, it resumes (sweep.json written again, nothing re-run).
+  spec.target_force_N = 10;
+  const SweepReport r = RunSweep(spec, dir, o);
+  EXPECT_EQ(r.skipped, 12);
+  EXPECT_EQ(calls.load(), 12);
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "sweep.json"));
+}
+
+TEST(SweepTest, TamperedCellsAndTracesAreRebuiltFromTheirPressNeverKept) {
+  const std::string dir = Dir("tampered");
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;
+  std::atomic<int> calls{0};
+  const SweepOptions o = CountingOptions(&calls);
+  RunSweep(spec, dir, o);
+  const SweepTable first = ReadSweepTable(dir + "/results.csv");
+  const int force = first.Column("hold_normal_force_true_N"), ind = first.Column("feat_indentation_per_N_mm");
+  ASSERT_GE(force, 0);
+  ASSERT_GE(ind, 0);
+
+  // Cells of rows 2 and 6 edited in results.csv: the rows are rebuilt from their presses' files.
+  {
+    SweepTable t = first;
+    t.rows[2][force] = "99";
+    t.rows[6][ind] = "0.5";
+    std::string text = CsvLine(t.header);
+    for (const auto& r : t.rows) text += CsvLine(r);
+    std::ofstream(dir + "/results.csv") << text;
+  }
+  SweepReport r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 12);
+  EXPECT_EQ(r.rebuilt, 2);
+  EXPECT_EQ(ReadSweepTable(dir + "/results.csv").rows, first.rows);
+
+  // A trace edited after its press (one column moved): the press is run again, its row is the fresh press's.
+  const SweepRun run7 = ExpandSweep(spec)[7];
+  const fs::path trace = fs::path(dir) / "runs" / run7.id / "trace.csv";
+  {
+    std::ifstream in(trace);
+    std::string line, text;
+    while (std::getline(in, line)) {
+      const std::size_t last = line.rfind(',');
+      text += line.substr(last + 1) + "," + line.substr(0, last) + "\n";  // q7 moved to the front
+    }
+    in.close();
+    std::ofstream(trace) << text;
+  }
+  r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 13);
+  EXPECT_EQ(r.ran, 1);
+  EXPECT_EQ(Comparable(ReadSweepTable(dir + "/results.csv")), Comparable(first));
+
+  // A press killed after its summary but before its run.json: run again.
+  fs::remove(fs::path(dir) / "runs" / ExpandSweep(spec)[3].id / "run.json");
+  r = RunSweep(spec, dir, o);
+  EXPECT_EQ(calls.load(), 14);
+  EXPECT_EQ(Comparable(ReadSweepTable(dir + "/results.csv")), Comparable(first));
+
+  // A run.json that records another spec: refused.
+  const fs::path rec = fs::path(dir) / "runs" / ExpandSweep(spec)[1].id / "run.json";
+  std::string text = Slurp(rec);
+  const std::size_t at = text.find("\"spec_hash\": \"") + 14;
+  text[at] = text[at] == '0' ? '1' : '0';
+  std::ofstream(rec) << text;
+  EXPECT_NE(ErrorOf([&] { RunSweep(spec, dir, o); }).find("of another spec"), std::string::npos);
+  EXPECT_EQ(calls.load(), 14);
+}
+
+TEST(SweepTest, ObjectsAreParsedStrictlyAndNoRunFolderLeavesOut) {
+  SweepSpec spec;
+  spec.materials = {"aluminum"};
+  for (const std::string bad : {"sphere:20/../../../victim", "sphere:20abc", "sphere:20:30", "cylinder:", "slab:3",
+                                "lump:3", "sphere:inf", "sphere:0x10", "box:20"}) {
+    spec.objects = {bad};
+    const std::string e = ErrorOf([&] { ExpandSweep(spec); });
+    EXPECT_NE(e.find("--objects: '" + bad + "' is not slab | sphere:R"), std::string::npos) << bad << ": " << e;
+  }
+  // Nothing is written or deleted outside --out.
+  const std::string root = Dir("traversal");
+  const fs::path victim = fs::path(root) / "victim";
+  fs::create_directories(victim);
+  std::ofstream(victim / "keep.txt") << "precious\n";
+  spec.objects = {"sphere:20/../../../victim"};
+  SweepOptions o;
+  o.progress = false;
+  o.press = SyntheticPress;
+  EXPECT_NE(ErrorOf([&] { RunSweep(spec, root + "/a/b/out", o); }).find("--objects"), std::string::npos);
+  EXPECT_TRUE(fs::exists(victim / "keep.txt"));
+  EXPECT_FALSE(fs::exists(fs::path(root) / "a"));
+  // Accepted: the whole text is the object.
+  spec.objects = {"sphere:20", "cylinder:12.5", "slab"};
+  EXPECT_EQ(ExpandSweep(spec).size(), 3u);
+}
+
 TEST(SweepTest, AFailedPressIsRecordedAndRetriedOnResume) {
   const std::string dir = Dir("failures");
   SweepSpec spec = SmallSpec();  // 24 runs
@@ -336,6 +471,58 @@ TEST(SweepTest, MergedShardsEqualTheUnshardedSweep) {
   std::ofstream(fs::path(shards[1]) / "results.csv") << fmt::format("{}\n", fmt::join(SweepColumns(), ","));
   EXPECT_NE(ErrorOf([&] { MergeSweepResults(shards, Dir("m4")); }).find("resume"), std::string::npos);
   EXPECT_EQ(MergeSweepResults({shards[0], shards[2]}, Dir("m5")), 16);  // a partial merge of finished shards
+}
+
+TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
+  SweepSpec spec = SmallSpec();
+  spec.repeats = 1;  // 12 runs
+  SweepOptions o;
+  o.progress = false;
+  o.press = SyntheticPress;
+  o.shard = {1, 2};
+  const std::string shard = Dir("merge_bad");
+  RunSweep(spec, shard, o);
+  const fs::path results = fs::path(shard) / "results.csv";
+  const std::string good = Slurp(results);
+  // Replaces the first row's run_index cell and writes the file.
+  auto with_index = [&](const std::string& index) {
+    const std::size_t row = good.find('\n') + 1;
+    std::ofstream(results) << good.substr(0, row) + index + good.substr(good.find(',', row));
+  };
+  const std::string where = results.string() + ":2: field 'run_index'";
+  for (const auto& [index, says] : std::vector<std::pair<std::string, std::string>>{
+           {"12", "12 is out of range (allowed: a whole number in [0, 11])"},
+           {"-4", "-4 is out of range"},
+           {"7", "run 7 is not in shard 1/2"},
+           {"x7", "'x7' is not a whole number"},
+           {"99999999999", "is out of range"}}) {
+    with_index(index);
+    const std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+    EXPECT_NE(e.find(where), std::string::npos) << index << ": " << e;
+    EXPECT_NE(e.find(says), std::string::npos) << index << ": " << e;
+  }
+  // An edited cell is seen by the row's hash.
+  std::string edited = good;
+  edited.replace(edited.find(",ok,"), 4, ",ok ,");
+  std::ofstream(results) << edited;
+  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); })
+                .find(results.string() + ":2: field 'row_hash'"),
+            std::string::npos);
+  std::ofstream(results) << good;
+  EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out")), 6);
+  // sweep.json without its shard, or with runs of another type.
+  const fs::path meta = fs::path(shard) / "sweep.json";
+  const std::string meta_text = Slurp(meta);
+  nlohmann::json j = nlohmann::json::parse(meta_text);
+  j.erase("shard");
+  std::ofstream(meta) << j.dump();
+  std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+  EXPECT_NE(e.find(meta.string() + ": field 'shard' is missing"), std::string::npos) << e;
+  j = nlohmann::json::parse(meta_text);
+  j["spec"]["runs"] = "twelve";
+  std::ofstream(meta) << j.dump();
+  e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
+  EXPECT_NE(e.find(meta.string() + ": field 'spec/runs' is missing or not a number"), std::string::npos) << e;
 }
 
 // Three short real presses: run 0 and 1 of a two-run sweep (a slab and a sphere, run in parallel), then shard 2/2
