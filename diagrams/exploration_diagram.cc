@@ -84,8 +84,8 @@ ExplorationControllerConfig MakeControllerConfig(const Scenario& s, const Explor
   c.supervisor.target_force_N = s.target_force_N;
   c.supervisor.force_rate_N_per_s = s.force_rate_N_per_s;
   c.supervisor.hold_duration_s = s.hold_s;
-  c.supervisor.reach_duration_s = 1.5;
-  c.supervisor.approach_speed = 0.01;
+  c.supervisor.reach_duration_s = s.reach_duration_s;
+  c.supervisor.approach_speed = s.approach_speed_mm_per_s / 1000.0;
   c.servo.pitch_step = s.servo_step_deg * kDeg;
   c.servo.roll_step = s.servo_step_deg * kDeg;
   c.servo.deadband_counts = s.servo_deadband_counts;
@@ -214,15 +214,14 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   e.controller = &controller;
   e.trace = &trace;
   e.diagram = b.Build("exploration");
-  // Automatic (duration_s = 0): RunPress stops at the end of the hold; this is only the limit. reach + approach
-  // (gap + 4 mm at 1 cm/s, plus a margin for tilts and offsets) + ramp + the supervisor's whole align-wait budget
-  // + a margin + hold. Without the wait budget a press that paused to align lost the end of its hold.
-  const ExplorationSupervisorConfig supervisor = MakeControllerConfig(s, e.geometry).supervisor;
-  const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / supervisor.approach_speed;
+  // Automatic (duration_s = 0): RunPress stops at the end of the hold; this is only the limit, and it allows the
+  // whole press the scenario asks for: reach + approach (gap + the approach pose's 10 mm, at the approach speed;
+  // the arm's sag is the margin for tilts and offsets) + ramp + the supervisor's whole align-wait budget + 2 s +
+  // hold. Without the wait budget a press that paused to align would lose the end of its hold.
+  const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / (s.approach_speed_mm_per_s / 1000.0);
   e.duration_s = s.duration_s > 0 ? s.duration_s
-                                   : std::min(40.0, supervisor.reach_duration_s + approach +
-                                                        s.target_force_N / s.force_rate_N_per_s +
-                                                        supervisor.align_max_wait_s + 2.0 + s.hold_s);
+                                   : s.reach_duration_s + approach + s.target_force_N / s.force_rate_N_per_s +
+                                         s.align_max_wait_s + 2.0 + s.hold_s;
   return e;
 }
 

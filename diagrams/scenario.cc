@@ -1,8 +1,10 @@
 #include "diagrams/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <set>
+#include <functional>
+#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -10,31 +12,321 @@
 
 #include "plant/materials.h"
 #include "systems/analysis/integrator.h"
-#include "systems/sensors/biotac_sensor.h"
+#include "systems/common/text_parse.h"
 
 namespace palpate {
 namespace {
 
-std::string Where(const std::string& file, const YAML::Node& node) {
-  return fmt::format("{}:{}", file, node.Mark().line + 1);
+// What values a field allows (the `allowed` column of PALPATE_SCENARIO_FIELDS).
+struct Rule {
+  enum class Kind { kRange, kWhole, kUnsigned, kOneOf, kObject, kKnotRate, kFlag };
+  Kind kind = Kind::kRange;
+  ValueRange range;                                 // kRange: the number, or each number of a pair
+  std::int64_t lo = 0, hi = 0;                      // kWhole
+  std::function<std::vector<std::string>()> names;  // kOneOf
+};
+
+Rule Range(const ValueRange& r) {
+  Rule rule;
+  rule.range = r;
+  return rule;
+}
+Rule Whole(std::int64_t lo, std::int64_t hi) {
+  Rule rule;
+  rule.kind = Rule::Kind::kWhole;
+  rule.lo = lo;
+  rule.hi = hi;
+  return rule;
+}
+Rule AnyUnsigned() {
+  Rule rule;
+  rule.kind = Rule::Kind::kUnsigned;
+  return rule;
+}
+Rule OneOf(std::function<std::vector<std::string>()> names) {
+  Rule rule;
+  rule.kind = Rule::Kind::kOneOf;
+  rule.names = std::move(names);
+  return rule;
+}
+Rule OneOf(std::vector<std::string> (*names)()) { return OneOf(std::function<std::vector<std::string>()>(names)); }
+Rule OneOf(const std::vector<std::string>& (*names)()) {
+  return OneOf(std::function<std::vector<std::string>()>([names] { return names(); }));
+}
+Rule OneOf(std::vector<std::string> fixed) {
+  return OneOf(std::function<std::vector<std::string>()>([fixed] { return fixed; }));
+}
+Rule ObjectShape() {
+  Rule rule;
+  rule.kind = Rule::Kind::kObject;
+  return rule;
+}
+Rule KnotRate() {
+  Rule rule;
+  rule.kind = Rule::Kind::kKnotRate;
+  rule.range = ValueRange::Closed(0.0, 100.0 * BioTacSensor::kMaxKnotsPerFrame);
+  return rule;
+}
+Rule Flag() {
+  Rule rule;
+  rule.kind = Rule::Kind::kFlag;
+  return rule;
 }
 
-template <typename T>
-T Read(const std::string& file, const std::string& key, const YAML::Node& node, const char* type) {
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(fmt::format("{}: field '{}': expected {}, got '{}'", Where(file, node), key, type,
-                                            node.IsScalar() ? node.Scalar() : "a list or map"));
+// Sphere and cylinder radii (mm).
+const ValueRange kRadiusRange = ValueRange::Closed(5.0, 500.0);
+
+// Shortest text that reads back to the same double, with -0 written as 0.
+std::string Num(double v) { return fmt::format("{}", v == 0.0 ? 0.0 : v); }
+
+// Checks an object shape; the lump must lie inside a slab of thickness_mm.
+void CheckObject(const std::string& o, double thickness_mm, std::string_view what) {
+  auto bad = [&] {
+    return ParseError(fmt::format("{}: '{}' is not {}", what, o, ObjectSyntaxHelp()));
+  };
+  if (o == "slab") return;
+  for (const char* shape : {"sphere:", "cylinder:"}) {
+    const std::string prefix = shape;
+    if (o.rfind(prefix, 0) == 0) {
+      ParseDouble(std::string_view(o).substr(prefix.size()), fmt::format("{}: radius of '{}' (mm)", what, o),
+                  kRadiusRange);
+      return;
+    }
   }
+  if (o.rfind("lump:", 0) == 0) {
+    const std::vector<double> rd =
+        ParseDoubleList(std::string_view(o).substr(5), ':', 2, fmt::format("{}: lump:R:D '{}' (mm)", what, o),
+                        ValueRange::Positive());
+    if (!(rd[1] > rd[0] && rd[1] + rd[0] < thickness_mm))
+      throw ParseError(fmt::format("{}: lump radius {} mm at depth {} mm must lie inside the {} mm slab (R < D and "
+                                   "D + R < thickness_mm)",
+                                   what, Num(rd[0]), Num(rd[1]), Num(thickness_mm)));
+    return;
+  }
+  throw bad();
 }
 
-void ReadPair(const std::string& file, const std::string& key, const YAML::Node& node, double out[2]) {
-  if (!node.IsSequence() || node.size() != 2)
-    throw std::invalid_argument(fmt::format("{}: field '{}': expected a list of two numbers, e.g. [10, -5]",
-                                            Where(file, node), key));
-  out[0] = Read<double>(file, key, node[0], "a number");
-  out[1] = Read<double>(file, key, node[1], "a number");
+void CheckKnotRate(double v, std::string_view what, const ValueRange& range) {
+  CheckValue(v, what, range);
+  if (v != 0.0 && !BioTacSensor::IsValidKnotRate(v))
+    throw ParseError(fmt::format("{}: {} Hz is not 0 or a multiple of 100 Hz up to {} Hz", what, Num(v),
+                                 100 * BioTacSensor::kMaxKnotsPerFrame));
+}
+
+// One row of the table: its description, its rule and the member it reads and writes (exactly one is set).
+struct Field {
+  ScenarioFieldInfo info;
+  Rule rule;
+  std::string Scenario::*text = nullptr;
+  double Scenario::*number = nullptr;
+  ScenarioPair Scenario::*pair = nullptr;
+  int Scenario::*integer = nullptr;
+  std::uint64_t Scenario::*unsigned_integer = nullptr;
+  bool Scenario::*flag = nullptr;
+
+  // The value of s as text: a pair as "A,B" (option syntax) or "[A, B]" (YAML).
+  std::string Text(const Scenario& s, bool yaml) const {
+    if (text) return s.*text;
+    if (number) return Num(s.*number);
+    if (pair) return fmt::format(yaml ? "[{}, {}]" : "{},{}", Num((s.*pair)[0]), Num((s.*pair)[1]));
+    if (integer) return fmt::format("{}", s.*integer);
+    if (unsigned_integer) return fmt::format("{}", s.*unsigned_integer);
+    return s.*flag ? "true" : "false";
+  }
+
+  nlohmann::json Json(const Scenario& s) const {
+    if (text) return s.*text;
+    if (number) return s.*number;
+    if (pair) return nlohmann::json::array({(s.*pair)[0], (s.*pair)[1]});
+    if (integer) return s.*integer;
+    if (unsigned_integer) return s.*unsigned_integer;
+    return s.*flag;
+  }
+
+  std::string Allowed() const {
+    switch (rule.kind) {
+      case Rule::Kind::kRange:
+        return pair ? "each " + rule.range.Describe() : rule.range.Describe();
+      case Rule::Kind::kWhole:
+        return fmt::format("a whole number in [{}, {}]", rule.lo, rule.hi);
+      case Rule::Kind::kUnsigned:
+        return "a whole number >= 0";
+      case Rule::Kind::kOneOf:
+        return fmt::format("{}", fmt::join(rule.names(), " | "));
+      case Rule::Kind::kObject:
+        return fmt::format("slab | sphere:R | cylinder:R (R {}) | lump:R:D (0 < R < D, D + R < thickness_mm)",
+                           kRadiusRange.Describe());
+      case Rule::Kind::kKnotRate:
+        return fmt::format("0, or a multiple of 100 up to {}", 100 * BioTacSensor::kMaxKnotsPerFrame);
+      case Rule::Kind::kFlag:
+        return "true | false";
+    }
+    return "";
+  }
+
+  // Sets the field from one scalar's text (for a pair: "A,B", or one element when `element` is 0 or 1).
+  void Set(Scenario& s, std::string_view value, std::string_view what, int element = -1) const {
+    if (text) {
+      if (rule.kind == Rule::Kind::kObject) {
+        CheckObject(std::string(value), s.thickness_mm, what);
+        s.*text = std::string(value);
+      } else {
+        s.*text = ParseChoice(value, what, rule.names());
+      }
+    } else if (number) {
+      const double v = ParseDouble(value, what, rule.range);
+      if (rule.kind == Rule::Kind::kKnotRate) CheckKnotRate(v, what, rule.range);
+      s.*number = v;
+    } else if (pair) {
+      if (element >= 0) {
+        (s.*pair)[element] = ParseDouble(value, what, rule.range);
+      } else {
+        const std::vector<double> v = ParseDoubleList(value, ',', 2, what, rule.range);
+        s.*pair = {v[0], v[1]};
+      }
+    } else if (integer) {
+      s.*integer = static_cast<int>(ParseInteger(value, what, rule.lo, rule.hi));
+    } else if (unsigned_integer) {
+      s.*unsigned_integer = ParseUnsigned(value, what);
+    } else {
+      s.*flag = ParseChoice(value, what, {"true", "false"}) == "true";
+    }
+  }
+
+  // Checks the value s holds (a scenario filled in code).
+  void Check(const Scenario& s, std::string_view what) const {
+    if (text) {
+      if (rule.kind == Rule::Kind::kObject)
+        CheckObject(s.*text, s.thickness_mm, what);
+      else
+        ParseChoice(s.*text, what, rule.names());
+    } else if (number) {
+      if (rule.kind == Rule::Kind::kKnotRate)
+        CheckKnotRate(s.*number, what, rule.range);
+      else
+        CheckValue(s.*number, what, rule.range);
+    } else if (pair) {
+      for (int k = 0; k < 2; ++k)
+        CheckValue((s.*pair)[k], fmt::format("{} (value {} of 2)", what, k + 1), rule.range);
+    } else if (integer) {
+      if (s.*integer < rule.lo || s.*integer > rule.hi)
+        throw ParseError(fmt::format("{}: {} is out of range (allowed: {})", what, s.*integer, Allowed()));
+    }
+  }
+};
+
+Field MakeField(const char* group, const char* name, const char* unit, Rule rule, const char* doc) {
+  Field f;
+  f.info.group = group;
+  f.info.name = name;
+  f.info.unit = unit;
+  f.info.doc = doc;
+  f.rule = std::move(rule);
+  return f;
+}
+Field MakeField(const char* g, const char* n, std::string Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.text = m;
+  f.info.type = "name";
+  return f;
+}
+Field MakeField(const char* g, const char* n, double Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.number = m;
+  f.info.type = "number";
+  return f;
+}
+Field MakeField(const char* g, const char* n, ScenarioPair Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.pair = m;
+  f.info.type = "[A, B]";
+  return f;
+}
+Field MakeField(const char* g, const char* n, int Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.integer = m;
+  f.info.type = "integer";
+  return f;
+}
+Field MakeField(const char* g, const char* n, std::uint64_t Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.unsigned_integer = m;
+  f.info.type = "integer";
+  return f;
+}
+Field MakeField(const char* g, const char* n, bool Scenario::*m, const char* u, Rule r, const char* d) {
+  Field f = MakeField(g, n, u, std::move(r), d);
+  f.flag = m;
+  f.info.type = "true | false";
+  return f;
+}
+
+const std::vector<Field>& Fields() {
+  static const std::vector<Field> fields = [] {
+    std::vector<Field> out = {
+#define PALPATE_SCENARIO_FIELD_ROW(group, type, name, default_value, unit, allowed, doc) \
+  MakeField(#group, #name, &Scenario::name, unit, allowed, doc),
+        PALPATE_SCENARIO_FIELDS(PALPATE_SCENARIO_FIELD_ROW)
+#undef PALPATE_SCENARIO_FIELD_ROW
+    };
+    const Scenario defaults;
+    for (Field& f : out) {
+      f.info.allowed = f.Allowed();
+      f.info.default_text = f.Text(defaults, true);
+    }
+    return out;
+  }();
+  return fields;
+}
+
+const Field* FindField(std::string_view name) {
+  for (const Field& f : Fields())
+    if (f.info.name == name) return &f;
+  return nullptr;
+}
+
+std::string FieldNames() {
+  std::vector<std::string> names;
+  for (const Field& f : Fields()) names.push_back(f.info.name);
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+std::string Where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return file;
+  return fmt::format("{}:{}", file, mark.line + 1);
+}
+
+// Sets field f from its YAML value, naming file, line and field on every error.
+void ReadField(const std::string& file, const Field& f, const YAML::Node& key, const YAML::Node& v, Scenario& s) {
+  const std::string what = fmt::format("{}: field '{}'", Where(file, v.IsNull() ? key : v), f.info.name);
+  if (f.pair) {
+    if (!v.IsSequence() || v.size() != 2)
+      throw ParseError(fmt::format("{}: expected a list of two numbers, e.g. [10, -5] (allowed: {})", what,
+                                   f.Allowed()));
+    for (int k = 0; k < 2; ++k) {
+      const YAML::Node& e = v[k];
+      const std::string ewhat = fmt::format("{}: field '{}' (value {} of 2)", Where(file, e), f.info.name, k + 1);
+      if (!e.IsScalar()) throw ParseError(fmt::format("{}: expected a number, got a list or map", ewhat));
+      f.Set(s, e.Scalar(), ewhat, k);
+    }
+    return;
+  }
+  if (v.IsNull()) throw ParseError(fmt::format("{}: no value given (allowed: {})", what, f.Allowed()));
+  if (!v.IsScalar())
+    throw ParseError(fmt::format("{}: expected one value, got a {} (allowed: {})", what,
+                                 v.IsSequence() ? "list" : "map", f.Allowed()));
+  f.Set(s, v.Scalar(), what);
+}
+
+// Escapes the pipes of a Markdown table cell.
+std::string Cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 }  // namespace
@@ -43,65 +335,95 @@ std::string ObjectSyntaxHelp() {
   return "slab | sphere:R | cylinder:R | lump:R:D (R = radius in mm, D = depth of a rigid lump's centre in mm)";
 }
 
+const ScenarioFieldInfo& ScenarioFieldByName(std::string_view name) {
+  for (const ScenarioFieldInfo& f : ScenarioFields())
+    if (f.name == name) return f;
+  throw std::invalid_argument(fmt::format("no scenario field '{}' (fields: {})", name, FieldNames()));
+}
+
+const std::vector<ScenarioFieldInfo>& ScenarioFields() {
+  static const std::vector<ScenarioFieldInfo> infos = [] {
+    std::vector<ScenarioFieldInfo> out;
+    for (const Field& f : Fields()) out.push_back(f.info);
+    return out;
+  }();
+  return infos;
+}
+
+void SetScenarioField(Scenario& s, std::string_view name, std::string_view text, std::string_view what) {
+  const Field* f = FindField(name);
+  if (!f) throw std::invalid_argument(fmt::format("no scenario field '{}' (fields: {})", name, FieldNames()));
+  f->Set(s, text, what);
+}
+
+std::string ScenarioFieldHelp(std::string_view name) {
+  const Field* f = FindField(name);
+  if (!f) throw std::invalid_argument(fmt::format("no scenario field '{}' (fields: {})", name, FieldNames()));
+  const Scenario defaults;
+  return fmt::format("{}{}{}; {}; default {} (scenario field {})", f->pair ? "A,B: " : "", f->info.doc,
+                     f->info.unit.empty() ? "" : " (" + f->info.unit + ")", f->info.allowed, f->Text(defaults, false),
+                     f->info.name);
+}
+
+nlohmann::json ScenarioToJson(const Scenario& s, const std::vector<std::string>& except) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Field& f : Fields())
+    if (std::find(except.begin(), except.end(), f.info.name) == except.end()) j[f.info.name] = f.Json(s);
+  return j;
+}
+
+std::string ScenarioFieldTableMarkdown() {
+  std::string out = "| group | field | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|---|\n";
+  for (const ScenarioFieldInfo& f : ScenarioFields()) {
+    out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {} |\n", f.group, f.name, Cell(f.type),
+                       Cell(f.default_text), f.unit, Cell(f.allowed), Cell(f.doc));
+  }
+  return out;
+}
+
 Scenario LoadScenario(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("{}: cannot open the scenario file", path));
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
-  }
   Scenario s;
   s.source = path;
-  if (root.IsNull()) return s;
-  if (!root.IsMap())
-    throw std::invalid_argument(fmt::format("{}: a scenario is a map of fields (key: value), see "
-                                            "diagrams/scenarios/paper.yaml",
-                                            path));
-  static const std::set<std::string> known = {
-      "material", "modulus_MPa", "object", "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
-      "target_force_N", "force_rate_N_per_s", "hold_s", "duration_s", "seed", "patches", "estimator_frame", "estimator_pdc_fusion", "dynamics_patches", "integrator", "rtol",
-      "atol", "max_step", "trace_rate_hz", "pac_knot_rate_hz", "control_rate_hz", "servo_step_deg", "servo_deadband_counts",
-      "align_imbalance", "align_max_wait_s", "force_ki", "force_window_s"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    if (!known.count(key)) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw std::invalid_argument(fmt::format("{}: unknown field '{}' (known fields: {})", Where(path, kv.first),
-                                              key, list));
+  try {
+    std::vector<YAML::Node> documents;
+    try {
+      documents = YAML::LoadAll(in);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
     }
-    if (key == "material") s.material = Read<std::string>(path, key, v, "a material name");
-    else if (key == "modulus_MPa") s.modulus_MPa = Read<double>(path, key, v, "a number");
-    else if (key == "object") s.object = Read<std::string>(path, key, v, "an object shape");
-    else if (key == "thickness_mm") s.thickness_mm = Read<double>(path, key, v, "a number");
-    else if (key == "tilt_deg") ReadPair(path, key, v, s.tilt_deg);
-    else if (key == "offset_mm") ReadPair(path, key, v, s.offset_mm);
-    else if (key == "surface_gap_mm") s.surface_gap_mm = Read<double>(path, key, v, "a number");
-    else if (key == "target_force_N") s.target_force_N = Read<double>(path, key, v, "a number");
-    else if (key == "force_rate_N_per_s") s.force_rate_N_per_s = Read<double>(path, key, v, "a number");
-    else if (key == "hold_s") s.hold_s = Read<double>(path, key, v, "a number");
-    else if (key == "duration_s") s.duration_s = Read<double>(path, key, v, "a number");
-    else if (key == "seed") s.seed = Read<std::uint64_t>(path, key, v, "a non-negative integer");
-    else if (key == "patches") s.patches = Read<int>(path, key, v, "an integer");
-    else if (key == "estimator_frame") s.estimator_frame = Read<std::string>(path, key, v, "B or P");
-    else if (key == "estimator_pdc_fusion") s.estimator_pdc_fusion = Read<bool>(path, key, v, "true or false");
-    else if (key == "dynamics_patches") s.dynamics_patches = Read<int>(path, key, v, "an integer");
-    else if (key == "integrator") s.integrator = Read<std::string>(path, key, v, "an integrator name");
-    else if (key == "rtol") s.rtol = Read<double>(path, key, v, "a number");
-    else if (key == "atol") s.atol = Read<double>(path, key, v, "a number");
-    else if (key == "max_step") s.max_step = Read<double>(path, key, v, "a number");
-    else if (key == "trace_rate_hz") s.trace_rate_hz = Read<double>(path, key, v, "a number");
-    else if (key == "pac_knot_rate_hz") s.pac_knot_rate_hz = Read<double>(path, key, v, "a number");
-    else if (key == "control_rate_hz") s.control_rate_hz = Read<double>(path, key, v, "a number");
-    else if (key == "servo_step_deg") s.servo_step_deg = Read<double>(path, key, v, "a number");
-    else if (key == "servo_deadband_counts") s.servo_deadband_counts = Read<double>(path, key, v, "a number");
-    else if (key == "force_ki") s.force_ki = Read<double>(path, key, v, "a number");
-    else if (key == "align_imbalance") s.align_imbalance = Read<double>(path, key, v, "a number");
-    else if (key == "align_max_wait_s") s.align_max_wait_s = Read<double>(path, key, v, "a number");
-    else if (key == "force_window_s") s.force_window_s = Read<double>(path, key, v, "a number");
+    if (documents.empty()) return s;
+    if (documents.size() > 1)
+      throw std::invalid_argument(fmt::format("{}: a second YAML document (after '---'): a scenario file holds one "
+                                              "map of fields",
+                                              Where(path, documents[1])));
+    const YAML::Node& root = documents[0];
+    if (root.IsNull()) return s;
+    if (!root.IsMap())
+      throw std::invalid_argument(fmt::format("{}: a scenario is a map of fields (key: value), see "
+                                              "diagrams/scenarios/paper.yaml",
+                                              Where(path, root)));
+    std::map<std::string, int> seen;  // field -> line of its first appearance
+    for (const auto& kv : root) {
+      if (!kv.first.IsScalar())
+        throw std::invalid_argument(fmt::format("{}: a field's name must be a plain word (fields: {})",
+                                                Where(path, kv.first), FieldNames()));
+      const std::string key = kv.first.Scalar();
+      const Field* f = FindField(key);
+      if (!f)
+        throw std::invalid_argument(fmt::format("{}: unknown field '{}' (known fields: {})", Where(path, kv.first),
+                                                key, FieldNames()));
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, first] = seen.emplace(key, line);
+      if (!first)
+        throw std::invalid_argument(fmt::format("{}: field '{}' is given twice (first on line {}); give it once",
+                                                Where(path, kv.first), key, it->second));
+      ReadField(path, *f, kv.first, kv.second, s);
+    }
+  } catch (const YAML::Exception& e) {
+    // Anything yaml-cpp throws while walking the document becomes an error naming the file and line.
+    throw std::invalid_argument(fmt::format("{}:{}: cannot read the scenario: {}", path, e.mark.line + 1, e.msg));
   }
   try {
     ValidateScenario(s);
@@ -112,85 +434,12 @@ Scenario LoadScenario(const std::string& path) {
 }
 
 void ValidateScenario(const Scenario& s) {
-  auto require = [](bool ok, const std::string& field, const std::string& what) {
-    if (!ok) throw std::invalid_argument(fmt::format("field '{}': {}", field, what));
-  };
-  if (s.modulus_MPa <= 0.0) {
-    try {
-      MaterialByName(s.material);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(fmt::format("field 'material': {}", e.what()));
-    }
-  }
-  require(s.modulus_MPa >= 0.0 && s.modulus_MPa < 1e6, "modulus_MPa", "must be >= 0 (0: use 'material')");
-  require(std::abs(s.tilt_deg[0]) <= 30 && std::abs(s.tilt_deg[1]) <= 30, "tilt_deg",
-          fmt::format("[{}, {}] is beyond what the arm can follow from its pressing pose; each tilt must be within "
-                      "+-30 degrees",
-                      s.tilt_deg[0], s.tilt_deg[1]));
-  require(std::abs(s.offset_mm[0]) <= 50 && std::abs(s.offset_mm[1]) <= 50, "offset_mm",
-          "each offset must be within +-50 mm");
-  require(s.target_force_N > 0 && s.target_force_N <= 20, "target_force_N", "must be in (0, 20] N");
-  require(s.force_rate_N_per_s > 0, "force_rate_N_per_s", "must be > 0");
-  require(s.hold_s >= 0, "hold_s", "must be >= 0");
-  require(s.duration_s >= 0 && s.duration_s <= 600, "duration_s", "must be in [0, 600] s (0: automatic)");
-  require(s.patches >= 50 && s.patches <= 5000, "patches", "must be in [50, 5000]");
-  require(s.dynamics_patches == 0 || (s.dynamics_patches >= 50 && s.dynamics_patches <= s.patches),
-          "dynamics_patches", "must be 0 (the sensor's mesh) or in [50, patches]");
-  require(s.thickness_mm > 1 && s.thickness_mm < 500, "thickness_mm", "must be in (1, 500) mm");
-  require(s.surface_gap_mm >= 0 && s.surface_gap_mm < 60, "surface_gap_mm", "must be in [0, 60) mm");
-  require(s.rtol > 0 && s.rtol < 1e-1, "rtol", "must be in (0, 0.1)");
-  require(s.atol > 0, "atol", "must be > 0");
-  require(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
-  require(s.trace_rate_hz > 0 && s.trace_rate_hz <= 2200, "trace_rate_hz", "must be in (0, 2200]");
-  require(s.pac_knot_rate_hz == 0 || BioTacSensor::IsValidKnotRate(s.pac_knot_rate_hz), "pac_knot_rate_hz",
-          fmt::format("must be 0 (the plant at every PAC sample) or a multiple of 100 Hz up to {} Hz",
-                      100 * BioTacSensor::kMaxKnotsPerFrame));
-  require(s.control_rate_hz >= 100 && s.control_rate_hz <= 2000, "control_rate_hz", "must be in [100, 2000] Hz");
-  require(s.servo_step_deg > 0 && s.servo_step_deg < 1, "servo_step_deg", "must be in (0, 1) degrees per tick");
-  require(s.servo_deadband_counts >= 0, "servo_deadband_counts", "must be >= 0");
-  // |r_a - r_b| / mean(r_a, r_b) of two drops from rest is at most 2.
-  require(s.align_imbalance >= 0 && s.align_imbalance <= 2, "align_imbalance",
-          "must be in [0, 2] (0: no wait for the facet to align)");
-  require(s.align_max_wait_s >= 0 && s.align_max_wait_s <= 30, "align_max_wait_s", "must be in [0, 30] s");
-  require(s.force_ki >= 0, "force_ki", "must be >= 0");
-  require(s.estimator_frame == "B" || s.estimator_frame == "P", "estimator_frame",
-          "must be B (the sensor frame) or P (the facet frame)");
-  require(s.force_window_s >= 0.01 && s.force_window_s <= 30.0, "force_window_s", "must be in [0.01, 30] s");
-  const auto& names = IntegratorNames();
-  if (std::find(names.begin(), names.end(), s.integrator) == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(fmt::format("field 'integrator': unknown integrator '{}' (known: {})", s.integrator,
-                                            list));
-  }
-  // Object syntax.
-  const std::string& o = s.object;
-  auto number_after = [&](std::size_t pos) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(o.substr(pos), &used);
-      return v;
-    } catch (...) {
-      throw std::invalid_argument(fmt::format("field 'object': '{}' is not {}", o, ObjectSyntaxHelp()));
-    }
-  };
-  if (o == "slab") return;
-  if (o.rfind("sphere:", 0) == 0 || o.rfind("cylinder:", 0) == 0) {
-    const double r = number_after(o.find(':') + 1);
-    require(r >= 5 && r <= 500, "object", fmt::format("radius {} mm must be in [5, 500] mm", r));
-    return;
-  }
-  if (o.rfind("lump:", 0) == 0) {
-    const std::size_t second = o.find(':', 5);
-    if (second == std::string::npos)
-      throw std::invalid_argument(fmt::format("field 'object': '{}' is not {}", o, ObjectSyntaxHelp()));
-    const double r = number_after(5);
-    const double d = number_after(second + 1);
-    require(r > 0 && d > r && d + r < s.thickness_mm, "object",
-            fmt::format("lump radius {} mm at depth {} mm must lie inside the {} mm slab", r, d, s.thickness_mm));
-    return;
-  }
-  throw std::invalid_argument(fmt::format("field 'object': '{}' is not {}", o, ObjectSyntaxHelp()));
+  for (const Field& f : Fields()) f.Check(s, fmt::format("field '{}'", f.info.name));
+  // Checks between fields.
+  if (!(s.dynamics_patches == 0 || (s.dynamics_patches >= 50 && s.dynamics_patches <= s.patches)))
+    throw std::invalid_argument(fmt::format("field 'dynamics_patches': {} must be 0 (the sensor's mesh) or in [50, "
+                                            "patches = {}]",
+                                            s.dynamics_patches, s.patches));
 }
 
 }  // namespace palpate

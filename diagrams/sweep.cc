@@ -308,17 +308,8 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec) {
       unique([](const SweepRun& r) { return std::vector<double>{r.scenario.offset_mm[0], r.scenario.offset_mm[1]}; });
   j["repeats"] = spec.repeats;
   j["runs"] = runs.size();
-  j["scenario"] = {{"target_force_N", b.target_force_N}, {"force_rate_N_per_s", b.force_rate_N_per_s},
-                   {"hold_s", b.hold_s}, {"duration_s", b.duration_s}, {"thickness_mm", b.thickness_mm},
-                   {"surface_gap_mm", b.surface_gap_mm}, {"patches", b.patches},
-                   {"dynamics_patches", b.dynamics_patches}, {"integrator", b.integrator},
-                   {"rtol", b.rtol}, {"atol", b.atol}, {"max_step", b.max_step},
-                   {"trace_rate_hz", b.trace_rate_hz}, {"pac_knot_rate_hz", b.pac_knot_rate_hz},
-                   {"control_rate_hz", b.control_rate_hz},
-                   {"servo_step_deg", b.servo_step_deg}, {"servo_deadband_counts", b.servo_deadband_counts},
-                   {"align_imbalance", b.align_imbalance}, {"align_max_wait_s", b.align_max_wait_s},
-                   {"force_ki", b.force_ki}, {"force_window_s", b.force_window_s},
-                   {"estimator_frame", b.estimator_frame}, {"estimator_pdc_fusion", b.estimator_pdc_fusion}};
+  // Every scenario field but the axes' (the runs' own inputs and seeds).
+  j["scenario"] = ScenarioToJson(b, {"material", "modulus_MPa", "object", "tilt_deg", "offset_mm", "seed"});
   return j;
 }
 

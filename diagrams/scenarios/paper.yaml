@@ -1,5 +1,5 @@
 # The seed paper's setup (Su et al. 2012): a one-inch slab pressed to 10 N by the facet of the BioTac, the surface
-# at a pose the controller is not told. Every field is optional; see diagrams/scenario.h for all of them.
+# at a pose the controller is not told. Every field is optional; docs/scenario.md lists all of them.
 material: polyurethane_30a     # aluminum | neoprene_50a | polyurethane_30a | polyurethane_50oo | polyurethane_30oo
 object: slab                   # slab | sphere:R | cylinder:R | lump:R:D (mm)
 thickness_mm: 25.4

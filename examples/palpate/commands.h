@@ -3,6 +3,7 @@
 
 #include <array>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,13 @@
 #include "diagrams/press.h"
 
 namespace palpate {
+
+/// A command line that is wrong in a way CLI11 cannot see: an option's value malformed or out of range, or listed
+/// twice. main prints it and exits with 2, as for CLI11's own errors.
+class CommandLineError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 /// Subcommands registered by other files: each adds its CLI11 subcommand and a function to run when it was chosen.
 class CommandRegistry {

@@ -51,7 +51,7 @@ int RunExperiment(const ExperimentOptions& options) {
     try {
       ValidateScenario(s);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("experiment, material {}, --tilt-deg {},{} --offset-mm {},{} "
+      throw CommandLineError(fmt::format("experiment, material {}, --tilt-deg {},{} --offset-mm {},{} "
                                               "--integrator {}: {}",
                                               materials[i], options.tilt_deg[0], options.tilt_deg[1],
                                               options.offset_mm[0], options.offset_mm[1], options.integrator,

@@ -3,6 +3,7 @@
 //   graph       the exploration diagram as DOT      calibrate, features   BioTac recordings
 //   deploy      the controller on the hardware-clock executor     emulator   a stand-in driver over a socket
 // Run `palpate <subcommand> --help` for the options of each.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,55 +16,115 @@
 #include "diagrams/press.h"
 #include "diagrams/scenario.h"
 #include "examples/palpate/commands.h"
+#include "plant/materials.h"
+#include "systems/analysis/integrator.h"
+#include "systems/common/text_parse.h"
 
 using namespace palpate;  // NOLINT: a program's main file
 
 namespace {
 
-// Options shared by press-like commands: they override the scenario file's values.
+// Options shared by press-like commands: each sets one scenario field, over the scenario file's value. They are
+// read as text and parsed by the field's own rule (diagrams/scenario.h), so a bad value is refused, never replaced.
+struct FieldOption {
+  const char* option;
+  const char* field;
+  std::string text;
+  CLI::Option* given = nullptr;
+};
+
 struct PressOptions {
   std::string scenario_file;
-  std::string material, integrator, object;
-  std::vector<double> tilt, offset;
-  double target_force = 0, rtol = 0, modulus = 0;
-  long seed = -1;
+  std::vector<FieldOption> fields = {{"--material", "material"},     {"--modulus", "modulus_MPa"},
+                                     {"--object", "object"},         {"--tilt-deg", "tilt_deg"},
+                                     {"--offset-mm", "offset_mm"},   {"--target-force", "target_force_N"},
+                                     {"--integrator", "integrator"}, {"--rtol", "rtol"},
+                                     {"--seed", "seed"}};
   std::string out;
 };
 
 void AddPressOptions(CLI::App* cmd, PressOptions* o, bool with_out = true) {
-  cmd->add_option("--scenario", o->scenario_file, "scenario YAML file (diagrams/scenarios/*.yaml)")
+  cmd->add_option("--scenario", o->scenario_file,
+                  "scenario YAML file (diagrams/scenarios/*.yaml, fields in docs/scenario.md); the options below "
+                  "override its fields")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--material", o->material,
-                  "aluminum | neoprene_50a | polyurethane_30a | polyurethane_50oo | polyurethane_30oo");
-  cmd->add_option("--modulus", o->modulus, "Young's modulus in MPa (a rubber given by modulus alone)");
-  cmd->add_option("--object", o->object, ObjectSyntaxHelp());
-  cmd->add_option("--tilt-deg", o->tilt, "A,B: the surface turns A degrees about the world's x axis, then B about y")
-      ->delimiter(',')
-      ->expected(2);
-  cmd->add_option("--offset-mm", o->offset, "X,Y: moves the object in the horizontal plane (mm)")
-      ->delimiter(',')
-      ->expected(2);
-  cmd->add_option("--target-force", o->target_force, "target normal force (N)");
-  cmd->add_option("--integrator", o->integrator, "cvode-bdf | cvode-adams | arkode-erk | arkode-dirk | euler | rk4");
-  cmd->add_option("--rtol", o->rtol, "relative tolerance");
-  cmd->add_option("--seed", o->seed, "sensor seed (resting values and noise)");
+  for (FieldOption& f : o->fields) f.given = cmd->add_option(f.option, f.text, ScenarioFieldHelp(f.field));
   if (with_out) cmd->add_option("--out", o->out, "output directory")->required();
+}
+
+// The value of a field option, parsed by the field's rule; a bad value is a command-line error (exit 2).
+void SetFromOption(Scenario& s, const char* field, const char* option, const std::string& text) {
+  try {
+    SetScenarioField(s, field, text, option);
+  } catch (const ParseError& e) {
+    throw CommandLineError(e.what());
+  }
 }
 
 Scenario MakeScenario(const PressOptions& o) {
   Scenario s = o.scenario_file.empty() ? Scenario{} : LoadScenario(o.scenario_file);
   if (s.source.empty()) s.source = "command line";
-  if (!o.material.empty()) s.material = o.material;
-  if (o.modulus > 0) s.modulus_MPa = o.modulus;
-  if (!o.object.empty()) s.object = o.object;
-  if (o.tilt.size() == 2) s.tilt_deg[0] = o.tilt[0], s.tilt_deg[1] = o.tilt[1];
-  if (o.offset.size() == 2) s.offset_mm[0] = o.offset[0], s.offset_mm[1] = o.offset[1];
-  if (o.target_force > 0) s.target_force_N = o.target_force;
-  if (!o.integrator.empty()) s.integrator = o.integrator;
-  if (o.rtol > 0) s.rtol = o.rtol;
-  if (o.seed >= 0) s.seed = static_cast<std::uint64_t>(o.seed);
-  ValidateScenario(s);
+  for (const FieldOption& f : o.fields)
+    if (f.given->count() > 0) SetFromOption(s, f.field, f.option, f.text);
+  try {
+    ValidateScenario(s);
+  } catch (const std::invalid_argument& e) {
+    throw CommandLineError(fmt::format("the options with {}: {}", s.source, e.what()));
+  }
   return s;
+}
+
+// Splits each occurrence of a list option at commas; an empty item is kept (and refused by its parser).
+std::vector<std::string> SplitList(const std::vector<std::string>& occurrences) {
+  std::vector<std::string> out;
+  for (const std::string& text : occurrences) {
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t comma = text.find(',', start);
+      out.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return out;
+}
+
+// The experiment's options as given on the command line, parsed after CLI11 has split them.
+struct ExperimentArguments {
+  std::string integrator, tilt, offset, jobs;
+  std::vector<std::string> materials;
+  CLI::Option *integrator_given = nullptr, *tilt_given = nullptr, *offset_given = nullptr, *jobs_given = nullptr,
+              *materials_given = nullptr;
+};
+
+void ParseExperimentArguments(const ExperimentArguments& a, ExperimentOptions* o) {
+  Scenario s;
+  s.tilt_deg = {o->tilt_deg[0], o->tilt_deg[1]};
+  s.offset_mm = {o->offset_mm[0], o->offset_mm[1]};
+  s.integrator = o->integrator;
+  if (a.integrator_given->count() > 0) SetFromOption(s, "integrator", "--integrator", a.integrator);
+  if (a.tilt_given->count() > 0) SetFromOption(s, "tilt_deg", "--tilt-deg", a.tilt);
+  if (a.offset_given->count() > 0) SetFromOption(s, "offset_mm", "--offset-mm", a.offset);
+  o->integrator = s.integrator;
+  o->tilt_deg = {s.tilt_deg[0], s.tilt_deg[1]};
+  o->offset_mm = {s.offset_mm[0], s.offset_mm[1]};
+  if (a.materials_given->count() > 0) {
+    for (const std::string& m : SplitList(a.materials)) {
+      SetFromOption(s, "material", "--materials", m);
+      if (std::find(o->materials.begin(), o->materials.end(), m) != o->materials.end())
+        throw CommandLineError(fmt::format("--materials: '{}' is listed twice (each material is pressed once, into "
+                                           "its own folder)",
+                                           m));
+      o->materials.push_back(m);
+    }
+  }
+  if (a.jobs_given->count() > 0) {
+    try {
+      o->jobs = static_cast<int>(ParseInteger(a.jobs, "--jobs", 1, 1024));
+    } catch (const ParseError& e) {
+      throw CommandLineError(e.what());
+    }
+  }
 }
 
 }  // namespace
@@ -80,21 +141,30 @@ int main(int argc, char** argv) {
   auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: five materials from one unknown pose, "
                                                    "figures 5-11, a results table");
   exp_cmd->add_option("--out", experiment.out, "output directory")->required();
-  exp_cmd->add_option("--integrator", experiment.integrator, "integrator for every press");
-  exp_cmd->add_option("--materials", experiment.materials, "comma-separated subset of the five materials")
-      ->delimiter(',');
-  exp_cmd->add_option("--jobs", experiment.jobs, "presses run in parallel (default: one per core)");
-  std::vector<double> exp_tilt, exp_offset;
-  exp_cmd->add_option("--tilt-deg", exp_tilt, "A,B: the surface pose every material is pressed from (default 6,-4)")
-      ->delimiter(',')
-      ->expected(2);
-  exp_cmd->add_option("--offset-mm", exp_offset, "X,Y: the object's offset in the horizontal plane (default 3,-2)")
-      ->delimiter(',')
-      ->expected(2);
+  ExperimentArguments exp_args;
+  exp_args.integrator_given = exp_cmd->add_option("--integrator", exp_args.integrator,
+                                                  "every press's: " + ScenarioFieldHelp("integrator"));
+  exp_args.materials_given = exp_cmd->add_option(
+      "--materials", exp_args.materials,
+      fmt::format("comma-separated subset of the five materials, each once: {}; default all five",
+                  fmt::join(KnownMaterialNames(), ", ")));
+  exp_args.jobs_given =
+      exp_cmd->add_option("--jobs", exp_args.jobs, "presses run in parallel, in [1, 1024]; default one per core");
+  exp_args.tilt_given = exp_cmd->add_option(
+      "--tilt-deg", exp_args.tilt,
+      fmt::format("A,B: the surface pose every material is pressed from (deg); {}; default {},{}",
+                  ScenarioFieldByName("tilt_deg").allowed, experiment.tilt_deg[0], experiment.tilt_deg[1]));
+  exp_args.offset_given = exp_cmd->add_option(
+      "--offset-mm", exp_args.offset,
+      fmt::format("X,Y: the object's offset in the horizontal plane (mm); {}; default {},{}",
+                  ScenarioFieldByName("offset_mm").allowed, experiment.offset_mm[0], experiment.offset_mm[1]));
 
   PressOptions graph;
   auto* graph_cmd = app.add_subcommand("graph", "print the exploration diagram as Graphviz DOT");
   AddPressOptions(graph_cmd, &graph, false);
+
+  auto* fields_cmd = app.add_subcommand("scenario-fields", "print the scenario's field table (Markdown, as in "
+                                                           "docs/scenario.md): name, default, unit, allowed values");
 
   CommandRegistry extra;
   RegisterRecordingCommands(app, &extra);
@@ -105,7 +175,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is 0; every error of the command line is 2.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     if (*press_cmd) {
@@ -122,8 +193,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*exp_cmd) {
-      if (exp_tilt.size() == 2) experiment.tilt_deg = {exp_tilt[0], exp_tilt[1]};
-      if (exp_offset.size() == 2) experiment.offset_mm = {exp_offset[0], exp_offset[1]};
+      ParseExperimentArguments(exp_args, &experiment);
       return RunExperiment(experiment);
     }
     if (*graph_cmd) {
@@ -131,7 +201,14 @@ int main(int argc, char** argv) {
       std::cout << BuildExplorationDiagram(s).diagram->GetGraphvizString();
       return 0;
     }
+    if (*fields_cmd) {
+      std::cout << ScenarioFieldTableMarkdown();
+      return 0;
+    }
     return extra.Run();
+  } catch (const CommandLineError& e) {
+    std::fprintf(stderr, "palpate: error: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "palpate: error: %s\n", e.what());
     return 1;

@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 
 #include "diagrams/sweep.h"
+#include "plant/materials.h"
+#include "systems/common/text_parse.h"
 #include "examples/palpate/commands.h"
 
 namespace palpate {
@@ -28,22 +30,81 @@ struct MergeOptions {
   std::vector<std::string> shards;
 };
 
-std::vector<double> ParseModuli(const std::vector<std::string>& texts) {
-  std::vector<double> out;
-  for (const auto& t : texts) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != t.size())
-      throw std::invalid_argument(fmt::format("--moduli: '{}' is not a number (Young's moduli in MPa, e.g. "
-                                              "0.41,1.7)",
-                                              t));
-    out.push_back(v);
+// Splits text at sep; an empty item is kept (and refused by its parser).
+std::vector<std::string> Split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = text.find(sep, start);
+    out.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) return out;
+    start = end + 1;
   }
+}
+
+// A bad list item is a command-line error (exit 2); an item listed twice too.
+template <typename T>
+void AddOnce(std::vector<T>* list, const T& item, const std::string& option, const std::string& text) {
+  if (std::find(list->begin(), list->end(), item) != list->end())
+    throw CommandLineError(fmt::format("{}: '{}' is listed twice", option, text));
+  list->push_back(item);
+}
+
+// Each occurrence of --materials / --objects is a comma-separated list of names, each checked by the scenario
+// field's rule (against `base` for an object's lump depth).
+std::vector<std::string> ParseNames(const std::vector<std::string>& occurrences, const Scenario& base,
+                                    const char* field, const std::string& option) {
+  std::vector<std::string> out;
+  for (const std::string& occurrence : occurrences)
+    for (const std::string& item : Split(occurrence, ',')) {
+      Scenario s = base;
+      try {
+        SetScenarioField(s, field, item, option);
+      } catch (const ParseError& e) {
+        throw CommandLineError(e.what());
+      }
+      AddOnce(&out, item, option, item);
+    }
+  return out;
+}
+
+std::vector<double> ParseModuli(const std::vector<std::string>& occurrences) {
+  std::vector<double> out;
+  for (const std::string& occurrence : occurrences)
+    for (const std::string& item : Split(occurrence, ',')) {
+      double v = 0;
+      try {
+        // A modulus of the sweep is a rubber's: > 0 (0 would mean the named material).
+        v = ParseDouble(item, "--moduli (Young's moduli in MPa, e.g. 0.41,1.7)", ValueRange{0.0, 1e6, true, true});
+      } catch (const ParseError& e) {
+        throw CommandLineError(e.what());
+      }
+      AddOnce(&out, v, "--moduli", item);
+    }
+  return out;
+}
+
+// Pose lists: "A,B;C,D" (the pose syntax of palpate press) or the option repeated; the older "A:B,C:D" is still
+// read. Each number is checked by the scenario field's range.
+std::vector<std::array<double, 2>> ParsePoses(const std::vector<std::string>& occurrences, const char* field,
+                                              const std::string& option) {
+  std::vector<std::array<double, 2>> out;
+  for (const std::string& occurrence : occurrences)
+    for (const std::string& item : Split(occurrence, ';')) {
+      const bool old_syntax = item.find(':') != std::string::npos;
+      for (const std::string& pose : old_syntax ? Split(item, ',') : std::vector<std::string>{item}) {
+        std::string text = pose;
+        if (old_syntax) std::replace(text.begin(), text.end(), ':', ',');
+        Scenario s;
+        try {
+          SetScenarioField(s, field, text, option + " '" + pose + "'");
+        } catch (const ParseError& e) {
+          throw CommandLineError(fmt::format("{} (poses are A,B;C,D or the option repeated)", e.what()));
+        }
+        const ScenarioPair v = field == std::string("tilt_deg") ? s.tilt_deg : s.offset_mm;
+        AddOnce(&out, std::array<double, 2>{v[0], v[1]}, option, pose);
+      }
+    }
   return out;
 }
 
@@ -95,11 +156,11 @@ std::string SummaryTable(const SweepTable& t) {
 int Sweep(const SweepCommandOptions& o) {
   SweepSpec spec;
   if (!o.scenario_file.empty()) spec.base = LoadScenario(o.scenario_file);
-  spec.materials = o.materials;
+  spec.materials = ParseNames(o.materials, spec.base, "material", "--materials");
   spec.moduli_MPa = ParseModuli(o.moduli);
-  for (const auto& t : o.tilts) spec.tilts_deg.push_back(ParseSweepPair(t, "--tilts"));
-  for (const auto& x : o.offsets) spec.offsets_mm.push_back(ParseSweepPair(x, "--offsets"));
-  spec.objects = o.objects;
+  spec.tilts_deg = ParsePoses(o.tilts, "tilt_deg", "--tilts");
+  spec.offsets_mm = ParsePoses(o.offsets, "offset_mm", "--offsets");
+  spec.objects = ParseNames(o.objects, spec.base, "object", "--objects");
   spec.repeats = o.repeats;
   spec.target_force_N = o.target_force;
   spec.integrator = o.integrator;
@@ -136,16 +197,19 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
   s->add_option("--scenario", sweep.scenario_file, "base scenario YAML (diagrams/scenarios/*.yaml) for the rest")
       ->check(CLI::ExistingFile);
   s->add_option("--materials", sweep.materials,
-                "named materials: aluminum, neoprene_50a, polyurethane_30a, polyurethane_50oo, polyurethane_30oo")
-      ->delimiter(',');
-  s->add_option("--moduli", sweep.moduli, "rubbers given by Young's modulus alone, in MPa (e.g. 0.11,0.41,1.7)")
-      ->delimiter(',');
-  s->add_option("--tilts", sweep.tilts, "A:B pairs in degrees (A about x, then B about y), e.g. 0:0,10:-5")
-      ->delimiter(',');
-  s->add_option("--offsets", sweep.offsets, "X:Y pairs in mm (the object moved in the horizontal plane), e.g. 0:0,3:-2")
-      ->delimiter(',');
-  s->add_option("--objects", sweep.objects, "slab, sphere:R, cylinder:R (R in mm), e.g. slab,sphere:20")
-      ->delimiter(',');
+                fmt::format("named materials, comma-separated, each once: {}", fmt::join(KnownMaterialNames(), ", ")));
+  s->add_option("--moduli", sweep.moduli,
+                "rubbers given by Young's modulus alone, in MPa, comma-separated, each > 0 (e.g. 0.11,0.41,1.7)");
+  s->add_option("--tilts", sweep.tilts,
+                "A,B poses in degrees (A about x, then B about y), separated by ';' or the option repeated, e.g. "
+                "'0,0;10,-5' (A:B,C:D also read); " +
+                    ScenarioFieldByName("tilt_deg").allowed + "; default the scenario's tilt_deg");
+  s->add_option("--offsets", sweep.offsets,
+                "X,Y offsets in mm (the object moved in the horizontal plane), separated by ';' or the option "
+                "repeated, e.g. '0,0;3,-2' (X:Y,... also read); " +
+                    ScenarioFieldByName("offset_mm").allowed + "; default the scenario's offset_mm");
+  s->add_option("--objects", sweep.objects,
+                "objects, comma-separated, each once: " + ObjectSyntaxHelp() + ", e.g. slab,sphere:20");
   s->add_option("--repeats", sweep.repeats, "presses per combination, each with its own seed (default 1)");
   s->add_option("--jobs", sweep.jobs, "presses run in parallel (default: one per core)");
   s->add_option("--target-force", sweep.target_force, "target normal force (N) of every press");

@@ -184,7 +184,7 @@ TEST(SweepTest, BadInputNamesTheOptionAndWhatIsAllowed) {
   EXPECT_NE(e.find("neoprene_50a"), std::string::npos) << e;  // the allowed names
   e = error([](SweepSpec& s) { s.tilts_deg = {{40, 0}}; });
   EXPECT_NE(e.find("--tilts"), std::string::npos) << e;
-  EXPECT_NE(e.find("30 degrees"), std::string::npos) << e;
+  EXPECT_NE(e.find("in [-30, 30]"), std::string::npos) << e;
   e = error([](SweepSpec& s) { s.objects = {"cube"}; });
   EXPECT_NE(e.find("--objects"), std::string::npos) << e;
   EXPECT_NE(e.find("sphere:R"), std::string::npos) << e;

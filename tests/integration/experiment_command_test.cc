@@ -1,6 +1,6 @@
 // `palpate experiment` (examples/palpate/experiment.cc) refuses a surface pose the arm cannot follow, or an unknown
-// material, before any press runs: exit code 1, a message that names the options and what is allowed, and no output
-// directory.
+// material, before any press runs: exit code 2 (the command line is wrong), a message that names the option, the value
+// and what is allowed, and no output directory.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -36,18 +36,18 @@ int RunExperimentCommand(const std::string& name, const std::string& args, std::
 TEST(ExperimentCommand, UnreachableTiltIsRefusedBeforeAnyPress) {
   std::string dir, out;
   const int code = RunExperimentCommand("experiment_unreachable", "--tilt-deg 60,0", &dir, &out);
-  EXPECT_EQ(code, 1) << out;
-  EXPECT_NE(out.find("--tilt-deg 60,0"), std::string::npos) << out;
-  EXPECT_NE(out.find("beyond what the arm can follow"), std::string::npos) << out;
-  EXPECT_NE(out.find("+-30 degrees"), std::string::npos) << out;
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("--tilt-deg (value 1 of '60,0'): '60' is out of range (allowed: in [-30, 30])"),
+            std::string::npos)
+      << out;
   EXPECT_FALSE(std::filesystem::exists(dir));  // refused before the first press wrote anything
 }
 
 TEST(ExperimentCommand, UnknownMaterialIsRefusedBeforeAnyPress) {
   std::string dir, out;
   const int code = RunExperimentCommand("experiment_unknown_material", "--materials aluminum,jelly", &dir, &out);
-  EXPECT_EQ(code, 1) << out;
-  EXPECT_NE(out.find("material jelly"), std::string::npos) << out;
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("--materials: 'jelly' is not one of"), std::string::npos) << out;
   EXPECT_NE(out.find("polyurethane_30oo"), std::string::npos) << out;  // the known ones are listed
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
