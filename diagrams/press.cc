@@ -257,8 +257,10 @@ PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressP
   result.summary.sim.rejected_steps = st.rejected_steps;
   result.summary.sim.restarts = st.integrator_restarts;
   if (!out_dir.empty()) {
-    std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << ToJson(result.summary).dump(2)
-                                                                               << "\n";
+    // The scenario the press ran with, every field, beside what it measured.
+    nlohmann::json summary = ToJson(result.summary);
+    summary["scenario"] = ScenarioToJson(s);
+    std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << summary.dump(2) << "\n";
   }
   return result;
 }

@@ -17,7 +17,6 @@
 #include "diagrams/scenario.h"
 #include "examples/palpate/commands.h"
 #include "plant/materials.h"
-#include "systems/analysis/integrator.h"
 #include "systems/common/text_parse.h"
 
 using namespace palpate;  // NOLINT: a program's main file

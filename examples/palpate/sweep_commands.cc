@@ -21,8 +21,10 @@ struct SweepCommandOptions {
   std::string scenario_file;
   std::vector<std::string> materials, moduli, tilts, offsets, objects;
   int repeats = 1, jobs = 0;
-  double target_force = 0, rtol = 0;
-  std::string integrator, out, shard = "1/1";
+  // Scenario fields of every press, as text: parsed by the field's rule when given (an empty text is not given).
+  std::string target_force, rtol, integrator;
+  CLI::Option *target_force_given = nullptr, *rtol_given = nullptr, *integrator_given = nullptr;
+  std::string out, shard = "1/1";
 };
 
 struct MergeOptions {
@@ -162,9 +164,20 @@ int Sweep(const SweepCommandOptions& o) {
   spec.offsets_mm = ParsePoses(o.offsets, "offset_mm", "--offsets");
   spec.objects = ParseNames(o.objects, spec.base, "object", "--objects");
   spec.repeats = o.repeats;
-  spec.target_force_N = o.target_force;
-  spec.integrator = o.integrator;
-  spec.rtol = o.rtol;
+  {
+    // The overrides, checked by their fields' rules; ExpandSweep applies them to every press.
+    Scenario s = spec.base;
+    try {
+      if (o.target_force_given->count() > 0) SetScenarioField(s, "target_force_N", o.target_force, "--target-force");
+      if (o.rtol_given->count() > 0) SetScenarioField(s, "rtol", o.rtol, "--rtol");
+      if (o.integrator_given->count() > 0) SetScenarioField(s, "integrator", o.integrator, "--integrator");
+    } catch (const ParseError& e) {
+      throw CommandLineError(e.what());
+    }
+    if (o.target_force_given->count() > 0) spec.target_force_N = s.target_force_N;
+    if (o.rtol_given->count() > 0) spec.rtol = s.rtol;
+    if (o.integrator_given->count() > 0) spec.integrator = s.integrator;
+  }
   SweepOptions options;
   options.jobs = o.jobs;
   options.shard = ParseSweepShard(o.shard);
@@ -212,9 +225,11 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
                 "objects, comma-separated, each once: " + ObjectSyntaxHelp() + ", e.g. slab,sphere:20");
   s->add_option("--repeats", sweep.repeats, "presses per combination, each with its own seed (default 1)");
   s->add_option("--jobs", sweep.jobs, "presses run in parallel (default: one per core)");
-  s->add_option("--target-force", sweep.target_force, "target normal force (N) of every press");
-  s->add_option("--integrator", sweep.integrator, "integrator of every press");
-  s->add_option("--rtol", sweep.rtol, "relative tolerance of every press");
+  sweep.target_force_given = s->add_option("--target-force", sweep.target_force,
+                                           "every press's: " + ScenarioFieldHelp("target_force_N"));
+  sweep.integrator_given =
+      s->add_option("--integrator", sweep.integrator, "every press's: " + ScenarioFieldHelp("integrator"));
+  sweep.rtol_given = s->add_option("--rtol", sweep.rtol, "every press's: " + ScenarioFieldHelp("rtol"));
   s->add_option("--shard", sweep.shard, "k/K: run only the runs with index % K == k-1 (e.g. a Slurm array task)");
   s->add_option("--out", sweep.out, "output directory (resumed if it holds this sweep)")->required();
   registry->Add(s, [] { return Sweep(sweep); });

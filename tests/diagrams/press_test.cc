@@ -60,7 +60,8 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   std::ifstream json(dir + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
   for (const char* field : {"\"material\"", "\"reached_target\"", "\"hold\"", "\"indentation_encoder_mm\"",
-                            "\"pdc_rise_counts\"", "\"e17_drop_counts\"", "\"realtime_factor\""})
+                            "\"pdc_rise_counts\"", "\"e17_drop_counts\"", "\"realtime_factor\"", "\"scenario\"",
+                            "\"reach_duration_s\""})
     EXPECT_NE(text.find(field), std::string::npos) << field;
 }
 
