@@ -107,10 +107,23 @@ const EventDeclaration& Declaration(const CompiledModel& m, const EventRef& r) {
 double EventTime(const EventDeclaration& e, std::int64_t k) { return e.offset + static_cast<double>(k) * e.period; }
 }  // namespace
 
+void Simulator::Handle(EventStatus s) {
+  if (s.failed())
+    throw std::runtime_error(fmt::format("simulation of '{}' stopped at t = {:.9g} s: {}{}", system_.name(),
+                                         context_->time(),
+                                         s.system() ? fmt::format("system '{}' failed: ", s.system()->PathName())
+                                                    : std::string("the monitor failed: "),
+                                         s.message()));
+  status_.KeepMoreSevere(std::move(s));
+}
+
 void Simulator::Initialize() {
   Context& c = *context_;
   const CompiledModel& m = c.model();
-  c.RunInitializationEvents();
+  status_ = EventStatus::Succeeded();
+  EventStatus init;
+  c.RunInitializationEvents(&init);
+  Handle(std::move(init));
   const double t0 = c.time();
   for (std::size_t i = 0; i < m.periodic_events.size(); ++i) {
     const EventDeclaration& e = Declaration(m, m.periodic_events[i]);
@@ -159,7 +172,9 @@ void Simulator::RunDueUpdates(double t) {
     if (Declaration(m, r).action != EventAction::kPublish) due_.push_back(r);
   stats_.per_step_events += static_cast<std::int64_t>(due_.size() - periodic);
   if (due_.empty()) return;
-  const bool restart = c.RunUpdates(due_.data(), static_cast<int>(due_.size()));
+  EventStatus s;
+  const bool restart = c.RunUpdates(due_.data(), static_cast<int>(due_.size()), &s);
+  Handle(std::move(s));
   if (restart && c.continuous_state().size() > 0) integrator_->Restart(t);
 }
 
@@ -170,7 +185,10 @@ void Simulator::RunDuePublishes(double t) {
   stats_.periodic_publishes += static_cast<std::int64_t>(due_.size());
   for (const EventRef& r : m.per_step_events)
     if (Declaration(m, r).action == EventAction::kPublish) due_.push_back(r);
-  if (!due_.empty()) c.RunPublishes(due_.data(), static_cast<int>(due_.size()));
+  if (due_.empty()) return;
+  EventStatus s;
+  c.RunPublishes(due_.data(), static_cast<int>(due_.size()), &s);
+  Handle(std::move(s));
 }
 
 void Simulator::PaceToRealTime() {
@@ -184,7 +202,7 @@ void Simulator::PaceToRealTime() {
   }
 }
 
-void Simulator::AdvanceTo(double t_final) {
+SimulatorStatus Simulator::AdvanceTo(double t_final) {
   Context& c = *context_;
   if (!initialized_) Initialize();
   if (t_final < c.time())
@@ -196,11 +214,13 @@ void Simulator::AdvanceTo(double t_final) {
   // State changed by hand since the last step: the integrator must start from it.
   if (continuous && c.stamp() != stamp_after_step_) integrator_->Restart(c.time());
 
-  while (true) {
+  // A termination of the initialization events ends the first AdvanceTo before it steps.
+  while (status_.succeeded()) {
     const double t = c.time();
     if (t >= t_final) break;
-    // 1-2. Discrete updates due now, and per-step updates.
+    // 1-2. Discrete updates due now, and per-step updates. A termination among them ends the advance here.
     RunDueUpdates(t);
+    if (!status_.succeeded()) break;
     // 3. Integrate to the next event that restarts (tstop), stopping on the way at read-only events (tout).
     double t_stop = t_final;
     double t_out = t_final;
@@ -232,16 +252,29 @@ void Simulator::AdvanceTo(double t_final) {
         for (int w = 0; w < static_cast<int>(found.size()); ++w)
           if (found[w] != 0) roots_.push_back(w);
         stats_.witness_events += static_cast<std::int64_t>(roots_.size());
-        c.RunWitnessHandlers(roots_.data(), static_cast<int>(roots_.size()));
+        EventStatus s;
+        c.RunWitnessHandlers(roots_.data(), static_cast<int>(roots_.size()), &s);
+        Handle(std::move(s));
         integrator_->Restart(result.t);
       }
     }
     // 4. Publishes due at the new time.
     RunDuePublishes(c.time());
+    // 5. The monitor.
+    if (monitor_) Handle(monitor_(c));
     PaceToRealTime();
   }
   stamp_after_step_ = c.stamp();
   stats_.wall_s += WallSeconds() - wall0;
+  SimulatorStatus result;
+  result.time = c.time();
+  if (status_.reached_termination()) {
+    result.reason = SimulatorStatus::Reason::kReachedTermination;
+    result.system = status_.system();
+    result.message = status_.message();
+    status_ = EventStatus::Succeeded();  // a later AdvanceTo goes on from here
+  }
+  return result;
 }
 
 SimulatorStats Simulator::stats() const {

@@ -2,9 +2,11 @@
 // Simulator: advances a System (usually a Diagram) and its Context through time with a variable-step (or fixed-step)
 // integrator from systems/analysis/integrator.h, handling the diagram's events.
 //
-//   Simulator sim(*diagram, {.integrator = "arkode-erk", .rtol = 1e-6});
-//   sim.Initialize();
-//   sim.AdvanceTo(12.0);
+//   SimulatorOptions options;
+//   options.integrator = "arkode-erk";
+//   Simulator sim(*diagram, options);
+//   sim.set_monitor([&](const Context& c) { ... return EventStatus::Succeeded(); });   // optional
+//   const SimulatorStatus status = sim.AdvanceTo(12.0);   // status.reason: boundary time or termination
 //
 // The step, as implemented in AdvanceTo (t is the current time, events of a kind run in declaration order):
 //
@@ -20,21 +22,27 @@
 //        read the state (samplers, loggers) get x(t_sample) from the integrator's dense output and cost no restart
 //        if a witness crossed first: t = t_root, run its handler (unrestricted update), integrator.Restart(t)
 //     4. publishes due at t (periodic publishes with t_k == t, then per-step publishes)
+//     5. the monitor, if one is set, sees the context at t
+//     ReachedTermination ends AdvanceTo early (its status names who asked and why): from an update in 1-2 at t,
+//     before integrating on; from a witness handler, a publish or the monitor, at the end of that step
 //   Periodic event times are computed as offset + k*period from integer k: they never drift.
 //
 // Failure: an integrator failure, or a NaN/Inf in the derivatives, throws std::runtime_error naming the time, the
-// system and the state component (for NaNs) and the integrator's message.
+// system and the state component (for NaNs) and the integrator's message; so does an event or the monitor that
+// returns Failed (naming the time, the system and its message).
 //
 // Optional real-time pacing: with realtime_rate > 0 the simulator sleeps so simulated time advances at most that
 // many times faster than wall time.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "systems/analysis/integrator.h"
 #include "systems/framework/context.h"
+#include "systems/framework/event_status.h"
 #include "systems/framework/system.h"
 
 namespace palpate {
@@ -64,6 +72,20 @@ struct SimulatorStats {
   double wall_s = 0.0;
 };
 
+/// Why AdvanceTo returned.
+struct SimulatorStatus {
+  enum class Reason { kReachedBoundaryTime, kReachedTermination };
+  Reason reason = Reason::kReachedBoundaryTime;
+  double time = 0.0;
+  const System* system = nullptr;  ///< who asked to terminate (null for the monitor)
+  std::string message;             ///< why (a termination's message)
+  bool reached_termination() const { return reason == Reason::kReachedTermination; }
+};
+
+/// Called after every step with the context at the step's end (step 5 above). ReachedTermination ends AdvanceTo
+/// there; Failed throws.
+using SimulatorMonitor = std::function<EventStatus(const Context&)>;
+
 class Simulator {
  public:
   /// Creates its own default context for system.
@@ -80,8 +102,12 @@ class Simulator {
 
   /// Runs initialization events and starts the integrator at the context's time. AdvanceTo calls it if needed.
   void Initialize();
-  /// Advances to t_final (>= time()), handling every event on the way. Throws on failure (see above).
-  void AdvanceTo(double t_final);
+  /// Advances to t_final (>= time()), handling every event on the way, or until an event or the monitor reaches
+  /// termination. Throws on failure (see above).
+  SimulatorStatus AdvanceTo(double t_final);
+
+  void set_monitor(SimulatorMonitor monitor) { monitor_ = std::move(monitor); }
+  void clear_monitor() { monitor_ = nullptr; }
 
   /// Steps, right-hand sides, Jacobians, rejected steps (from the integrator) and events of each kind.
   SimulatorStats stats() const;
@@ -94,6 +120,8 @@ class Simulator {
   void CollectDuePeriodic(double t, bool publishes);
   void RunDueUpdates(double t);
   void RunDuePublishes(double t);
+  // A Failed status throws; a termination is kept in status_.
+  void Handle(EventStatus s);
   void PaceToRealTime();
 
   const System& system_;
@@ -112,6 +140,8 @@ class Simulator {
   double wall_start_ = 0.0;
   double sim_start_ = 0.0;
   std::uint64_t stamp_after_step_ = 0;
+  SimulatorMonitor monitor_;
+  EventStatus status_;  // the most severe status of the current step
 };
 
 }  // namespace palpate

@@ -9,6 +9,28 @@
 
 namespace palpate {
 
+// Marks one evaluation (an output, or a leaf's derivatives) on the context's stack for its duration, however it
+// ends. The stack is sized at construction, so this allocates nothing.
+class EvalScope {
+ public:
+  EvalScope(const Context& c, int output, int leaf) : c_(c) {
+    Context::EvalFrame& f = c.eval_stack_[static_cast<std::size_t>(c.eval_depth_++)];
+    f.output = output;
+    f.leaf = leaf;
+    f.wants = -1;
+    if (output >= 0) c.computing_[static_cast<std::size_t>(output)] = 1;
+  }
+  ~EvalScope() {
+    const int o = c_.eval_stack_[static_cast<std::size_t>(--c_.eval_depth_)].output;
+    if (o >= 0) c_.computing_[static_cast<std::size_t>(o)] = 0;
+  }
+  EvalScope(const EvalScope&) = delete;
+  EvalScope& operator=(const EvalScope&) = delete;
+
+ private:
+  const Context& c_;
+};
+
 // --- LeafContext ---------------------------------------------------------------------------------------------------
 
 double LeafContext::time() const { return root_->time_; }
@@ -19,11 +41,13 @@ Eigen::Map<const Eigen::VectorXd> LeafContext::continuous_state() const {
 }
 
 Eigen::Map<const Eigen::VectorXd> LeafContext::discrete_state() const {
+  if (root_->eval_depth_ > 0) root_->CheckStateRead(leaf_, "its discrete state");
   const LeafSlot& s = root_->model_->leaves[leaf_];
   return Eigen::Map<const Eigen::VectorXd>(root_->xd_.data() + s.xd_offset, s.xd_size);
 }
 
 const AbstractValue& LeafContext::abstract_state_value(int index) const {
+  if (root_->eval_depth_ > 0) root_->CheckStateRead(leaf_, "its abstract state");
   const LeafSlot& s = root_->model_->leaves[leaf_];
   return *root_->xa_[s.xa_offset + index];
 }
@@ -104,6 +128,8 @@ Context::Context(std::shared_ptr<const CompiledModel> model) : model_(std::move(
   }
   touched_epoch_.assign(m.leaves.size(), 0);
   touched_.reserve(m.leaves.size());
+  eval_stack_.resize(m.output_leaf.size() + 2);
+  computing_.assign(m.output_leaf.size(), 0);
 }
 
 Context::~Context() = default;
@@ -212,8 +238,10 @@ void Context::FixInputPortAbstract(int index, const AbstractValue& value) {
 // --- Evaluation ----------------------------------------------------------------------------------------------------
 
 void Context::ComputeOutput(int o) const {
+  if (computing_[static_cast<std::size_t>(o)]) ThrowReentry(o);
   const CompiledModel& m = *model_;
   const int leaf = m.output_leaf[o];
+  EvalScope scope(*this, o, leaf);
   const LeafSystem& sys = *m.leaves[leaf].system;
   const int port = m.output_port[o];
   const int offset = m.vector_output_offset[o];
@@ -234,11 +262,70 @@ void Context::EnsureOutput(int o) const {
 
 double* Context::vector_output_data(int o) const { return vector_outputs_.data() + model_->vector_output_offset[o]; }
 
+namespace {
+std::string OutputName(const CompiledModel& m, int o) {
+  const LeafSlot& slot = m.leaves[m.output_leaf[o]];
+  return slot.path + "." + slot.system->output_description(m.output_port[o]).name;
+}
+}  // namespace
+
+void Context::CheckInputRead(int leaf, int port) const {
+  const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
+  if (f.leaf != leaf) return;
+  const LeafSlot& s = model_->leaves[leaf];
+  const bool output = f.output >= 0;
+  const Dependencies& deps =
+      output ? s.system->output_dependencies(model_->output_port[f.output]) : s.system->derivative_dependencies();
+  if (deps.DependsOnInput(port)) return;
+  const std::string input = s.path + "." + s.system->input_description(port).name;
+  if (output)
+    throw std::logic_error(fmt::format(
+        "output {} reads input {}, which its declared Dependencies leave out: declare it (Dependencies::Inputs, "
+        "AllInputs or All), or the diagram's loop check cannot see the direct feedthrough",
+        OutputName(*model_, f.output), input));
+  throw std::logic_error(fmt::format(
+      "the derivatives of '{}' read input {}, which the derivative Dependencies given to DeclareContinuousState "
+      "leave out: declare it",
+      s.path, input));
+}
+
+void Context::CheckStateRead(int leaf, const char* what) const {
+  const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
+  if (f.leaf != leaf || f.output < 0) return;
+  const LeafSlot& s = model_->leaves[leaf];
+  if (s.system->output_dependencies(model_->output_port[f.output]).discrete_state) return;
+  throw std::logic_error(fmt::format(
+      "output {} reads {}, which its declared Dependencies leave out (declare Dependencies::StateOnly or All): the "
+      "simulator would not restart the integrator when the state changes",
+      OutputName(*model_, f.output), what));
+}
+
+void Context::ThrowReentry(int o) const {
+  int first = 0;
+  while (first < eval_depth_ && eval_stack_[static_cast<std::size_t>(first)].output != o) ++first;
+  std::vector<int> chain;
+  for (int k = first; k < eval_depth_; ++k) {
+    const EvalFrame& f = eval_stack_[static_cast<std::size_t>(k)];
+    if (f.output >= 0) chain.push_back(f.output);
+    const bool next_is_wanted = k + 1 < eval_depth_ && eval_stack_[static_cast<std::size_t>(k + 1)].output == f.wants;
+    if (f.wants >= 0 && f.wants != o && !next_is_wanted) chain.push_back(f.wants);
+  }
+  std::string cycle;
+  for (int c : chain) cycle += OutputName(*model_, c) + " -> ";
+  cycle += OutputName(*model_, o);
+  throw std::logic_error(fmt::format(
+      "output {} is needed again while it is being computed (a cycle: {}); a declared Dependencies leaves out "
+      "something an output reads, so Build() saw no loop",
+      OutputName(*model_, o), cycle));
+}
+
 const void* Context::InputSourceData(int leaf, int port, bool abstract) const {
   const CompiledModel& m = *model_;
+  if (eval_depth_ > 0) CheckInputRead(leaf, port);
   const InputSource& src = m.input_source[m.leaves[leaf].input_offset + port];
   switch (src.kind) {
     case InputSource::Kind::kOutput:
+      if (eval_depth_ > 0) eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)].wants = src.index;
       EnsureOutput(src.index);
       if (abstract) return abstract_outputs_[src.index].get();
       return vector_outputs_.data() + m.vector_output_offset[src.index];
@@ -284,6 +371,7 @@ Eigen::Map<const Eigen::VectorXd> Context::EvalVectorOutput(int index) const {
   if (model_->vector_output_offset[o] < 0)
     throw std::logic_error(fmt::format("output port '{}' of '{}' is abstract; use EvalOutput<T>",
                                        model_->root->output_description(index).name, model_->root->name()));
+  if (eval_depth_ > 0) eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)].wants = o;
   EnsureOutput(o);
   return Eigen::Map<const Eigen::VectorXd>(vector_outputs_.data() + model_->vector_output_offset[o],
                                            model_->root->output_description(index).size);
@@ -294,6 +382,7 @@ const AbstractValue& Context::EvalAbstractOutput(int index) const {
   if (model_->vector_output_offset[o] >= 0)
     throw std::logic_error(fmt::format("output port '{}' of '{}' is a vector port; use EvalVectorOutput",
                                        model_->root->output_description(index).name, model_->root->name()));
+  if (eval_depth_ > 0) eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)].wants = o;
   EnsureOutput(o);
   return *abstract_outputs_[o];
 }
@@ -302,6 +391,7 @@ void Context::CalcTimeDerivatives(Eigen::Ref<Eigen::VectorXd> xdot) const {
   for (int l = 0; l < static_cast<int>(model_->leaves.size()); ++l) {
     const LeafSlot& s = model_->leaves[l];
     if (s.xc_size == 0) continue;
+    EvalScope scope(*this, -1, l);
     s.system->CalcTimeDerivatives(leaf_contexts_[l], xdot.segment(s.xc_offset, s.xc_size));
   }
 }
@@ -328,7 +418,17 @@ void Context::BeginUpdate(int leaf, bool unrestricted) {
   leaf_states_[leaf].unrestricted_ = unrestricted;
 }
 
-bool Context::RunUpdates(const EventRef* refs, int n) {
+void Context::Report(EventStatus s, int leaf, EventStatus* status) const {
+  if (s.succeeded()) return;
+  s.SetSystemIfNone(model_->leaves[leaf].system);
+  if (status != nullptr) {
+    status->KeepMoreSevere(std::move(s));
+  } else if (s.failed()) {
+    throw std::runtime_error(fmt::format("system '{}': an event failed: {}", s.system()->PathName(), s.message()));
+  }
+}
+
+bool Context::RunUpdates(const EventRef* refs, int n, EventStatus* status) {
   ++epoch_;
   touched_.clear();
   bool restart = false;
@@ -338,21 +438,21 @@ bool Context::RunUpdates(const EventRef* refs, int n) {
     if (ev.action == EventAction::kPublish) continue;
     const bool unrestricted = ev.action == EventAction::kUnrestrictedUpdate;
     BeginUpdate(refs[i].leaf, unrestricted);
-    ev.update(leaf_contexts_[refs[i].leaf], leaf_states_[refs[i].leaf]);
+    Report(ev.update(leaf_contexts_[refs[i].leaf], leaf_states_[refs[i].leaf]), refs[i].leaf, status);
     restart = restart || unrestricted || s.update_restarts_integrator;
   }
   CommitTouched();
   return restart;
 }
 
-void Context::RunPublishes(const EventRef* refs, int n) const {
+void Context::RunPublishes(const EventRef* refs, int n, EventStatus* status) const {
   for (int i = 0; i < n; ++i) {
     const EventDeclaration& ev = model_->leaves[refs[i].leaf].system->events()[refs[i].event];
-    if (ev.action == EventAction::kPublish) ev.publish(leaf_contexts_[refs[i].leaf]);
+    if (ev.action == EventAction::kPublish) Report(ev.publish(leaf_contexts_[refs[i].leaf]), refs[i].leaf, status);
   }
 }
 
-void Context::RunWitnessHandlers(const int* witness_indices, int n) {
+void Context::RunWitnessHandlers(const int* witness_indices, int n, EventStatus* status) {
   ++epoch_;
   touched_.clear();
   for (int i = 0; i < n; ++i) {
@@ -360,7 +460,7 @@ void Context::RunWitnessHandlers(const int* witness_indices, int n) {
     const WitnessDeclaration& decl = model_->leaves[w.leaf].system->witnesses()[w.witness];
     if (!decl.handler) continue;
     BeginUpdate(w.leaf, true);
-    decl.handler(leaf_contexts_[w.leaf], leaf_states_[w.leaf]);
+    Report(decl.handler(leaf_contexts_[w.leaf], leaf_states_[w.leaf]), w.leaf, status);
   }
   CommitTouched();
 }
@@ -376,9 +476,9 @@ void Context::CommitTouched() {
   if (!touched_.empty()) ++stamp_;
 }
 
-void Context::RunInitializationEvents() {
+void Context::RunInitializationEvents(EventStatus* status) {
   const auto& table = model_->initialization_events;
-  if (!table.empty()) RunUpdates(table.data(), static_cast<int>(table.size()));
+  if (!table.empty()) RunUpdates(table.data(), static_cast<int>(table.size()), status);
 }
 
 }  // namespace palpate

@@ -9,6 +9,12 @@
 //
 // LeafContext is the view one block's calc and update functions receive; State is the next-state view an event
 // update writes into.
+//
+// Guards: while an output is computed the context knows which one (a preallocated stack, no heap). An output that
+// reads an input, or the block's discrete or abstract state, its Dependencies leave out throws std::logic_error
+// naming the output and what it read; so does a derivative function that reads an input outside its derivative
+// dependencies. An output that is needed again while it is still being computed (a loop Build() could not see)
+// throws naming the cycle, instead of recursing until the stack overflows.
 
 #include <cstdint>
 #include <memory>
@@ -19,6 +25,8 @@
 #include <Eigen/Core>
 
 #include "systems/framework/abstract_value.h"
+#include "systems/framework/event_status.h"
+#include "systems/framework/state_slot.h"
 
 namespace palpate {
 
@@ -42,6 +50,10 @@ class LeafContext {
   template <typename T>
   const T& abstract_state(int index) const {
     return abstract_state_value(index).get<T>();
+  }
+  template <typename T>
+  const T& abstract_state(const AbstractStateSlot<T>& slot) const {
+    return abstract_state_value(slot.index()).template get<T>();
   }
   const AbstractValue& abstract_state_value(int index) const;
   Eigen::Map<const Eigen::VectorXd> numeric_parameter(int index) const;
@@ -71,6 +83,10 @@ class State {
   template <typename T>
   T& abstract(int index) {
     return abstract_value(index).get_mutable<T>();
+  }
+  template <typename T>
+  T& abstract(const AbstractStateSlot<T>& slot) {
+    return abstract_value(slot.index()).template get_mutable<T>();
   }
 
  private:
@@ -156,13 +172,15 @@ class Context {
   /// Runs the update events among refs (each leaf's updates read the current state; then all next states are
   /// committed together). Publish events among refs are ignored here. Returns true if anything the derivatives
   /// read (or the continuous state) changed, i.e. a continuous integrator must restart.
-  bool RunUpdates(const EventRef* refs, int n);
-  /// Runs the publish events among refs.
-  void RunPublishes(const EventRef* refs, int n) const;
+  /// status: receives the most severe of the events' statuses (each naming its system). Without it, a failed
+  /// event throws std::runtime_error with the system's path and the event's message, and a termination is ignored.
+  bool RunUpdates(const EventRef* refs, int n, EventStatus* status = nullptr);
+  /// Runs the publish events among refs (status as for RunUpdates).
+  void RunPublishes(const EventRef* refs, int n, EventStatus* status = nullptr) const;
   /// Runs witness handlers (unrestricted updates) for the witnesses with these indices (into the model's table).
-  void RunWitnessHandlers(const int* witness_indices, int n);
+  void RunWitnessHandlers(const int* witness_indices, int n, EventStatus* status = nullptr);
   /// Runs every initialization update, then returns.
-  void RunInitializationEvents();
+  void RunInitializationEvents(EventStatus* status = nullptr);
 
   // Framework internals (used by LeafContext).
   const double* EvalLeafVectorInput(int leaf, int port) const;
@@ -177,6 +195,11 @@ class Context {
   explicit Context(std::shared_ptr<const CompiledModel> model);
   void EnsureOutput(int global_output) const;
   void ComputeOutput(int global_output) const;
+  // The guards (see the top of this file).
+  void CheckInputRead(int leaf, int port) const;
+  void CheckStateRead(int leaf, const char* what) const;
+  [[noreturn]] void ThrowReentry(int global_output) const;
+  void Report(EventStatus s, int leaf, EventStatus* status) const;
   const void* InputSourceData(int leaf, int port, bool abstract) const;
   void BeginUpdate(int leaf, bool unrestricted);
   void CommitTouched();
@@ -197,6 +220,17 @@ class Context {
   mutable std::vector<std::uint64_t> output_stamps_;
   mutable std::vector<std::unique_ptr<AbstractValue>> caches_;
   mutable std::vector<std::uint64_t> cache_stamps_;
+
+  // What is being evaluated, innermost last: an output (output >= 0) or a leaf's derivatives (output < 0).
+  struct EvalFrame {
+    int output = -1;
+    int leaf = -1;
+    int wants = -1;  // the output it asked for last (an input's source), for the cycle in a re-entry message
+  };
+  friend class EvalScope;
+  mutable std::vector<EvalFrame> eval_stack_;  // sized once: every output at most once, plus the derivatives
+  mutable int eval_depth_ = 0;
+  mutable std::vector<char> computing_;  // per global output
 
   std::vector<LeafContext> leaf_contexts_;
   std::vector<State> leaf_states_;

@@ -10,9 +10,11 @@ namespace palpate {
 LeafSystem::LeafSystem() = default;
 LeafSystem::~LeafSystem() = default;
 
-int LeafSystem::DeclareVectorInputPort(std::string name, int size, std::vector<std::string> component_names,
-                                       std::string quantity) {
-  return AddInputPort(VectorPort("input", std::move(name), size, std::move(component_names), std::move(quantity)));
+VectorInputPort LeafSystem::DeclareVectorInputPort(std::string name, int size,
+                                                   std::vector<std::string> component_names, std::string quantity) {
+  const int index =
+      AddInputPort(VectorPort("input", std::move(name), size, std::move(component_names), std::move(quantity)));
+  return VectorInputPort(this, index, size);
 }
 
 PortDescription LeafSystem::VectorPort(const char* direction, std::string name, int size,
@@ -42,15 +44,16 @@ int LeafSystem::AddOutput(PortDescription d, Dependencies deps) {
   return index;
 }
 
-int LeafSystem::DeclareVectorOutputPort(std::string name, int size,
-                                        std::function<void(const LeafContext&, VectorRef)> calc, Dependencies deps,
-                                        std::vector<std::string> component_names, std::string quantity) {
+VectorOutputPort LeafSystem::DeclareVectorOutputPort(std::string name, int size,
+                                                     std::function<void(const LeafContext&, VectorRef)> calc,
+                                                     Dependencies deps, std::vector<std::string> component_names,
+                                                     std::string quantity) {
   if (!calc) throw std::logic_error(fmt::format("output port '{}' of '{}': no calc function", name, this->name()));
   const int index = AddOutput(VectorPort("output", std::move(name), size, std::move(component_names),
                                          std::move(quantity)),
                               std::move(deps));
   vector_calcs_[index] = std::move(calc);
-  return index;
+  return VectorOutputPort(this, index, size);
 }
 
 void LeafSystem::CheckDependencies(const Dependencies& deps, const std::string& what) const {
@@ -80,11 +83,26 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& initial, Dependen
 }
 
 int LeafSystem::DeclareDiscreteState(const Eigen::VectorXd& initial) {
+  return AppendDiscreteState(fmt::format("x{}", num_discrete_states()), initial);
+}
+
+int LeafSystem::AppendDiscreteState(std::string name, const Eigen::VectorXd& initial) {
+  for (const NamedSlice& n : discrete_names_)
+    if (n.name == name)
+      throw std::logic_error(fmt::format("system '{}' declares discrete state '{}' twice", this->name(), name));
   const int offset = num_discrete_states();
   Eigen::VectorXd grown(offset + initial.size());
   grown << discrete_initial_, initial;
   discrete_initial_ = std::move(grown);
+  discrete_names_.push_back({std::move(name), offset, static_cast<int>(initial.size())});
   return offset;
+}
+
+std::string LeafSystem::DiscreteStateName(int offset) const {
+  for (const NamedSlice& n : discrete_names_)
+    if (offset >= n.offset && offset < n.offset + n.size)
+      return n.size == 1 ? n.name : fmt::format("{}[{}]", n.name, offset - n.offset);
+  return fmt::format("discrete state {}", offset);
 }
 
 int LeafSystem::DeclareNumericParameter(std::string name, const Eigen::VectorXd& default_value) {
@@ -102,32 +120,10 @@ void CheckPeriod(const LeafSystem& s, double period, double offset) {
 }
 }  // namespace
 
-void LeafSystem::DeclarePeriodicDiscreteUpdate(double period, double offset, UpdateFunction update) {
+void LeafSystem::AddPeriodicEvent(EventAction action, double period, double offset, UpdateFunction update,
+                                  PublishFunction publish) {
   CheckPeriod(*this, period, offset);
-  events_.push_back({EventTrigger::kPeriodic, EventAction::kDiscreteUpdate, period, offset, std::move(update), {}});
-}
-
-void LeafSystem::DeclarePeriodicPublish(double period, double offset, PublishFunction publish) {
-  CheckPeriod(*this, period, offset);
-  events_.push_back({EventTrigger::kPeriodic, EventAction::kPublish, period, offset, {}, std::move(publish)});
-}
-
-void LeafSystem::DeclarePerStepDiscreteUpdate(UpdateFunction update) {
-  events_.push_back({EventTrigger::kPerStep, EventAction::kDiscreteUpdate, 0, 0, std::move(update), {}});
-}
-
-void LeafSystem::DeclarePerStepPublish(PublishFunction publish) {
-  events_.push_back({EventTrigger::kPerStep, EventAction::kPublish, 0, 0, {}, std::move(publish)});
-}
-
-void LeafSystem::DeclareInitializationUpdate(UpdateFunction update) {
-  events_.push_back({EventTrigger::kInitialization, EventAction::kUnrestrictedUpdate, 0, 0, std::move(update), {}});
-}
-
-int LeafSystem::DeclareWitness(std::string name, CrossingDirection direction,
-                               std::function<double(const LeafContext&)> fn, UpdateFunction handler) {
-  witnesses_.push_back({std::move(name), direction, std::move(fn), std::move(handler)});
-  return static_cast<int>(witnesses_.size()) - 1;
+  events_.push_back({EventTrigger::kPeriodic, action, period, offset, std::move(update), std::move(publish)});
 }
 
 void LeafSystem::CalcTimeDerivatives(const LeafContext& context, VectorRef xdot) const {

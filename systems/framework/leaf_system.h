@@ -4,12 +4,24 @@
 //
 //   class Gain : public LeafSystem {
 //    public:
-//     Gain(int n, double k) {
-//       in_ = DeclareVectorInputPort("u", n);
-//       DeclareVectorOutputPort("y", n, [this](const LeafContext& c, VectorRef y) {
-//         y = k_ * EvalVectorInput(c, in_); }, Dependencies::AllInputs());
+//     Gain(int n, double k) : k_(k) {
+//       u_ = DeclareVectorInputPort("u", n);
+//       y_ = DeclareVectorOutputPort("y", n, [this](const LeafContext& c, VectorRef y) {
+//         y = k_ * EvalVectorInput(c, u_); }, Dependencies::AllInputs());
 //     }
+//     const VectorInputPort& u_port() const { return u_; }
+//     const VectorOutputPort& y_port() const { return y_; }
+//    private:
+//     double k_;
+//     VectorInputPort u_;
+//     VectorOutputPort y_;
 //   };
+//
+// Declare*Port returns a typed port handle (port.h) that the block keeps and exposes through accessors, so diagrams
+// connect blocks as builder.Connect(gain.y_port(), sink.u_port()). Declare*State returns a named slot (state_slot.h)
+// instead of an offset. What an output reads is checked against its declared Dependencies when it runs: reading an
+// input it did not declare throws naming both (such an output hides direct feedthrough from Build()'s loop check),
+// and an output re-entered while it is being computed throws naming the cycle.
 //
 // Events: periodic discrete updates (period, offset) and publishes, per-step updates and publishes (at every
 // simulator step), initialization updates, and witness functions (a scalar of the context whose zero crossing in a
@@ -19,6 +31,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <typeindex>
 #include <vector>
 
@@ -27,14 +40,17 @@
 #include "systems/framework/abstract_value.h"
 #include "systems/framework/context.h"
 #include "systems/framework/crossing_direction.h"
+#include "systems/framework/event_status.h"
+#include "systems/framework/state_slot.h"
 #include "systems/framework/system.h"
 
 namespace palpate {
 
 using VectorRef = Eigen::Ref<Eigen::VectorXd>;
 
-using UpdateFunction = std::function<void(const LeafContext&, State&)>;
-using PublishFunction = std::function<void(const LeafContext&)>;
+/// An update returns its status (event_status.h). Declare* also take functions that return void: they succeed.
+using UpdateFunction = std::function<EventStatus(const LeafContext&, State&)>;
+using PublishFunction = std::function<EventStatus(const LeafContext&)>;
 
 enum class EventTrigger { kPeriodic, kPerStep, kInitialization };
 enum class EventAction { kDiscreteUpdate, kPublish, kUnrestrictedUpdate };
@@ -78,32 +94,51 @@ class LeafSystem : public System {
   LeafSystem();
 
   // --- Ports ----------------------------------------------------------------------------------------------------
-  int DeclareVectorInputPort(std::string name, int size, std::vector<std::string> component_names = {},
-                             std::string quantity = {});
+  VectorInputPort DeclareVectorInputPort(std::string name, int size, std::vector<std::string> component_names = {},
+                                         std::string quantity = {});
   template <typename T>
-  int DeclareAbstractInputPort(std::string name);
+  AbstractInputPort<T> DeclareAbstractInputPort(std::string name);
 
-  int DeclareVectorOutputPort(std::string name, int size,
-                              std::function<void(const LeafContext&, VectorRef)> calc,
-                              Dependencies deps = Dependencies::All(),
-                              std::vector<std::string> component_names = {}, std::string quantity = {});
+  VectorOutputPort DeclareVectorOutputPort(std::string name, int size,
+                                           std::function<void(const LeafContext&, VectorRef)> calc,
+                                           Dependencies deps = Dependencies::All(),
+                                           std::vector<std::string> component_names = {}, std::string quantity = {});
   /// model is the value the output's storage is made from (its size fixes any vectors inside T).
   template <typename T>
-  int DeclareAbstractOutputPort(std::string name, T model, std::function<void(const LeafContext&, T*)> calc,
-                                Dependencies deps = Dependencies::All());
+  AbstractOutputPort<T> DeclareAbstractOutputPort(std::string name, T model,
+                                                  std::function<void(const LeafContext&, T*)> calc,
+                                                  Dependencies deps = Dependencies::All());
 
   /// Reads an input from inside a calc or update function. Inputs must be connected or fixed (Build checks).
   Eigen::Map<const Eigen::VectorXd> EvalVectorInput(const LeafContext& context, int port) const;
   template <typename T>
   const T& EvalAbstractInput(const LeafContext& context, int port) const;
+  /// The value of an abstract input, its type taken from the port handle.
+  template <typename T>
+  const T& EvalInput(const LeafContext& context, const AbstractInputPort<T>& port) const {
+    return EvalAbstractInput<T>(context, port.index);
+  }
 
   // --- State, parameters, caches ----------------------------------------------------------------------------------
   /// Declares the continuous state (once). derivative_deps: what DoCalcTimeDerivatives reads.
   void DeclareContinuousState(const Eigen::VectorXd& initial, Dependencies derivative_deps = Dependencies::All());
-  /// Appends to the block's discrete state vector; returns the offset of the appended part.
+  /// Appends to the block's discrete state vector; returns the offset of the appended part. Prefer the named
+  /// overloads below, which return a slot.
   int DeclareDiscreteState(const Eigen::VectorXd& initial);
+  /// Appends a named slice of N doubles to the discrete state vector (N fixed, or Eigen::Dynamic).
+  template <int N>
+  DiscreteStateSlot<N> DeclareDiscreteState(std::string name, const Eigen::Matrix<double, N, 1>& initial) {
+    const int offset = AppendDiscreteState(std::move(name), initial);
+    return DiscreteStateSlot<N>(offset, static_cast<int>(initial.size()));
+  }
+  /// Appends one named double.
+  DiscreteStateSlot<1> DeclareDiscreteState(std::string name, double initial) {
+    return DiscreteStateSlot<1>(AppendDiscreteState(std::move(name), Eigen::VectorXd::Constant(1, initial)), 1);
+  }
+  /// The name of the discrete state element at offset ("tau[3]"), for messages.
+  std::string DiscreteStateName(int offset) const;
   template <typename T>
-  int DeclareAbstractState(T initial);
+  AbstractStateSlot<T> DeclareAbstractState(T initial);
   int DeclareNumericParameter(std::string name, const Eigen::VectorXd& default_value);
   /// A value computed from the context on demand and kept until the context changes (like an output, but private).
   template <typename T>
@@ -112,14 +147,39 @@ class LeafSystem : public System {
   const T& EvalCacheEntry(const LeafContext& context, int index) const;
 
   // --- Events ---------------------------------------------------------------------------------------------------
-  void DeclarePeriodicDiscreteUpdate(double period, double offset, UpdateFunction update);
-  void DeclarePeriodicPublish(double period, double offset, PublishFunction publish);
-  void DeclarePerStepDiscreteUpdate(UpdateFunction update);
-  void DeclarePerStepPublish(PublishFunction publish);
+  // Each takes a function that returns an EventStatus, or void (then it always succeeds).
+  template <typename F>
+  void DeclarePeriodicDiscreteUpdate(double period, double offset, F update) {
+    AddPeriodicEvent(EventAction::kDiscreteUpdate, period, offset, WrapUpdate(std::move(update)), {});
+  }
+  template <typename F>
+  void DeclarePeriodicPublish(double period, double offset, F publish) {
+    AddPeriodicEvent(EventAction::kPublish, period, offset, {}, WrapPublish(std::move(publish)));
+  }
+  template <typename F>
+  void DeclarePerStepDiscreteUpdate(F update) {
+    events_.push_back(
+        {EventTrigger::kPerStep, EventAction::kDiscreteUpdate, 0, 0, WrapUpdate(std::move(update)), {}});
+  }
+  template <typename F>
+  void DeclarePerStepPublish(F publish) {
+    events_.push_back({EventTrigger::kPerStep, EventAction::kPublish, 0, 0, {}, WrapPublish(std::move(publish))});
+  }
   /// Runs once in Simulator::Initialize (and HardwareClockExecutor start); may change continuous state too.
-  void DeclareInitializationUpdate(UpdateFunction update);
+  template <typename F>
+  void DeclareInitializationUpdate(F update) {
+    events_.push_back(
+        {EventTrigger::kInitialization, EventAction::kUnrestrictedUpdate, 0, 0, WrapUpdate(std::move(update)), {}});
+  }
+  /// handler may be nullptr (the crossing only stops the step there).
+  template <typename F>
   int DeclareWitness(std::string name, CrossingDirection direction, std::function<double(const LeafContext&)> fn,
-                     UpdateFunction handler);
+                     F handler) {
+    UpdateFunction h;
+    if constexpr (!std::is_same_v<F, std::nullptr_t>) h = WrapUpdate(std::move(handler));
+    witnesses_.push_back({std::move(name), direction, std::move(fn), std::move(h)});
+    return static_cast<int>(witnesses_.size()) - 1;
+  }
 
   virtual void DoCalcTimeDerivatives(const LeafContext& context, VectorRef xdot) const;
 
@@ -127,6 +187,32 @@ class LeafSystem : public System {
   friend class Context;
   friend struct CompiledModel;
   int AddOutput(PortDescription d, Dependencies deps);
+  int AppendDiscreteState(std::string name, const Eigen::VectorXd& initial);
+  void AddPeriodicEvent(EventAction action, double period, double offset, UpdateFunction update,
+                        PublishFunction publish);
+  // Wraps a function returning void or EventStatus into the stored form.
+  template <typename F>
+  static UpdateFunction WrapUpdate(F f) {
+    if constexpr (std::is_void_v<std::invoke_result_t<F&, const LeafContext&, State&>>) {
+      return [f = std::move(f)](const LeafContext& c, State& s) {
+        f(c, s);
+        return EventStatus::Succeeded();
+      };
+    } else {
+      return UpdateFunction(std::move(f));
+    }
+  }
+  template <typename F>
+  static PublishFunction WrapPublish(F f) {
+    if constexpr (std::is_void_v<std::invoke_result_t<F&, const LeafContext&>>) {
+      return [f = std::move(f)](const LeafContext& c) {
+        f(c);
+        return EventStatus::Succeeded();
+      };
+    } else {
+      return PublishFunction(std::move(f));
+    }
+  }
   PortDescription VectorPort(const char* direction, std::string name, int size,
                              std::vector<std::string> component_names, std::string quantity) const;
   void CheckDependencies(const Dependencies& deps, const std::string& what) const;
@@ -142,6 +228,11 @@ class LeafSystem : public System {
   bool has_continuous_state_ = false;
   Dependencies derivative_deps_;
   Eigen::VectorXd discrete_initial_;
+  struct NamedSlice {
+    std::string name;
+    int offset = 0, size = 0;
+  };
+  std::vector<NamedSlice> discrete_names_;
   std::vector<std::unique_ptr<AbstractValue>> abstract_initial_;
   std::vector<std::string> parameter_names_;
   std::vector<Eigen::VectorXd> parameter_defaults_;
@@ -154,18 +245,19 @@ class LeafSystem : public System {
 // --- Template definitions ------------------------------------------------------------------------------------------
 
 template <typename T>
-int LeafSystem::DeclareAbstractInputPort(std::string name) {
+AbstractInputPort<T> LeafSystem::DeclareAbstractInputPort(std::string name) {
   PortDescription d;
   d.name = std::move(name);
   d.kind = PortKind::kAbstract;
   d.type = std::type_index(typeid(T));
   d.type_name = TypeName<T>();
-  return AddInputPort(std::move(d));
+  return AbstractInputPort<T>(this, AddInputPort(std::move(d)));
 }
 
 template <typename T>
-int LeafSystem::DeclareAbstractOutputPort(std::string name, T model,
-                                          std::function<void(const LeafContext&, T*)> calc, Dependencies deps) {
+AbstractOutputPort<T> LeafSystem::DeclareAbstractOutputPort(std::string name, T model,
+                                                            std::function<void(const LeafContext&, T*)> calc,
+                                                            Dependencies deps) {
   PortDescription d;
   d.name = std::move(name);
   d.kind = PortKind::kAbstract;
@@ -176,7 +268,7 @@ int LeafSystem::DeclareAbstractOutputPort(std::string name, T model,
   abstract_calcs_[index] = [calc = std::move(calc)](const LeafContext& c, AbstractValue* out) {
     calc(c, &static_cast<Value<T>*>(out)->mutable_value());
   };
-  return index;
+  return AbstractOutputPort<T>(this, index);
 }
 
 template <typename T>
@@ -186,9 +278,9 @@ const T& LeafSystem::EvalAbstractInput(const LeafContext& context, int port) con
 }
 
 template <typename T>
-int LeafSystem::DeclareAbstractState(T initial) {
+AbstractStateSlot<T> LeafSystem::DeclareAbstractState(T initial) {
   abstract_initial_.push_back(std::make_unique<Value<T>>(std::move(initial)));
-  return static_cast<int>(abstract_initial_.size()) - 1;
+  return AbstractStateSlot<T>(static_cast<int>(abstract_initial_.size()) - 1);
 }
 
 template <typename T>

@@ -62,4 +62,53 @@ struct OutputPort {
   std::string FullName() const;
 };
 
+// Typed handles, returned by LeafSystem's Declare*Port and by blocks' *_port() accessors. They are the plain
+// handles above (DiagramBuilder::Connect takes them as they are) that also know what the port carries, so a block
+// reads its input as EvalVectorInput(c, u_port_) or EvalInput(c, frame_port_) with the type deduced. The conversion
+// to int (the port's index) keeps index-based code working.
+
+/// A vector input port of `size()` doubles.
+class VectorInputPort : public InputPort {
+ public:
+  VectorInputPort() = default;
+  VectorInputPort(const System* system, int index, int size) : InputPort{system, index}, size_(size) {}
+  int size() const { return size_; }
+  operator int() const { return index; }  // NOLINT(google-explicit-constructor): the port's index
+
+ private:
+  int size_ = 0;
+};
+
+/// An abstract input port carrying one T.
+template <typename T>
+class AbstractInputPort : public InputPort {
+ public:
+  using ValueType = T;
+  AbstractInputPort() = default;
+  AbstractInputPort(const System* system, int index) : InputPort{system, index} {}
+  operator int() const { return index; }  // NOLINT(google-explicit-constructor)
+};
+
+/// A vector output port of `size()` doubles.
+class VectorOutputPort : public OutputPort {
+ public:
+  VectorOutputPort() = default;
+  VectorOutputPort(const System* system, int index, int size) : OutputPort{system, index}, size_(size) {}
+  int size() const { return size_; }
+  operator int() const { return index; }  // NOLINT(google-explicit-constructor)
+
+ private:
+  int size_ = 0;
+};
+
+/// An abstract output port carrying one T.
+template <typename T>
+class AbstractOutputPort : public OutputPort {
+ public:
+  using ValueType = T;
+  AbstractOutputPort() = default;
+  AbstractOutputPort(const System* system, int index) : OutputPort{system, index} {}
+  operator int() const { return index; }  // NOLINT(google-explicit-constructor)
+};
+
 }  // namespace palpate

@@ -10,6 +10,10 @@ namespace palpate {
 class Constant final : public LeafSystem {
  public:
   explicit Constant(const Eigen::VectorXd& value);
+  const VectorOutputPort& y_port() const { return y_; }
+
+ private:
+  VectorOutputPort y_;
 };
 
 /// A constant of any C++ type, on an abstract output port "y".
@@ -17,12 +21,14 @@ template <typename T>
 class AbstractConstant final : public LeafSystem {
  public:
   explicit AbstractConstant(T value) : value_(std::move(value)) {
-    DeclareAbstractOutputPort<T>("y", value_, [this](const LeafContext&, T* out) { *out = value_; },
-                                 Dependencies::None());
+    y_ = DeclareAbstractOutputPort<T>("y", value_, [this](const LeafContext&, T* out) { *out = value_; },
+                                      Dependencies::None());
   }
+  const AbstractOutputPort<T>& y_port() const { return y_; }
 
  private:
   T value_;
+  AbstractOutputPort<T> y_;
 };
 
 }  // namespace palpate

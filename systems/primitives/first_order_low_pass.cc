@@ -12,14 +12,14 @@ FirstOrderLowPass::FirstOrderLowPass(double time_constant, int size, const Eigen
     throw std::invalid_argument(fmt::format("FirstOrderLowPass: time constant must be > 0 (got {})", time_constant));
   if (initial.size() != 0 && initial.size() != size)
     throw std::invalid_argument("FirstOrderLowPass: initial value has the wrong size");
-  DeclareVectorInputPort("u", size);
+  u_ = DeclareVectorInputPort("u", size);
   DeclareContinuousState(initial.size() ? initial : Eigen::VectorXd::Zero(size), Dependencies::AllInputs());
-  DeclareVectorOutputPort(
+  y_ = DeclareVectorOutputPort(
       "y", size, [](const LeafContext& c, VectorRef y) { y = c.continuous_state(); }, Dependencies::None());
 }
 
 void FirstOrderLowPass::DoCalcTimeDerivatives(const LeafContext& context, VectorRef xdot) const {
-  xdot = (EvalVectorInput(context, 0) - context.continuous_state()) / tau_;
+  xdot = (EvalVectorInput(context, u_) - context.continuous_state()) / tau_;
 }
 
 }  // namespace palpate

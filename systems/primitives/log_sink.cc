@@ -15,7 +15,7 @@ LogSink::LogSink(int size, LogSinkOptions options) : options_(std::move(options)
   columns_ = options_.column_names;
   if (columns_.empty())
     for (int i = 0; i < size; ++i) columns_.push_back("u" + std::to_string(i));
-  DeclareVectorInputPort("u", size);
+  u_ = DeclareVectorInputPort("u", size);
   LogData model;
   model.width = size;
   model.csv_path = options_.csv_path;
@@ -47,7 +47,7 @@ void LogSink::Flush(const Context& root) const {
 
 void LogSink::Record(const LeafContext& context) const {
   LogData& log = context.root().mutable_cache_value(context.root().leaf_index(*this), storage_).get_mutable<LogData>();
-  const auto u = EvalVectorInput(context, 0);
+  const auto u = EvalVectorInput(context, u_);
   if (options_.keep_in_memory) {
     log.times.push_back(context.time());
     log.values.insert(log.values.end(), u.data(), u.data() + u.size());
@@ -81,7 +81,7 @@ LogSink& LogOutput(DiagramBuilder& builder, const OutputPort& port, std::string 
     throw std::invalid_argument(fmt::format("LogOutput: {} is not a vector port", port.FullName()));
   if (options.column_names.empty()) options.column_names = d.component_names;
   auto& sink = builder.AddSystem<LogSink>(std::move(name), d.size, std::move(options));
-  builder.Connect(port, sink.input(0));
+  builder.Connect(port, sink.u_port());
   return sink;
 }
 

@@ -44,11 +44,13 @@ class LogSink final : public LeafSystem {
   void SetCsvPath(const Context& root, const std::string& path) const;
   void Flush(const Context& root) const;
   const std::vector<std::string>& column_names() const { return columns_; }
+  const VectorInputPort& u_port() const { return u_; }
 
  private:
   void Record(const LeafContext& context) const;
   LogSinkOptions options_;
   std::vector<std::string> columns_;
+  VectorInputPort u_;
   int storage_ = -1;
 };
 

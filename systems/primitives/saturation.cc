@@ -12,17 +12,17 @@ Saturation::Saturation(const Eigen::VectorXd& lower, const Eigen::VectorXd& uppe
                                             "upper (sizes {} and {})",
                                             lower.size(), upper.size()));
   const int n = static_cast<int>(lower.size());
-  const int u = DeclareVectorInputPort("u", n);
-  DeclareVectorOutputPort(
+  u_ = DeclareVectorInputPort("u", n);
+  y_ = DeclareVectorOutputPort(
       "y", n,
-      [this, u, lower, upper](const LeafContext& c, VectorRef y) {
-        y = EvalVectorInput(c, u).cwiseMax(lower).cwiseMin(upper);
+      [this, lower, upper](const LeafContext& c, VectorRef y) {
+        y = EvalVectorInput(c, u_).cwiseMax(lower).cwiseMin(upper);
       },
       Dependencies::AllInputs());
-  DeclareVectorOutputPort(
+  saturated_ = DeclareVectorOutputPort(
       "saturated", n,
-      [this, u, lower, upper](const LeafContext& c, VectorRef y) {
-        const auto in = EvalVectorInput(c, u);
+      [this, lower, upper](const LeafContext& c, VectorRef y) {
+        const auto in = EvalVectorInput(c, u_);
         y = ((in.array() < lower.array()) || (in.array() > upper.array())).cast<double>();
       },
       Dependencies::AllInputs());

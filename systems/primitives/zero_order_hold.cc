@@ -8,13 +8,14 @@ ZeroOrderHold::ZeroOrderHold(double period, int size, double offset, const Eigen
     : period_(period) {
   if (initial.size() != 0 && initial.size() != size)
     throw std::invalid_argument("ZeroOrderHold: initial value has the wrong size");
-  const int u = DeclareVectorInputPort("u", size);
-  DeclareDiscreteState(initial.size() ? initial : Eigen::VectorXd::Zero(size));
-  DeclarePeriodicDiscreteUpdate(period, offset, [this, u](const LeafContext& c, State& next) {
-    next.discrete() = EvalVectorInput(c, u);
+  u_ = DeclareVectorInputPort("u", size);
+  held_ = DeclareDiscreteState<Eigen::Dynamic>("held", initial.size() ? initial : Eigen::VectorXd::Zero(size));
+  DeclarePeriodicDiscreteUpdate(period, offset, [this](const LeafContext& c, State& next) {
+    held_(next.discrete()) = EvalVectorInput(c, u_);
   });
-  DeclareVectorOutputPort(
-      "y", size, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::StateOnly());
+  y_ = DeclareVectorOutputPort(
+      "y", size, [this](const LeafContext& c, VectorRef y) { y = held_(c.discrete_state()); },
+      Dependencies::StateOnly());
 }
 
 }  // namespace palpate

@@ -13,9 +13,14 @@ class ZeroOrderHold final : public LeafSystem {
   ZeroOrderHold(double period, int size, double offset = 0.0,
                 const Eigen::VectorXd& initial = Eigen::VectorXd());
   double period() const { return period_; }
+  const VectorInputPort& u_port() const { return u_; }
+  const VectorOutputPort& y_port() const { return y_; }
 
  private:
   double period_;
+  VectorInputPort u_;
+  VectorOutputPort y_;
+  DiscreteStateSlot<> held_;
 };
 
 }  // namespace palpate

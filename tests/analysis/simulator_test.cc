@@ -230,5 +230,72 @@ TEST(SimulatorTest, RealTimePacingSlowsDownToTheRate) {
   EXPECT_GE(sim.stats().wall_s, 0.09);
 }
 
+// The monitor sees the context after every step; ReachedTermination ends AdvanceTo there, saying why, and a later
+// AdvanceTo goes on from that time.
+TEST(SimulatorTest, MonitorTerminationEndsAdvanceToAndAdvanceGoesOn) {
+  BouncingBall ball;
+  ball.set_name("ball");
+  SimulatorOptions options;
+  options.integrator = "cvode-bdf";
+  Simulator sim(ball, options);
+  sim.set_monitor([&](const Context& c) {
+    return c.discrete_state()[0] >= 1 ? EventStatus::ReachedTermination(nullptr, "first bounce")
+                                      : EventStatus::Succeeded();
+  });
+  const SimulatorStatus status = sim.AdvanceTo(10.0);
+  EXPECT_TRUE(status.reached_termination());
+  EXPECT_EQ(status.message, "first bounce");
+  EXPECT_EQ(status.system, nullptr);
+  EXPECT_NEAR(status.time, std::sqrt(2.0 / BouncingBall::kG), 1e-4);  // stopped at the bounce's step
+  EXPECT_EQ(sim.time(), status.time);
+  sim.clear_monitor();
+  const SimulatorStatus rest = sim.AdvanceTo(1.0);
+  EXPECT_FALSE(rest.reached_termination());
+  EXPECT_EQ(rest.time, 1.0);
+}
+
+// An update that returns ReachedTermination ends AdvanceTo at its time, before integrating on; one that returns
+// Failed throws naming the system, the time and its message.
+class CountTo : public LeafSystem {
+ public:
+  CountTo(int stop_at, int fail_at) {
+    count_ = DeclareDiscreteState("count", 0.0);
+    DeclarePeriodicDiscreteUpdate(0.01, 0.0, [this, stop_at, fail_at](const LeafContext& c, State& next) {
+      const double n = count_(c.discrete_state()) + 1;
+      count_(next.discrete()) = n;
+      if (n == fail_at) return EventStatus::Failed(nullptr, "count reached the failure");
+      if (n == stop_at) return EventStatus::ReachedTermination(this, "count reached the stop");
+      return EventStatus::Succeeded();
+    });
+  }
+  DiscreteStateSlot<1> count_;
+};
+
+TEST(SimulatorTest, AnUpdateThatTerminatesEndsAdvanceToAtItsTime) {
+  CountTo counter(5, 100);
+  counter.set_name("counter");
+  Simulator sim(counter);
+  const SimulatorStatus status = sim.AdvanceTo(1.0);
+  ASSERT_TRUE(status.reached_termination());
+  EXPECT_EQ(status.system, &counter);
+  EXPECT_EQ(status.message, "count reached the stop");
+  EXPECT_DOUBLE_EQ(status.time, 0.04);  // the fifth tick (t = 0, 0.01, ..., 0.04)
+  EXPECT_EQ(counter.count_(sim.context().discrete_state()), 5);
+}
+
+TEST(SimulatorTest, AFailedEventThrowsNamingSystemTimeAndMessage) {
+  CountTo counter(1000, 3);
+  counter.set_name("counter");
+  Simulator sim(counter);
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("system 'counter' failed: count reached the failure"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("t = 0.02"), std::string::npos) << msg;
+  }
+}
+
 }  // namespace
 }  // namespace palpate
