@@ -174,41 +174,44 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   trace_options.csv_path = trace_csv;
   auto& trace = b.AddSystem<ExplorationTrace>("trace", trace_options, robot);
 
-  b.Connect(sensor.frame(), estimator.frame());
-  b.Connect(sensor.frame(), controller.input("frame"));
-  b.Connect(estimator.force_P(), controller.input("force"));
-  b.Connect(plant.encoders(), controller.input("encoders"));
-  b.Connect(controller.output("torque"), plant.torque());
+  const ExplorationControllerPorts ctrl(controller);
+  b.Connect(sensor.frame_port(), estimator.frame_port());
+  b.Connect(sensor.frame_port(), ctrl.frame);
+  b.Connect(estimator.force_P_port(), ctrl.force);
+  b.Connect(plant.encoders_port(), ctrl.encoders);
+  b.Connect(ctrl.torque, plant.torque_port());
 
   // The contact normal (truth) for the trace's tilt error, from the plant's contact summary.
   class ContactNormal final : public LeafSystem {
    public:
     ContactNormal() {
-      DeclareAbstractInputPort<SkinContactResult>("contact");
-      DeclareVectorOutputPort(
+      contact_ = DeclareAbstractInputPort<SkinContactResult>("contact");
+      normal_ = DeclareVectorOutputPort(
           "normal_W", 3,
-          [this](const LeafContext& c, VectorRef y) {
-            y = EvalAbstractInput<SkinContactResult>(c, 0).contact_normal_W;
-          },
+          [this](const LeafContext& c, VectorRef y) { y = EvalInput(c, contact_).contact_normal_W; },
           Dependencies::AllInputs());
     }
+    AbstractInputPort<SkinContactResult> contact_;
+    VectorOutputPort normal_;
   };
   auto& normal = b.AddSystem<ContactNormal>("contact_normal");
-  b.Connect(plant.contact(), normal.input("contact"));
-  b.Connect(sensor.frame(), trace.input("frame"));
-  b.Connect(plant.encoders(), trace.input("encoders"));
-  b.Connect(estimator.force_P(), trace.input("force_P_est"));
-  b.Connect(estimator.force_B(), trace.input("force_B_est"));
-  b.Connect(controller.output("phase"), trace.input("phase"));
-  b.Connect(controller.output("stop_reason"), trace.input("stop_reason"));
-  b.Connect(controller.output("force_d"), trace.input("force_d"));
-  b.Connect(controller.output("angles"), trace.input("servo_angles"));
-  b.Connect(plant.contact_wrench_B(), trace.input("contact_wrench_B"));
-  b.Connect(plant.object_indentation(), trace.input("object_indentation"));
-  b.Connect(normal.output("normal_W"), trace.input("contact_normal_W"));
-  b.Connect(plant.biotac_pose(), trace.input("biotac_pose"));
+  b.Connect(plant.contact_port(), normal.contact_);
+  // The trace's inputs, by name.
+  b.Connect(sensor.frame_port(), trace.input("frame"));
+  b.Connect(plant.encoders_port(), trace.input("encoders"));
+  b.Connect(estimator.force_P_port(), trace.input("force_P_est"));
+  b.Connect(estimator.force_B_port(), trace.input("force_B_est"));
+  b.Connect(ctrl.phase, trace.input("phase"));
+  b.Connect(ctrl.stop_reason, trace.input("stop_reason"));
+  b.Connect(ctrl.force_d, trace.input("force_d"));
+  b.Connect(ctrl.angles, trace.input("servo_angles"));
+  b.Connect(plant.contact_wrench_B_port(), trace.input("contact_wrench_B"));
+  b.Connect(plant.object_indentation_port(), trace.input("object_indentation"));
+  b.Connect(normal.normal_, trace.input("contact_normal_W"));
+  b.Connect(plant.biotac_pose_port(), trace.input("biotac_pose"));
 
   e.plant = &plant;
+  e.supervisor = &static_cast<const ExplorationSupervisor&>(controller.GetSubsystemByName("supervisor"));
   e.sensor = &sensor;
   e.estimator = &estimator;
   e.controller = &controller;

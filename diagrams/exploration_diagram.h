@@ -28,6 +28,8 @@
 
 namespace palpate {
 
+class ExplorationSupervisor;
+
 /// The nominal pressing pose of the facet (WamPressingFacetPose) and the object's surface under it.
 struct ExplorationGeometry {
   Eigen::Isometry3d X_WP_nominal;   ///< the facet where the paper's pose puts it
@@ -53,6 +55,8 @@ struct ExplorationDiagram {
   const BioTacSensor* sensor = nullptr;
   const ForceEstimatorSystem* estimator = nullptr;
   const Diagram* controller = nullptr;
+  /// The controller's supervisor (its phase and events, for a simulator monitor).
+  const ExplorationSupervisor* supervisor = nullptr;
   const ExplorationTrace* trace = nullptr;
   std::shared_ptr<const RobotModel> robot_model;
   ExplorationGeometry geometry;

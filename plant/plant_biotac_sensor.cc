@@ -7,9 +7,9 @@ BioTacSensor& AddPlantBioTacSensor(DiagramBuilder& builder, const WamBioTacPlant
                                    const std::string& name) {
   auto& sensor = builder.AddSystem<BioTacSensor>(name, config, plant.skin_mesh(), /*fluid_pressure_input=*/true,
                                                  pac_knot_rate_hz);
-  builder.Connect(plant.skin_state(), sensor.skin_state());
-  builder.Connect(plant.fluid_pressure(), sensor.fluid_pressure());
-  if (pac_knot_rate_hz > 0) builder.Connect(plant.fluid_pressure_rate(), sensor.fluid_pressure_rate());
+  builder.Connect(plant.skin_state_port(), sensor.skin_state_port());
+  builder.Connect(plant.fluid_pressure_port(), sensor.fluid_pressure_port());
+  if (pac_knot_rate_hz > 0) builder.Connect(plant.fluid_pressure_rate_port(), sensor.fluid_pressure_rate_port());
   return sensor;
 }
 

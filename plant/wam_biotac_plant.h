@@ -74,17 +74,29 @@ class WamBioTacPlant final : public LeafSystem {
   /// The drive torques that hold the initial state at rest (gravity), for a controller's first command.
   const Eigen::VectorXd& initial_hold_torque() const { return hold_torque_; }
 
-  InputPort torque() const { return input(0); }
-  OutputPort encoders() const { return output(encoders_); }
-  OutputPort link_angles() const { return output(link_angles_); }
-  OutputPort biotac_pose() const { return output(pose_); }
-  OutputPort biotac_velocity() const { return output(velocity_); }
-  OutputPort skin_state() const { return output(skin_); }
-  OutputPort contact_wrench_B() const { return output(wrench_); }
-  OutputPort object_indentation() const { return output(indentation_); }
-  OutputPort contact() const { return output(contact_out_); }
-  OutputPort fluid_pressure() const { return output(pressure_); }
-  OutputPort fluid_pressure_rate() const { return output(pressure_rate_); }
+  const VectorInputPort& torque_port() const { return torque_; }
+  const VectorOutputPort& encoders_port() const { return encoders_; }
+  const VectorOutputPort& link_angles_port() const { return link_angles_; }
+  const AbstractOutputPort<Eigen::Isometry3d>& biotac_pose_port() const { return pose_; }
+  const VectorOutputPort& biotac_velocity_port() const { return velocity_; }
+  const AbstractOutputPort<SkinState>& skin_state_port() const { return skin_; }
+  const VectorOutputPort& contact_wrench_B_port() const { return wrench_; }
+  const VectorOutputPort& object_indentation_port() const { return indentation_; }
+  const AbstractOutputPort<SkinContactResult>& contact_port() const { return contact_out_; }
+  const VectorOutputPort& fluid_pressure_port() const { return pressure_; }
+  const VectorOutputPort& fluid_pressure_rate_port() const { return pressure_rate_; }
+  // The same ports under their older names, for code not yet moved to the *_port() accessors.
+  InputPort torque() const { return torque_; }
+  OutputPort encoders() const { return encoders_; }
+  OutputPort link_angles() const { return link_angles_; }
+  OutputPort biotac_pose() const { return pose_; }
+  OutputPort biotac_velocity() const { return velocity_; }
+  OutputPort skin_state() const { return skin_; }
+  OutputPort contact_wrench_B() const { return wrench_; }
+  OutputPort object_indentation() const { return indentation_; }
+  OutputPort contact() const { return contact_out_; }
+  OutputPort fluid_pressure() const { return pressure_; }
+  OutputPort fluid_pressure_rate() const { return pressure_rate_; }
 
   /// Puts the plant at rest at link angles q (drives wound up against gravity) in `context` (a root context that
   /// contains this plant); returns the holding drive torques.
@@ -108,8 +120,11 @@ class WamBioTacPlant final : public LeafSystem {
   std::shared_ptr<const SkinMesh> mesh_;
   std::shared_ptr<const SkinContact> contact_, dynamics_contact_;
   Eigen::VectorXd hold_torque_;
-  int torque_ = -1, encoders_ = -1, link_angles_ = -1, pose_ = -1, velocity_ = -1, skin_ = -1, wrench_ = -1,
-      indentation_ = -1, contact_out_ = -1, pressure_ = -1, pressure_rate_ = -1;
+  VectorInputPort torque_;
+  VectorOutputPort encoders_, link_angles_, velocity_, wrench_, indentation_, pressure_, pressure_rate_;
+  AbstractOutputPort<Eigen::Isometry3d> pose_;
+  AbstractOutputPort<SkinState> skin_;
+  AbstractOutputPort<SkinContactResult> contact_out_;
   int scratch_ = -1;
 };
 

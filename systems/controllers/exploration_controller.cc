@@ -16,37 +16,50 @@ std::unique_ptr<Diagram> MakeExplorationController(const ExplorationControllerCo
   auto& force = b.AddSystem<ForceController>("force_controller", c.force, model);
   auto& limiter = b.AddSystem<TorqueLimiter>("torque_limiter", c.torque_limits);
 
-  const int enc = b.ExportInput(sup.input("encoders"), "encoders");
-  b.ConnectToExportedInput(enc, servo.input("encoders"));
-  b.ConnectToExportedInput(enc, osc.input("encoders"));
-  b.ConnectToExportedInput(enc, force.input("encoders"));
-  const int frame = b.ExportInput(sup.input("frame"), "frame");
-  b.ConnectToExportedInput(frame, servo.input("frame"));
-  const int f = b.ExportInput(sup.input("force"), "force");
-  b.ConnectToExportedInput(f, force.input("force"));
+  const int enc = b.ExportInput(sup.encoders_port(), "encoders");
+  b.ConnectToExportedInput(enc, servo.encoders_port());
+  b.ConnectToExportedInput(enc, osc.encoders_port());
+  b.ConnectToExportedInput(enc, force.encoders_port());
+  const int frame = b.ExportInput(sup.frame_port(), "frame");
+  b.ConnectToExportedInput(frame, servo.frame_port());
+  const int f = b.ExportInput(sup.force_port(), "force");
+  b.ConnectToExportedInput(f, force.force_port());
 
-  b.Connect(sup.output("orientation_d"), servo.input("orientation_ref"));
-  b.Connect(sup.output("omega_d"), servo.input("omega_d"));
-  b.Connect(sup.output("servo_enable"), servo.input("enable"));
-  b.Connect(sup.output("position_d"), osc.input("position_d"));
-  b.Connect(sup.output("velocity_d"), osc.input("velocity_d"));
-  b.Connect(servo.output("orientation_d"), osc.input("orientation_d"));
-  b.Connect(sup.output("omega_d"), osc.input("omega_d"));
-  b.Connect(sup.output("compliant_axis"), osc.input("compliant_axis"));
-  b.Connect(sup.output("force_d"), force.input("force_d"));
-  b.Connect(sup.output("force_enable"), force.input("enable"));
-  b.Connect(osc.output("tau"), limiter.input("tau_p"));
-  b.Connect(force.output("tau"), limiter.input("tau_f"));
+  b.Connect(sup.orientation_d_port(), servo.orientation_ref_port());
+  b.Connect(sup.omega_d_port(), servo.omega_d_port());
+  b.Connect(sup.servo_enable_port(), servo.enable_port());
+  b.Connect(sup.position_d_port(), osc.position_d_port());
+  b.Connect(sup.velocity_d_port(), osc.velocity_d_port());
+  b.Connect(servo.orientation_d_port(), osc.orientation_d_port());
+  b.Connect(sup.omega_d_port(), osc.omega_d_port());
+  b.Connect(sup.compliant_axis_port(), osc.compliant_axis_port());
+  b.Connect(sup.force_d_port(), force.force_d_port());
+  b.Connect(sup.force_enable_port(), force.enable_port());
+  b.Connect(osc.tau_port(), limiter.tau_p_port());
+  b.Connect(force.tau_port(), limiter.tau_f_port());
 
-  b.ExportOutput(limiter.output("torque"), "torque");
-  b.ExportOutput(sup.output("phase"), "phase");
-  b.ExportOutput(sup.output("stop_reason"), "stop_reason");
-  b.ExportOutput(limiter.output("saturated"), "saturated");
-  b.ExportOutput(sup.output("position_d"), "position_d");
-  b.ExportOutput(servo.output("orientation_d"), "orientation_d");
-  b.ExportOutput(sup.output("force_d"), "force_d");
-  b.ExportOutput(servo.output("angles"), "angles");
+  b.ExportOutput(limiter.torque_port(), "torque");
+  b.ExportOutput(sup.phase_port(), "phase");
+  b.ExportOutput(sup.stop_reason_port(), "stop_reason");
+  b.ExportOutput(limiter.saturated_port(), "saturated");
+  b.ExportOutput(sup.position_d_port(), "position_d");
+  b.ExportOutput(servo.orientation_d_port(), "orientation_d");
+  b.ExportOutput(sup.force_d_port(), "force_d");
+  b.ExportOutput(servo.angles_port(), "angles");
   return b.Build("exploration_controller");
 }
+
+ExplorationControllerPorts::ExplorationControllerPorts(const System& controller)
+    : encoders(controller.input("encoders")),
+      frame(controller.input("frame")),
+      force(controller.input("force")),
+      torque(controller.output("torque")),
+      phase(controller.output("phase")),
+      stop_reason(controller.output("stop_reason")),
+      saturated(controller.output("saturated")),
+      position_d(controller.output("position_d")),
+      orientation_d(controller.output("orientation_d")),
+      force_d(controller.output("force_d")),
+      angles(controller.output("angles")) {}
 
 }  // namespace palpate

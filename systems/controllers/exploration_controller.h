@@ -42,4 +42,12 @@ struct ExplorationControllerConfig {
 std::unique_ptr<Diagram> MakeExplorationController(const ExplorationControllerConfig& config,
                                                    std::shared_ptr<const RobotModel> model);
 
+/// The ports of a subdiagram made by MakeExplorationController, looked up by name once (a diagram's ports are
+/// named, not typed: it is built from data). Throws std::out_of_range naming a missing port.
+struct ExplorationControllerPorts {
+  explicit ExplorationControllerPorts(const System& controller);
+  InputPort encoders, frame, force;
+  OutputPort torque, phase, stop_reason, saturated, position_d, orientation_d, force_d, angles;
+};
+
 }  // namespace palpate

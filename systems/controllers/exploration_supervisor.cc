@@ -34,39 +34,57 @@ void MinimumJerk(double tau, double T, double* s, double* sdot) {
   *sdot = 30.0 * t2 * (1.0 - 2.0 * tau + t2) / T;
 }
 
-Eigen::Quaterniond ReadQuat(const Eigen::Ref<const Eigen::VectorXd>& x, int i) {
-  return Eigen::Quaterniond(x[i], x[i + 1], x[i + 2], x[i + 3]);
-}
+// The latched orientation: normalized, in the canonical hemisphere (w >= 0).
+Eigen::Quaterniond Latched(const Eigen::Quaterniond& q) { return CanonicalQuaternion(q.normalized()); }
 
-void WriteQuat(Eigen::Map<Eigen::VectorXd>& x, int i, const Eigen::Quaterniond& q) {
-  const Eigen::Quaterniond c = CanonicalQuaternion(q.normalized());
-  x.segment<4>(i) << c.w(), c.x(), c.y(), c.z();
+Eigen::Vector4d Wxyz(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond c = Latched(q);
+  return Eigen::Vector4d(c.w(), c.x(), c.y(), c.z());
 }
 
 }  // namespace
 
-const char* PhaseName(double phase) {
-  switch (static_cast<int>(std::lround(phase))) {
-    case 0: return "reach";
-    case 1: return "approach";
-    case 2: return "press";
-    case 3: return "hold";
-    case 4: return "retract";
-    case 5: return "done";
-    case 6: return "stopped";
-    default: return "unknown";
+const char* PhaseName(ExplorationPhase phase) {
+  switch (phase) {
+    case Phase::kReach: return "reach";
+    case Phase::kApproach: return "approach";
+    case Phase::kPress: return "press";
+    case Phase::kHold: return "hold";
+    case Phase::kRetract: return "retract";
+    case Phase::kDone: return "done";
+    case Phase::kStopped: return "stopped";
   }
+  return "unknown";
 }
 
-const char* StopReasonName(double reason) {
-  switch (static_cast<int>(std::lround(reason))) {
-    case 0: return "none";
-    case 1: return "force_over_limit";
-    case 2: return "lost_contact";
-    case 3: return "estimator_saturated";
-    case 4: return "no_contact";
-    default: return "unknown";
+std::optional<ExplorationPhase> PhaseOf(double phase_signal) {
+  if (!std::isfinite(phase_signal)) return std::nullopt;
+  const long p = std::lround(phase_signal);
+  if (p < static_cast<long>(Phase::kReach) || p > static_cast<long>(Phase::kStopped)) return std::nullopt;
+  return static_cast<ExplorationPhase>(p);
+}
+
+const char* PhaseName(double phase_signal) {
+  const std::optional<ExplorationPhase> p = PhaseOf(phase_signal);
+  return p ? PhaseName(*p) : "unknown";
+}
+
+const char* StopReasonName(SupervisorStopReason reason) {
+  switch (reason) {
+    case SupervisorStopReason::kNone: return "none";
+    case SupervisorStopReason::kForceOverLimit: return "force_over_limit";
+    case SupervisorStopReason::kLostContact: return "lost_contact";
+    case SupervisorStopReason::kEstimatorSaturated: return "estimator_saturated";
+    case SupervisorStopReason::kNoContact: return "no_contact";
   }
+  return "unknown";
+}
+
+const char* StopReasonName(double reason_signal) {
+  if (!std::isfinite(reason_signal)) return "unknown";
+  const long r = std::lround(reason_signal);
+  if (r < 0 || r > static_cast<long>(SupervisorStopReason::kNoContact)) return "unknown";
+  return StopReasonName(static_cast<SupervisorStopReason>(r));
 }
 
 ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& config,
@@ -96,25 +114,32 @@ ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& 
   in_enc_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_f_ = DeclareVectorInputPort("force", 3);
   in_frame_ = DeclareAbstractInputPort<BioTacFrame>("frame");
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kSize);
-  x0[kQ0] = 1.0;  // kOriD stays a zero quaternion until the first tick: "no pose yet" for the servo and the OSC
-  DeclareDiscreteState(x0);
+  state_ = DeclareAbstractState(SupervisorState{});
   DeclarePeriodicDiscreteUpdate(dt_, 0.0, [this](const LeafContext& c, State& next) { Update(c, next); });
-  auto out = [this](const char* name, int offset, int size) {
-    DeclareVectorOutputPort(
-        name, size, [offset, size](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment(offset, size); },
+  // Each output copies its part of the state.
+  using Calc = void (*)(const SupervisorState&, VectorRef);
+  auto out = [this](const char* name, int size, Calc calc) {
+    return DeclareVectorOutputPort(
+        name, size, [this, calc](const LeafContext& c, VectorRef y) { calc(c.abstract_state(state_), y); },
         Dependencies::StateOnly());
   };
-  out("position_d", kPosD, 3);
-  out("velocity_d", kVelD, 3);
-  out("orientation_d", kOriD, 4);
-  out("omega_d", kOmegaD, 3);
-  out("force_d", kForceD, 3);
-  out("force_enable", kForceEn, 1);
-  out("servo_enable", kServoEn, 1);
-  out("compliant_axis", kAxis, 3);
-  out("phase", kPhase, 1);
-  out("stop_reason", kReason, 1);
+  out_.position_d = out("position_d", 3, [](const SupervisorState& s, VectorRef y) { y = s.position_d; });
+  out_.velocity_d = out("velocity_d", 3, [](const SupervisorState& s, VectorRef y) { y = s.velocity_d; });
+  out_.orientation_d = out("orientation_d", 4, [](const SupervisorState& s, VectorRef y) { y = s.orientation_d; });
+  out_.omega_d = out("omega_d", 3, [](const SupervisorState& s, VectorRef y) { y = s.omega_d; });
+  out_.force_d = out("force_d", 3, [](const SupervisorState& s, VectorRef y) { y = s.force_d; });
+  out_.force_enable = out("force_enable", 1, [](const SupervisorState& s, VectorRef y) { y[0] = s.force_enable; });
+  out_.servo_enable = out("servo_enable", 1, [](const SupervisorState& s, VectorRef y) { y[0] = s.servo_enable; });
+  out_.compliant_axis =
+      out("compliant_axis", 3, [](const SupervisorState& s, VectorRef y) { y = s.compliant_axis; });
+  out_.phase = out("phase", 1, [](const SupervisorState& s, VectorRef y) { y[0] = static_cast<double>(s.phase); });
+  out_.stop_reason = out("stop_reason", 1, [](const SupervisorState& s, VectorRef y) {
+    y[0] = static_cast<double>(s.stop_reason);
+  });
+}
+
+const ExplorationSupervisor::SupervisorState& ExplorationSupervisor::state(const Context& root) const {
+  return root.leaf_context(*this).abstract_state(state_);
 }
 
 void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
@@ -122,8 +147,8 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
   const double t = c.time();
   const auto enc = EvalVectorInput(c, in_enc_);
   const Eigen::Vector3d F = EvalVectorInput(c, in_f_);
-  const BioTacFrame& frame = EvalAbstractInput<BioTacFrame>(c, in_frame_);
-  auto x = next.discrete();  // starts as a copy of the current state
+  const BioTacFrame& frame = EvalInput(c, in_frame_);
+  SupervisorState& x = next.abstract(state_);  // starts as a copy of the current state
 
   Eigen::Isometry3d X_WP;
   model_.Update(enc.head<kArmJoints>(), enc.tail<kArmJoints>(), &X_WP, nullptr);
@@ -132,25 +157,25 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
   const Eigen::Vector3d n = X_WP.rotation().col(2);  // facet normal z_P in W
 
   auto enter = [&](Phase phase) {
-    x[kPhase] = static_cast<double>(phase);
-    x[kT0] = t;
+    x.phase = phase;
+    x.phase_start_s = t;
   };
   auto latch_measured = [&]() {
-    x.segment<3>(kP0) = p;
-    WriteQuat(x, kQ0, q_WP);
+    x.p0 = p;
+    x.q0 = Latched(q_WP);
   };
   auto latch_electrode_rest = [&]() {
-    for (int e = 7; e <= 10; ++e) x[kERest + (e - 7)] = frame.E(e);
-    x[kWaited] = 0.0;
+    for (int e = 7; e <= 10; ++e) x.electrode_rest[e - 7] = frame.E(e);
+    x.align_waited_s = 0.0;
   };
   auto stop = [&](SupervisorStopReason reason) {
     enter(Phase::kStopped);
-    x[kReason] = static_cast<double>(reason);
+    x.stop_reason = reason;
     latch_measured();
   };
 
-  if (x[kInit] < 0.5) {
-    x[kInit] = 1.0;
+  if (!x.initialized) {
+    x.initialized = true;
     enter(Phase::kReach);
     latch_measured();
   }
@@ -160,7 +185,7 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
     frame_valid = frame_valid || e != 0;
     railed = railed || e <= k.electrode_min_count || e >= k.electrode_max_count;
   }
-  Phase phase = static_cast<Phase>(static_cast<int>(x[kPhase]));
+  Phase phase = x.phase;
   if (phase != Phase::kStopped && phase != Phase::kDone) {
     if ((frame_valid && railed) || !F.allFinite()) {
       stop(SupervisorStopReason::kEstimatorSaturated);
@@ -169,19 +194,19 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
     } else if (phase == Phase::kPress || phase == Phase::kHold) {
       // Lost only if the fluid pressure agrees: a contact found by PDC (soft objects) starts with an electrode
       // estimate still below lost_contact_force_N, which must not end the press before it has loaded the skin.
-      const bool pdc_contact = frame_valid && x[kPdcRest] >= 0 && frame.pdc - x[kPdcRest] >= k.contact_pdc_counts;
-      x[kLostTimer] = F.z() < k.lost_contact_force_N && !pdc_contact ? x[kLostTimer] + dt_ : 0.0;
-      if (x[kLostTimer] >= k.lost_contact_time_s) stop(SupervisorStopReason::kLostContact);
+      const bool pdc_contact = frame_valid && x.pdc_rest >= 0 && frame.pdc - x.pdc_rest >= k.contact_pdc_counts;
+      x.lost_contact_s = F.z() < k.lost_contact_force_N && !pdc_contact ? x.lost_contact_s + dt_ : 0.0;
+      if (x.lost_contact_s >= k.lost_contact_time_s) stop(SupervisorStopReason::kLostContact);
     }
-    phase = static_cast<Phase>(static_cast<int>(x[kPhase]));
+    phase = x.phase;
   }
 
-  const double elapsed = t - x[kT0];  // durations are compared half a tick early: t is a sum of ticks
+  const double elapsed = t - x.phase_start_s;  // durations are compared half a tick early: t is a sum of ticks
   const Eigen::Vector3d p_app = k.approach_pose.translation();
   const Eigen::Quaterniond q_app(k.approach_pose.rotation());
   const Eigen::Vector3d n_app = k.approach_pose.rotation().col(2);
-  Eigen::Vector3d pos_d = x.segment<3>(kP0), vel_d = Eigen::Vector3d::Zero(), omega_d = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond ori_d = ReadQuat(x, kQ0);
+  Eigen::Vector3d pos_d = x.p0, vel_d = Eigen::Vector3d::Zero(), omega_d = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond ori_d = x.q0;
   bool force_on = false, servo_on = false;
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
 
@@ -192,9 +217,9 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
       Eigen::Vector3d v_t = -k.tangential_admittance * (X_WP.rotation() * Eigen::Vector3d(F.x(), F.y(), 0.0));
       const double speed = v_t.norm();
       if (speed > k.tangential_max_speed) v_t *= k.tangential_max_speed / speed;
-      x.segment<3>(kP0) += v_t * dt_;
+      x.p0 += v_t * dt_;
     }
-    const Eigen::Vector3d p_c = x.segment<3>(kP0);
+    const Eigen::Vector3d p_c = x.p0;
     pos_d = p_c + n * n.dot(p - p_c);
     force_on = servo_on = true;
     axis = n;
@@ -204,8 +229,8 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
     case Phase::kReach: {
       double s, sdot;
       MinimumJerk(elapsed / k.reach_duration_s, k.reach_duration_s, &s, &sdot);
-      const Eigen::Vector3d p0 = x.segment<3>(kP0);
-      const Eigen::Quaterniond q0 = ReadQuat(x, kQ0);
+      const Eigen::Vector3d p0 = x.p0;
+      const Eigen::Quaterniond q0 = x.q0;
       pos_d = p0 + s * (p_app - p0);
       vel_d = sdot * (p_app - p0);
       ori_d = q0.slerp(s, q_app);
@@ -213,9 +238,9 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
       omega_d = sdot * rel.angle() * rel.axis();
       if (elapsed >= k.reach_duration_s - 0.5 * dt_) {
         enter(Phase::kApproach);
-        x.segment<3>(kP0) = p_app;
-        WriteQuat(x, kQ0, q_app);
-        x[kPdcRest] = frame_valid ? frame.pdc : -1.0;  // -1: latch from the first real frame
+        x.p0 = p_app;
+        x.q0 = Latched(q_app);
+        x.pdc_rest = frame_valid ? frame.pdc : -1.0;  // -1: latch from the first real frame
         if (frame_valid) latch_electrode_rest();
       }
       break;
@@ -225,17 +250,17 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
       pos_d = p_app + n_app * d;
       vel_d = n_app * k.approach_speed;
       ori_d = q_app;
-      if (x[kPdcRest] < 0 && frame_valid) {
-        x[kPdcRest] = frame.pdc;
+      if (x.pdc_rest < 0 && frame_valid) {
+        x.pdc_rest = frame.pdc;
         latch_electrode_rest();
       }
-      const bool pdc_contact = frame_valid && x[kPdcRest] >= 0 && frame.pdc - x[kPdcRest] >= k.contact_pdc_counts;
+      const bool pdc_contact = frame_valid && x.pdc_rest >= 0 && frame.pdc - x.pdc_rest >= k.contact_pdc_counts;
       const bool contact = F.z() >= k.contact_force_N || pdc_contact;
       if (contact) {
         enter(Phase::kPress);
         latch_measured();
-        x[kFdes] = std::clamp(F.z(), 0.0, k.target_force_N);
-        x[kLostTimer] = 0.0;
+        x.force_des_N = std::clamp(F.z(), 0.0, k.target_force_N);
+        x.lost_contact_s = 0.0;
         pressing();
       } else if (d > k.approach_max_distance) {
         stop(SupervisorStopReason::kNoContact);
@@ -244,73 +269,73 @@ void ExplorationSupervisor::Update(const LeafContext& c, State& next) const {
     }
     case Phase::kPress: {
       // Wait for the facet to come normal to the surface before pressing harder (align_imbalance).
-      const bool wait = k.align_imbalance > 0 && x[kFdes] >= k.align_min_force_N &&
-                        x[kWaited] < k.align_max_wait_s && frame_valid && x[kERest] > 0 &&
-                        PairImbalance(frame, x.segment<4>(kERest), k.align_min_drop) > k.align_imbalance;
+      const bool wait = k.align_imbalance > 0 && x.force_des_N >= k.align_min_force_N &&
+                        x.align_waited_s < k.align_max_wait_s && frame_valid && x.electrode_rest[0] > 0 &&
+                        PairImbalance(frame, x.electrode_rest, k.align_min_drop) > k.align_imbalance;
       if (wait) {
-        x[kWaited] += dt_;
+        x.align_waited_s += dt_;
       } else {
-        x[kFdes] = std::min(k.target_force_N, x[kFdes] + k.force_rate_N_per_s * dt_);
+        x.force_des_N = std::min(k.target_force_N, x.force_des_N + k.force_rate_N_per_s * dt_);
       }
       pressing();
-      if (x[kFdes] >= k.target_force_N) enter(Phase::kHold);
+      if (x.force_des_N >= k.target_force_N) enter(Phase::kHold);
       break;
     }
     case Phase::kHold:
-      x[kFdes] = k.target_force_N;
+      x.force_des_N = k.target_force_N;
       pressing();
       if (elapsed >= k.hold_duration_s - 0.5 * dt_) {
         enter(Phase::kRetract);
-        x[kUnloaded] = 0.0;
+        x.unloaded = false;
       }
       break;
     case Phase::kRetract:
-      if (x[kUnloaded] < 0.5) {
-        x[kFdes] = std::max(0.0, x[kFdes] - k.force_rate_N_per_s * dt_);
+      if (!x.unloaded) {
+        x.force_des_N = std::max(0.0, x.force_des_N - k.force_rate_N_per_s * dt_);
         pressing();
-        if (x[kFdes] <= 0.0) {  // unloaded: retreat from the measured pose
-          x[kUnloaded] = 1.0;
-          x[kT0] = t;
+        if (x.force_des_N <= 0.0) {  // unloaded: retreat from the measured pose
+          x.unloaded = true;
+          x.phase_start_s = t;
           latch_measured();
         }
       } else {
         double s, sdot;
         MinimumJerk(elapsed / k.retract_duration_s, k.retract_duration_s, &s, &sdot);
-        const Eigen::Quaterniond q0 = ReadQuat(x, kQ0);
+        const Eigen::Quaterniond q0 = x.q0;
         const Eigen::Vector3d back = -k.retract_distance * q0.toRotationMatrix().col(2);
-        pos_d = x.segment<3>(kP0) + s * back;
+        pos_d = x.p0 + s * back;
         vel_d = sdot * back;
         ori_d = q0;
         if (elapsed >= k.retract_duration_s - 0.5 * dt_) {
           enter(Phase::kDone);
-          x.segment<3>(kP0) += back;
+          x.p0 += back;
         }
       }
       break;
     case Phase::kDone:
     case Phase::kStopped:
-      x[kFdes] = 0.0;
+      x.force_des_N = 0.0;
       break;
   }
-  if (phase == Phase::kStopped || static_cast<Phase>(static_cast<int>(x[kPhase])) == Phase::kStopped) {
+  if (phase == Phase::kStopped || x.phase == Phase::kStopped) {
     // Safe stop: hold the pose latched at the fault, no force, no servo.
-    pos_d = x.segment<3>(kP0);
-    ori_d = ReadQuat(x, kQ0);
+    pos_d = x.p0;
+    ori_d = x.q0;
     vel_d.setZero();
     omega_d.setZero();
     force_on = servo_on = false;
     axis.setZero();
-    x[kFdes] = 0.0;
+    x.force_des_N = 0.0;
   }
 
-  x.segment<3>(kPosD) = pos_d;
-  x.segment<3>(kVelD) = vel_d;
-  WriteQuat(x, kOriD, ori_d);
-  x.segment<3>(kOmegaD) = omega_d;
-  x.segment<3>(kForceD) = Eigen::Vector3d(0.0, 0.0, force_on ? x[kFdes] : 0.0);
-  x[kForceEn] = force_on ? 1.0 : 0.0;
-  x[kServoEn] = servo_on ? 1.0 : 0.0;
-  x.segment<3>(kAxis) = axis;
+  x.position_d = pos_d;
+  x.velocity_d = vel_d;
+  x.orientation_d = Wxyz(ori_d);
+  x.omega_d = omega_d;
+  x.force_d = Eigen::Vector3d(0.0, 0.0, force_on ? x.force_des_N : 0.0);
+  x.force_enable = force_on;
+  x.servo_enable = servo_on;
+  x.compliant_axis = axis;
 }
 
 }  // namespace palpate

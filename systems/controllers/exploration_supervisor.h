@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include "systems/controllers/controller_math.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/robot/robot_model.h"
+#include "systems/sensors/biotac_frame.h"
 
 namespace palpate {
 
@@ -22,11 +24,17 @@ enum class SupervisorStopReason {
   kEstimatorSaturated = 3,
   kNoContact = 4,
 };
-/// "reach", "approach", ...; "unknown" for a number that is no phase.
-const char* PhaseName(double phase);
+/// "reach", "approach", ...
+const char* PhaseName(ExplorationPhase phase);
+/// The phase a "phase" signal (the supervisor's output, a trace's column) carries; nullopt for a number that is no
+/// phase.
+std::optional<ExplorationPhase> PhaseOf(double phase_signal);
+/// PhaseName of the signal; "unknown" for a number that is no phase.
+const char* PhaseName(double phase_signal);
 /// "none", "force_over_limit", "lost_contact", "estimator_saturated", "no_contact".
-const char* StopReasonName(double reason);
-inline const char* StopReasonName(SupervisorStopReason reason) { return StopReasonName(static_cast<double>(reason)); }
+const char* StopReasonName(SupervisorStopReason reason);
+/// StopReasonName of a "stop_reason" signal; "unknown" for a number that is no reason.
+const char* StopReasonName(double reason_signal);
 
 struct ExplorationSupervisorConfig {
   double rate_hz = 500.0;
@@ -96,11 +104,47 @@ class ExplorationSupervisor final : public LeafSystem {
   ExplorationSupervisor(const ExplorationSupervisorConfig& config, std::shared_ptr<const RobotModel> model);
   const ExplorationSupervisorConfig& config() const { return config_; }
 
-  // Discrete-state layout.
-  static constexpr int kPhase = 0, kReason = 1, kT0 = 2, kP0 = 3, kQ0 = 6, kFdes = 10, kPdcRest = 11,
-                       kLostTimer = 12, kInit = 13, kPosD = 14, kVelD = 17, kOriD = 20, kOmegaD = 24,
-                       kForceD = 27, kForceEn = 30, kServoEn = 31, kAxis = 32, kUnloaded = 35,
-                       kERest = 36 /* 4: E7..E10 at the approach start */, kWaited = 40, kSize = 41;
+  /// The supervisor's state (one abstract state value): the phase logic's memory, then the outputs it holds.
+  struct SupervisorState {
+    bool initialized = false;  ///< the first tick has run
+    ExplorationPhase phase = ExplorationPhase::kReach;
+    SupervisorStopReason stop_reason = SupervisorStopReason::kNone;
+    double phase_start_s = 0.0;  ///< when the phase began (retract: when the unload ended)
+    /// The latched facet pose: the reach's start, the approach pose, the contact point p_c (moved against the
+    /// tangential force), the pose at the unload's end or at a fault.
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity();
+    double force_des_N = 0.0;        ///< F_des along z_P
+    double pdc_rest = 0.0;           ///< PDC at the approach start (-1: latch it from the first real frame)
+    double lost_contact_s = 0.0;     ///< how long the contact has looked lost
+    bool unloaded = false;           ///< retract: the unload has ended, the retreat runs
+    Eigen::Vector4d electrode_rest = Eigen::Vector4d::Zero();  ///< E7..E10 at the approach start
+    double align_waited_s = 0.0;     ///< the press's wait for the facet to align so far
+    // The outputs.
+    Eigen::Vector3d position_d = Eigen::Vector3d::Zero(), velocity_d = Eigen::Vector3d::Zero();
+    /// w x y z; a zero quaternion until the first tick: "no pose yet" for the servo and the OSC.
+    Eigen::Vector4d orientation_d = Eigen::Vector4d::Zero();
+    Eigen::Vector3d omega_d = Eigen::Vector3d::Zero(), force_d = Eigen::Vector3d::Zero();
+    bool force_enable = false, servo_enable = false;
+    Eigen::Vector3d compliant_axis = Eigen::Vector3d::Zero();
+  };
+  /// The state in a context of a diagram holding this supervisor.
+  const SupervisorState& state(const Context& root) const;
+
+  const VectorInputPort& encoders_port() const { return in_enc_; }
+  const VectorInputPort& force_port() const { return in_f_; }
+  const AbstractInputPort<BioTacFrame>& frame_port() const { return in_frame_; }
+  const VectorOutputPort& position_d_port() const { return out_.position_d; }
+  const VectorOutputPort& velocity_d_port() const { return out_.velocity_d; }
+  const VectorOutputPort& orientation_d_port() const { return out_.orientation_d; }
+  const VectorOutputPort& omega_d_port() const { return out_.omega_d; }
+  const VectorOutputPort& force_d_port() const { return out_.force_d; }
+  const VectorOutputPort& force_enable_port() const { return out_.force_enable; }
+  const VectorOutputPort& servo_enable_port() const { return out_.servo_enable; }
+  const VectorOutputPort& compliant_axis_port() const { return out_.compliant_axis; }
+  /// The phase as a number (static_cast<double>(ExplorationPhase)), for logs and the trace.
+  const VectorOutputPort& phase_port() const { return out_.phase; }
+  const VectorOutputPort& stop_reason_port() const { return out_.stop_reason; }
 
  private:
   void Update(const LeafContext& c, State& next) const;
@@ -108,7 +152,13 @@ class ExplorationSupervisor final : public LeafSystem {
   ExplorationSupervisorConfig config_;
   RobotModelAccess model_;
   double dt_ = 0.002;
-  int in_enc_ = -1, in_f_ = -1, in_frame_ = -1;
+  VectorInputPort in_enc_, in_f_;
+  AbstractInputPort<BioTacFrame> in_frame_;
+  struct Outputs {
+    VectorOutputPort position_d, velocity_d, orientation_d, omega_d, force_d, force_enable, servo_enable,
+        compliant_axis, phase, stop_reason;
+  } out_;
+  AbstractStateSlot<SupervisorState> state_;
 };
 
 }  // namespace palpate

@@ -20,13 +20,16 @@ ForceController::ForceController(const ForceControllerConfig& config, std::share
   in_f_ = DeclareVectorInputPort("force", 3);
   in_fd_ = DeclareVectorInputPort("force_d", 3);
   in_enable_ = DeclareVectorInputPort("enable", 1);
-  DeclareDiscreteState(Eigen::VectorXd::Zero(kBuffer + 3 * window_));
+  tau_ = DeclareDiscreteState<7>("tau", Vector7d::Zero());
+  integral_ = DeclareDiscreteState<3>("integral", Eigen::Vector3d::Zero());
+  index_ = DeclareDiscreteState("ring_index", 0.0);
+  window_buffer_ = DeclareDiscreteState<Eigen::Dynamic>("window", Eigen::VectorXd::Zero(3 * window_));
   DeclarePeriodicDiscreteUpdate(dt_, 0.0, [this](const LeafContext& c, State& next) { Update(c, next); });
-  DeclareVectorOutputPort(
-      "tau", kArmJoints, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<7>(kTau); },
+  tau_out_ = DeclareVectorOutputPort(
+      "tau", kArmJoints, [this](const LeafContext& c, VectorRef y) { y = tau_(c.discrete_state()); },
       Dependencies::StateOnly(), {}, "joint_torque");
-  DeclareVectorOutputPort(
-      "integral", 3, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<3>(kIntegral); },
+  integral_out_ = DeclareVectorOutputPort(
+      "integral", 3, [this](const LeafContext& c, VectorRef y) { y = integral_(c.discrete_state()); },
       Dependencies::StateOnly());
 }
 
@@ -42,13 +45,14 @@ void ForceController::Update(const LeafContext& c, State& next) const {
   if (!e.allFinite()) e.setZero();  // a NaN estimate must not poison the window (the supervisor stops on it)
 
   // Windowed integral with anti-windup: drop the oldest sample, add the new one clipped to the limit.
-  const int idx = static_cast<int>(xn[kIndex]);
-  Eigen::Vector3d I = xn.segment<3>(kIntegral) - xn.segment<3>(kBuffer + 3 * idx);
+  const int idx = static_cast<int>(index_(xn));
+  auto sample = window_buffer_(xn).segment<3>(3 * idx);
+  Eigen::Vector3d I = integral_(xn) - sample;
   const Eigen::Vector3d I_new =
       (I + e * dt_).cwiseMax(-config_.integral_limit).cwiseMin(config_.integral_limit);
-  xn.segment<3>(kBuffer + 3 * idx) = I_new - I;
-  xn.segment<3>(kIntegral) = I_new;
-  xn[kIndex] = (idx + 1) % window_;
+  sample = I_new - I;
+  integral_(xn) = I_new;
+  index_(xn) = (idx + 1) % window_;
 
   Eigen::Vector3d f_P = config_.K_F.cwiseProduct(e) + config_.K_I.cwiseProduct(I_new);
   if (config_.feedforward) f_P += F_d;
@@ -57,7 +61,7 @@ void ForceController::Update(const LeafContext& c, State& next) const {
   Eigen::Isometry3d X_WP;
   Matrix67d J;
   model_.Update(enc.head<kArmJoints>(), enc.tail<kArmJoints>(), &X_WP, &J);
-  xn.segment<7>(kTau) = J.bottomRows<3>().transpose() * (X_WP.rotation() * f_P);
+  tau_(xn) = J.bottomRows<3>().transpose() * (X_WP.rotation() * f_P);
 }
 
 }  // namespace palpate

@@ -46,8 +46,12 @@ class ForceController final : public LeafSystem {
   const ForceControllerConfig& config() const { return config_; }
   int window_samples() const { return window_; }
 
-  // Discrete-state layout: tau, integral, ring index, then window_samples() samples of 3.
-  static constexpr int kTau = 0, kIntegral = 7, kIndex = 10, kBuffer = 11;
+  const VectorInputPort& encoders_port() const { return in_enc_; }
+  const VectorInputPort& force_port() const { return in_f_; }
+  const VectorInputPort& force_d_port() const { return in_fd_; }
+  const VectorInputPort& enable_port() const { return in_enable_; }
+  const VectorOutputPort& tau_port() const { return tau_out_; }
+  const VectorOutputPort& integral_port() const { return integral_out_; }
 
  private:
   void Update(const LeafContext& c, State& next) const;
@@ -56,7 +60,13 @@ class ForceController final : public LeafSystem {
   RobotModelAccess model_;
   double dt_ = 0.002;
   int window_ = 1;
-  int in_enc_ = -1, in_f_ = -1, in_fd_ = -1, in_enable_ = -1;
+  VectorInputPort in_enc_, in_f_, in_fd_, in_enable_;
+  VectorOutputPort tau_out_, integral_out_;
+  // Discrete state: the torque, the windowed integral, the ring's next index and its window_samples() samples of 3.
+  DiscreteStateSlot<7> tau_;
+  DiscreteStateSlot<3> integral_;
+  DiscreteStateSlot<1> index_;
+  DiscreteStateSlot<> window_buffer_;
 };
 
 }  // namespace palpate

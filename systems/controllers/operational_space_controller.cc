@@ -28,16 +28,22 @@ OperationalSpaceController::OperationalSpaceController(const OperationalSpaceCon
   in_q_ = DeclareVectorInputPort("orientation_d", 4, {"w", "x", "y", "z"});
   in_w_ = DeclareVectorInputPort("omega_d", 3);
   in_axis_ = DeclareVectorInputPort("compliant_axis", 3);
-  DeclareDiscreteState(Eigen::VectorXd::Zero(kSize));
+  x_.q_d = DeclareDiscreteState<7>("q_d", Vector7d::Zero());
+  x_.qdot_d = DeclareDiscreteState<7>("qdot_d", Vector7d::Zero());
+  x_.qddot_d = DeclareDiscreteState<7>("qddot_d", Vector7d::Zero());
+  x_.tau = DeclareDiscreteState<7>("tau", Vector7d::Zero());
+  x_.q_post = DeclareDiscreteState<7>("q_post", Vector7d::Zero());
+  x_.task_error = DeclareDiscreteState<6>("task_error", Vector6d::Zero());
+  x_.initialized = DeclareDiscreteState("initialized", 0.0);
   DeclarePeriodicDiscreteUpdate(dt_, 0.0, [this](const LeafContext& c, State& next) { Update(c, next); });
-  DeclareVectorOutputPort(
-      "tau", kArmJoints, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<7>(kTau); },
+  tau_out_ = DeclareVectorOutputPort(
+      "tau", kArmJoints, [this](const LeafContext& c, VectorRef y) { y = x_.tau(c.discrete_state()); },
       Dependencies::StateOnly(), {}, "joint_torque");
-  DeclareVectorOutputPort(
-      "qdot_d", kArmJoints, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<7>(kQdotD); },
+  qdot_d_out_ = DeclareVectorOutputPort(
+      "qdot_d", kArmJoints, [this](const LeafContext& c, VectorRef y) { y = x_.qdot_d(c.discrete_state()); },
       Dependencies::StateOnly());
-  DeclareVectorOutputPort(
-      "task_error", 6, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<6>(kTaskErr); },
+  task_error_out_ = DeclareVectorOutputPort(
+      "task_error", 6, [this](const LeafContext& c, VectorRef y) { y = x_.task_error(c.discrete_state()); },
       Dependencies::StateOnly());
 }
 
@@ -53,7 +59,7 @@ void OperationalSpaceController::Update(const LeafContext& c, State& next) const
   if (compliant) n /= n_norm;
   const auto x = c.discrete_state();
   auto xn = next.discrete();
-  const bool first = x[kInit] < 0.5;
+  const bool first = x_.initialized(x) < 0.5;
 
   Eigen::Isometry3d X_WF;
   Matrix67d J;
@@ -83,7 +89,7 @@ void OperationalSpaceController::Update(const LeafContext& c, State& next) const
   const Eigen::LDLT<Matrix6d> ldlt(A + lambda2 * Matrix6d::Identity());
 
   const Vector7d q_post = first ? (config_.q_post.allFinite() ? config_.q_post : q)
-                                : Vector7d(x.segment<7>(kQpost));
+                                : Vector7d(x_.q_post(x));
   const Vector7d z = config_.K_post.cwiseProduct(q_post - q);
   // (I - J+ J) z: exact null-space projection where lambda = 0 (away from singularities).
   const Vector7d z_null = z - J.transpose() * ldlt.solve(J * z);
@@ -92,9 +98,9 @@ void OperationalSpaceController::Update(const LeafContext& c, State& next) const
   if (peak > config_.max_joint_speed) qdot_d *= config_.max_joint_speed / peak;  // keeps the direction
 
   // Numerical integration and (filtered) differentiation of qdot_d.
-  Vector7d q_des = first ? q : Vector7d(x.segment<7>(kQd));
-  const Vector7d qdot_prev = first ? qdot_d : Vector7d(x.segment<7>(kQdotD));
-  Vector7d qddot = first ? Vector7d::Zero() : Vector7d(x.segment<7>(kQddotD));
+  Vector7d q_des = first ? q : Vector7d(x_.q_d(x));
+  const Vector7d qdot_prev = first ? qdot_d : Vector7d(x_.qdot_d(x));
+  Vector7d qddot = first ? Vector7d::Zero() : Vector7d(x_.qddot_d(x));
   const double tau_f = 1.0 / (2.0 * M_PI * config_.qddot_cutoff_hz);
   const double alpha = dt_ / (tau_f + dt_);
   qddot += alpha * ((qdot_d - qdot_prev) / dt_ - qddot);
@@ -114,14 +120,13 @@ void OperationalSpaceController::Update(const LeafContext& c, State& next) const
   }
   const Vector7d tau = M * qddot + h + tau_kp + config_.K_d.cwiseProduct(qdot_d - v);
 
-  xn.segment<7>(kQd) = q_des;
-  xn.segment<7>(kQdotD) = qdot_d;
-  xn.segment<7>(kQddotD) = qddot;
-  xn.segment<7>(kTau) = tau;
-  xn.segment<7>(kQpost) = q_post;
-  xn.segment<3>(kTaskErr) = e_o;
-  xn.segment<3>(kTaskErr + 3) = e_p;
-  xn[kInit] = 1.0;
+  x_.q_d(xn) = q_des;
+  x_.qdot_d(xn) = qdot_d;
+  x_.qddot_d(xn) = qddot;
+  x_.tau(xn) = tau;
+  x_.q_post(xn) = q_post;
+  x_.task_error(xn) << e_o, e_p;
+  x_.initialized(xn) = 1.0;
 }
 
 }  // namespace palpate

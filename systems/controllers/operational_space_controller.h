@@ -59,9 +59,23 @@ class OperationalSpaceController final : public LeafSystem {
                              std::shared_ptr<const RobotModel> model);
   const OperationalSpaceControllerConfig& config() const { return config_; }
 
-  // Discrete-state layout.
-  static constexpr int kQd = 0, kQdotD = 7, kQddotD = 14, kTau = 21, kQpost = 28, kTaskErr = 35, kInit = 41,
-                       kSize = 42;
+  const VectorInputPort& encoders_port() const { return in_enc_; }
+  const VectorInputPort& position_d_port() const { return in_p_; }
+  const VectorInputPort& velocity_d_port() const { return in_v_; }
+  const VectorInputPort& orientation_d_port() const { return in_q_; }
+  const VectorInputPort& omega_d_port() const { return in_w_; }
+  const VectorInputPort& compliant_axis_port() const { return in_axis_; }
+  const VectorOutputPort& tau_port() const { return tau_out_; }
+  const VectorOutputPort& qdot_d_port() const { return qdot_d_out_; }
+  const VectorOutputPort& task_error_port() const { return task_error_out_; }
+
+  /// The discrete state, by name.
+  struct StateSlots {
+    DiscreteStateSlot<7> q_d, qdot_d, qddot_d, tau, q_post;
+    DiscreteStateSlot<6> task_error;  ///< e_o (3), e_p (3)
+    DiscreteStateSlot<1> initialized;
+  };
+  const StateSlots& state_slots() const { return x_; }
 
  private:
   void Update(const LeafContext& c, State& next) const;
@@ -69,7 +83,9 @@ class OperationalSpaceController final : public LeafSystem {
   OperationalSpaceControllerConfig config_;
   RobotModelAccess model_;
   double dt_ = 0.002;
-  int in_enc_ = -1, in_p_ = -1, in_v_ = -1, in_q_ = -1, in_w_ = -1, in_axis_ = -1;
+  VectorInputPort in_enc_, in_p_, in_v_, in_q_, in_w_, in_axis_;
+  VectorOutputPort tau_out_, qdot_d_out_, task_error_out_;
+  StateSlots x_;
 };
 
 }  // namespace palpate

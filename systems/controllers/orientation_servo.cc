@@ -28,19 +28,25 @@ OrientationServo::OrientationServo(const OrientationServoConfig& config, std::sh
   in_ref_ = DeclareVectorInputPort("orientation_ref", 4);
   in_omega_d_ = DeclareVectorInputPort("omega_d", 3);
 
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kSize);
-  x0[kRef] = 1.0;  // kQd stays a zero quaternion until the first tick: "no pose yet" for the OSC
-  DeclareDiscreteState(x0);
+  angles_ = DeclareDiscreteState<2>("angles", Eigen::Vector2d::Zero());
+  enabled_ = DeclareDiscreteState("enabled", 0.0);
+  ref_ = DeclareDiscreteState<4>("orientation_ref", Eigen::Vector4d(1, 0, 0, 0));
+  // q_d stays a zero quaternion until the first tick: "no pose yet" for the OSC.
+  q_d_ = DeclareDiscreteState<4>("orientation_d", Eigen::Vector4d::Zero());
+  omega_r_ = DeclareDiscreteState<3>("omega_r", Eigen::Vector3d::Zero());
+  rest_ = DeclareDiscreteState<4>("rest_counts", Eigen::Vector4d::Zero());
+  rest_frames_ = DeclareDiscreteState("rest_frames", 0.0);
+  last_sequence_ = DeclareDiscreteState("last_sequence", 0.0);
   DeclarePeriodicDiscreteUpdate(1.0 / config_.rate_hz, 0.0,
                                 [this](const LeafContext& c, State& next) { Update(c, next); });
-  DeclareVectorOutputPort(
-      "orientation_d", 4, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<4>(kQd); },
+  orientation_d_out_ = DeclareVectorOutputPort(
+      "orientation_d", 4, [this](const LeafContext& c, VectorRef y) { y = q_d_(c.discrete_state()); },
       Dependencies::StateOnly(), {"w", "x", "y", "z"});
-  DeclareVectorOutputPort(
-      "omega_r", 3, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<3>(kOmegaR); },
+  omega_r_out_ = DeclareVectorOutputPort(
+      "omega_r", 3, [this](const LeafContext& c, VectorRef y) { y = omega_r_(c.discrete_state()); },
       Dependencies::StateOnly());
-  DeclareVectorOutputPort(
-      "angles", 2, [](const LeafContext& c, VectorRef y) { y = c.discrete_state().segment<2>(kBeta); },
+  angles_out_ = DeclareVectorOutputPort(
+      "angles", 2, [this](const LeafContext& c, VectorRef y) { y = angles_(c.discrete_state()); },
       Dependencies::StateOnly(), {"beta", "gamma"});
 }
 
@@ -63,7 +69,7 @@ double OrientationServo::PairDifference(double dE_a, double rest_a, double dE_b,
 
 void OrientationServo::Update(const LeafContext& c, State& next) const {
   const auto enc = EvalVectorInput(c, in_encoders_);
-  const BioTacFrame& frame = EvalAbstractInput<BioTacFrame>(c, in_frame_);
+  const BioTacFrame& frame = EvalInput(c, in_frame_);
   const bool enable = EvalVectorInput(c, in_enable_)[0] > 0.5;
   const auto ref = EvalVectorInput(c, in_ref_);
   const Eigen::Vector3d omega_d = EvalVectorInput(c, in_omega_d_);
@@ -78,41 +84,42 @@ void OrientationServo::Update(const LeafContext& c, State& next) const {
   Eigen::Quaterniond q_d;
   if (enable) {
     Eigen::Quaterniond q_ref;
-    double beta = x[kBeta], gamma = x[kGamma];
-    if (x[kEnabled] < 0.5) {  // rising edge: latch the FK, start from zero angles
+    double beta = angles_(x)[0], gamma = angles_(x)[1];
+    if (enabled_(x) < 0.5) {  // rising edge: latch the FK, start from zero angles
       q_ref = CanonicalQuaternion(q_WP);
       beta = gamma = 0.0;
     } else {
-      q_ref = Eigen::Quaterniond(x[kRef], x[kRef + 1], x[kRef + 2], x[kRef + 3]);
+      const Eigen::Vector4d r = ref_(x);
+      q_ref = Eigen::Quaterniond(r[0], r[1], r[2], r[3]);
     }
     // Table 1: pitch from E8 vs E9, roll from E7 vs E10, on the changes from rest (see rest_frames).
-    const auto rest = [&](int k) { return x[kRest + (k - 7)]; };
+    const auto rest = [&](int k) { return rest_(x)[k - 7]; };
     const auto dE = [&](int k) { return frame.E(k) - rest(k); };
     const double pitch_diff = PairDifference(dE(8), rest(8), dE(9), rest(9), config_.pitch_balance);
     const double roll_diff = PairDifference(dE(7), rest(7), dE(10), rest(10), config_.roll_balance);
     beta = std::clamp(beta + Step(pitch_diff, 0.0, config_.pitch_step), -config_.max_angle, config_.max_angle);
     gamma = std::clamp(gamma + Step(roll_diff, 0.0, config_.roll_step), -config_.max_angle, config_.max_angle);
     q_d = CanonicalQuaternion(Eigen::Quaterniond(q_ref.toRotationMatrix() * LocalPitchRoll(beta, gamma)));
-    xn[kBeta] = beta;
-    xn[kGamma] = gamma;
-    xn[kEnabled] = 1.0;
-    xn.segment<4>(kRef) << q_ref.w(), q_ref.x(), q_ref.y(), q_ref.z();
+    angles_(xn) << beta, gamma;
+    enabled_(xn) = 1.0;
+    ref_(xn) << q_ref.w(), q_ref.x(), q_ref.y(), q_ref.z();
   } else {
     // Off: learn the resting counts from each new frame (a running mean over the last rest_frames frames).
-    if (frame.sequence > 0 && frame.sequence != static_cast<std::uint32_t>(x[kLastSequence])) {
-      const double n = std::min<double>(x[kRestFrames] + 1.0, config_.rest_frames);
-      for (int k = 7; k <= 10; ++k) xn[kRest + (k - 7)] = x[kRest + (k - 7)] + (frame.E(k) - x[kRest + (k - 7)]) / n;
-      xn[kRestFrames] = n;
-      xn[kLastSequence] = frame.sequence;
+    if (frame.sequence > 0 && frame.sequence != static_cast<std::uint32_t>(last_sequence_(x))) {
+      const double n = std::min<double>(rest_frames_(x) + 1.0, config_.rest_frames);
+      for (int k = 7; k <= 10; ++k) rest_(xn)[k - 7] = rest_(x)[k - 7] + (frame.E(k) - rest_(x)[k - 7]) / n;
+      rest_frames_(xn) = n;
+      last_sequence_(xn) = frame.sequence;
     }
     q_d = Eigen::Quaterniond(ref[0], ref[1], ref[2], ref[3]);
     const double norm = q_d.norm();
     q_d = norm > 1e-9 ? CanonicalQuaternion(Eigen::Quaterniond(q_d.coeffs() / norm)) : CanonicalQuaternion(q_WP);
-    xn[kBeta] = xn[kGamma] = xn[kEnabled] = 0.0;
+    angles_(xn).setZero();
+    enabled_(xn) = 0.0;
   }
-  xn.segment<4>(kQd) << q_d.w(), q_d.x(), q_d.y(), q_d.z();
+  q_d_(xn) << q_d.w(), q_d.x(), q_d.y(), q_d.z();
   // Equations 1-2.
-  xn.segment<3>(kOmegaR) = omega_d - config_.K_o.cwiseProduct(QuaternionError(q_WP, q_d));
+  omega_r_(xn) = omega_d - config_.K_o.cwiseProduct(QuaternionError(q_WP, q_d));
 }
 
 }  // namespace palpate

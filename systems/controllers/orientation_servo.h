@@ -7,6 +7,7 @@
 #include "systems/controllers/controller_math.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/robot/robot_model.h"
+#include "systems/sensors/biotac_frame.h"
 
 namespace palpate {
 
@@ -78,17 +79,32 @@ class OrientationServo final : public LeafSystem {
   /// tests.
   double PairDifference(double dE_a, double rest_a, double dE_b, double rest_b, double balance) const;
 
-  // Discrete-state layout.
-  static constexpr int kBeta = 0, kGamma = 1, kEnabled = 2, kRef = 3 /* 4: w x y z */, kQd = 7 /* 4 */,
-                       kOmegaR = 11 /* 3 */, kRest = 14 /* 4: E7..E10 at rest */, kRestFrames = 18,
-                       kLastSequence = 19, kSize = 20;
+  const VectorInputPort& encoders_port() const { return in_encoders_; }
+  const AbstractInputPort<BioTacFrame>& frame_port() const { return in_frame_; }
+  const VectorInputPort& enable_port() const { return in_enable_; }
+  const VectorInputPort& orientation_ref_port() const { return in_ref_; }
+  const VectorInputPort& omega_d_port() const { return in_omega_d_; }
+  const VectorOutputPort& orientation_d_port() const { return orientation_d_out_; }
+  const VectorOutputPort& omega_r_port() const { return omega_r_out_; }
+  const VectorOutputPort& angles_port() const { return angles_out_; }
 
  private:
   void Update(const LeafContext& c, State& next) const;
 
   OrientationServoConfig config_;
   RobotModelAccess model_;
-  int in_encoders_ = -1, in_frame_ = -1, in_enable_ = -1, in_ref_ = -1, in_omega_d_ = -1;
+  VectorInputPort in_encoders_, in_enable_, in_ref_, in_omega_d_;
+  AbstractInputPort<BioTacFrame> in_frame_;
+  VectorOutputPort orientation_d_out_, omega_r_out_, angles_out_;
+  // Discrete state.
+  DiscreteStateSlot<2> angles_;            ///< beta, gamma
+  DiscreteStateSlot<1> enabled_;
+  DiscreteStateSlot<4> ref_;               ///< R_WP0 latched when enabled: w x y z
+  DiscreteStateSlot<4> q_d_;               ///< w x y z
+  DiscreteStateSlot<3> omega_r_;
+  DiscreteStateSlot<4> rest_;              ///< E7..E10 at rest
+  DiscreteStateSlot<1> rest_frames_;       ///< frames in the running mean of rest_
+  DiscreteStateSlot<1> last_sequence_;     ///< the last frame's sequence number
 };
 
 }  // namespace palpate

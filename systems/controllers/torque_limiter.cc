@@ -12,7 +12,7 @@ TorqueLimiter::TorqueLimiter(const Vector7d& limits) : limits_(limits) {
     throw std::invalid_argument("TorqueLimiter: every joint torque limit must be positive and finite");
   in_p_ = DeclareVectorInputPort("tau_p", kArmJoints, {}, "joint_torque");
   in_f_ = DeclareVectorInputPort("tau_f", kArmJoints, {}, "joint_torque");
-  DeclareVectorOutputPort(
+  torque_ = DeclareVectorOutputPort(
       "torque", kArmJoints,
       [this](const LeafContext& c, VectorRef y) {
         const auto p = EvalVectorInput(c, in_p_), f = EvalVectorInput(c, in_f_);
@@ -22,7 +22,7 @@ TorqueLimiter::TorqueLimiter(const Vector7d& limits) : limits_(limits) {
         }
       },
       Dependencies::AllInputs(), {}, "joint_torque");
-  DeclareVectorOutputPort(
+  saturated_ = DeclareVectorOutputPort(
       "saturated", kArmJoints,
       [this](const LeafContext& c, VectorRef y) {
         const auto p = EvalVectorInput(c, in_p_), f = EvalVectorInput(c, in_f_);

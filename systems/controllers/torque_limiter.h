@@ -22,10 +22,15 @@ class TorqueLimiter final : public LeafSystem {
   /// Throws std::invalid_argument if a limit is not positive.
   explicit TorqueLimiter(const Vector7d& limits = WamContinuousTorques());
   const Vector7d& limits() const { return limits_; }
+  const VectorInputPort& tau_p_port() const { return in_p_; }
+  const VectorInputPort& tau_f_port() const { return in_f_; }
+  const VectorOutputPort& torque_port() const { return torque_; }
+  const VectorOutputPort& saturated_port() const { return saturated_; }
 
  private:
   Vector7d limits_;
-  int in_p_ = -1, in_f_ = -1;
+  VectorInputPort in_p_, in_f_;
+  VectorOutputPort torque_, saturated_;
 };
 
 }  // namespace palpate

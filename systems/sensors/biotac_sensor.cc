@@ -47,7 +47,7 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
 
   skin_port_ = DeclareAbstractInputPort<SkinState>("skin_state");
   if (fluid_pressure_input) pressure_port_ = DeclareVectorInputPort("fluid_pressure", 1);
-  const int state_index = DeclareAbstractState(std::move(initial));
+  state_ = DeclareAbstractState(std::move(initial));
   if (pressure_knot_rate_hz != 0.0) {
     const int k = static_cast<int>(std::lround(pressure_knot_rate_hz / 100.0));
     if (!fluid_pressure_input || !IsValidKnotRate(pressure_knot_rate_hz)) {
@@ -59,9 +59,9 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
     pressure_rate_port_ = DeclareVectorInputPort("fluid_pressure_rate", 1);
     const double pac_dt = pac_period;
     const double knot_rate = pressure_knot_rate_hz;
-    DeclarePeriodicDiscreteUpdate(1.0 / knot_rate, 0.0, [this, state_index, k, pac_dt, knot_rate](
-                                                            const LeafContext& c, State& next) {
-      SensorState& s = next.abstract<SensorState>(state_index);
+    DeclarePeriodicDiscreteUpdate(1.0 / knot_rate, 0.0, [this, k, pac_dt, knot_rate](const LeafContext& c,
+                                                                                       State& next) {
+      SensorState& s = next.abstract(state_);
       const double t = c.time();
       const double P = EvalVectorInput(c, pressure_port_)[0], dP = EvalVectorInput(c, pressure_rate_port_)[0];
       s.knot_t[s.knots] = t;
@@ -84,7 +84,7 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
       } else {
         return;  // a knot between frames
       }
-      s.model.MakeFrame(t, EvalAbstractInput<SkinState>(c, skin_port_), &s.frame);
+      s.model.MakeFrame(t, EvalInput(c, skin_port_), &s.frame);
       s.tick += s.tick == 0 ? 1 : BioTacFrame::kPacPerFrame;
       s.knot_t[0] = t;
       s.knot_p[0] = P;
@@ -92,15 +92,15 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
       s.knots = 1;
     });
   } else {
-    DeclarePeriodicDiscreteUpdate(pac_period, 0.0, [this, state_index](const LeafContext& c, State& next) {
-      SensorState& s = next.abstract<SensorState>(state_index);
+    DeclarePeriodicDiscreteUpdate(pac_period, 0.0, [this](const LeafContext& c, State& next) {
+      SensorState& s = next.abstract(state_);
       const bool frame_due = s.tick % BioTacFrame::kPacPerFrame == 0;
-      if (pressure_port_ >= 0) {
+      if (pressure_port_.index >= 0) {
         s.pressure_only.fluid_pressure = EvalVectorInput(c, pressure_port_)[0];
         s.model.SamplePressure(c.time(), s.pressure_only);
-        if (frame_due) s.model.MakeFrame(c.time(), EvalAbstractInput<SkinState>(c, skin_port_), &s.frame);
+        if (frame_due) s.model.MakeFrame(c.time(), EvalInput(c, skin_port_), &s.frame);
       } else {
-        const SkinState& skin = EvalAbstractInput<SkinState>(c, skin_port_);
+        const SkinState& skin = EvalInput(c, skin_port_);
         s.model.SamplePressure(c.time(), skin);
         if (frame_due) s.model.MakeFrame(c.time(), skin, &s.frame);
       }
@@ -109,24 +109,22 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
   }
   frame_port_ = DeclareAbstractOutputPort<BioTacFrame>(
       "frame", BioTacFrame{},
-      [state_index](const LeafContext& c, BioTacFrame* out) {
-        *out = c.abstract_state<SensorState>(state_index).frame;
-      },
+      [this](const LeafContext& c, BioTacFrame* out) { *out = c.abstract_state(state_).frame; },
       Dependencies::StateOnly());
 }
 
-InputPort BioTacSensor::fluid_pressure_rate() const {
-  if (pressure_rate_port_ < 0)
+const VectorInputPort& BioTacSensor::fluid_pressure_rate_port() const {
+  if (pressure_rate_port_.index < 0)
     throw std::logic_error(
         "BioTacSensor: this block has no fluid_pressure_rate input (construct it with pressure_knot_rate_hz > 0)");
-  return input(pressure_rate_port_);
+  return pressure_rate_port_;
 }
 
-InputPort BioTacSensor::fluid_pressure() const {
-  if (pressure_port_ < 0)
+const VectorInputPort& BioTacSensor::fluid_pressure_port() const {
+  if (pressure_port_.index < 0)
     throw std::logic_error(
         "BioTacSensor: this block has no fluid_pressure input (construct it with fluid_pressure_input = true)");
-  return input(pressure_port_);
+  return pressure_port_;
 }
 
 }  // namespace palpate

@@ -57,12 +57,17 @@ class BioTacSensor final : public LeafSystem {
   explicit BioTacSensor(const BioTacSensorModelConfig& config = {}, std::shared_ptr<const SkinMesh> mesh = nullptr,
                         bool fluid_pressure_input = false, double pressure_knot_rate_hz = 0.0);
 
-  InputPort skin_state() const { return input(skin_port_); }
+  const AbstractInputPort<SkinState>& skin_state_port() const { return skin_port_; }
   /// Only with fluid_pressure_input (throws std::logic_error otherwise).
-  InputPort fluid_pressure() const;
+  const VectorInputPort& fluid_pressure_port() const;
   /// Only with pressure knots (throws std::logic_error otherwise).
-  InputPort fluid_pressure_rate() const;
-  OutputPort frame() const { return output(frame_port_); }
+  const VectorInputPort& fluid_pressure_rate_port() const;
+  const AbstractOutputPort<BioTacFrame>& frame_port() const { return frame_port_; }
+  // The same ports under their older names, for code not yet moved to the *_port() accessors.
+  InputPort skin_state() const { return skin_port_; }
+  InputPort fluid_pressure() const { return fluid_pressure_port(); }
+  InputPort fluid_pressure_rate() const { return fluid_pressure_rate_port(); }
+  OutputPort frame() const { return frame_port_; }
   const BioTacSensorModelConfig& config() const { return config_; }
 
   /// What the block keeps in its context.
@@ -78,7 +83,10 @@ class BioTacSensor final : public LeafSystem {
 
  private:
   BioTacSensorModelConfig config_;
-  int skin_port_ = -1, pressure_port_ = -1, pressure_rate_port_ = -1, frame_port_ = -1;
+  AbstractInputPort<SkinState> skin_port_;
+  VectorInputPort pressure_port_, pressure_rate_port_;  // index -1 when absent
+  AbstractOutputPort<BioTacFrame> frame_port_;
+  AbstractStateSlot<SensorState> state_;
 };
 
 }  // namespace palpate

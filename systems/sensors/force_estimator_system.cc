@@ -11,11 +11,11 @@ ForceEstimatorSystem::ForceEstimatorSystem(const ForceEstimatorConfig& config, d
     throw std::invalid_argument(
         fmt::format("ForceEstimatorSystem: frame_period = {} s must be positive", frame_period));
   }
-  const int state_index = DeclareAbstractState(EstimatorState{ForceEstimator(config), -1});
+  state_ = DeclareAbstractState(EstimatorState{ForceEstimator(config), -1});
   frame_port_ = DeclareAbstractInputPort<BioTacFrame>("frame");
-  DeclarePeriodicDiscreteUpdate(frame_period, 0.0, [this, state_index](const LeafContext& c, State& next) {
-    const BioTacFrame& f = EvalAbstractInput<BioTacFrame>(c, frame_port_);
-    EstimatorState& s = next.abstract<EstimatorState>(state_index);
+  DeclarePeriodicDiscreteUpdate(frame_period, 0.0, [this](const LeafContext& c, State& next) {
+    const BioTacFrame& f = EvalInput(c, frame_port_);
+    EstimatorState& s = next.abstract(state_);
     // Only new frames count toward the tare (the update may run more often than frames arrive).
     if (static_cast<std::int64_t>(f.sequence) == s.last_sequence) return;
     s.last_sequence = f.sequence;
@@ -24,18 +24,14 @@ ForceEstimatorSystem::ForceEstimatorSystem(const ForceEstimatorConfig& config, d
   const std::vector<std::string> xyz = {"x", "y", "z"};
   force_B_port_ = DeclareVectorOutputPort(
       "force_B", 3,
-      [this, state_index](const LeafContext& c, VectorRef y) {
-        y = c.abstract_state<EstimatorState>(state_index)
-                .estimator.Evaluate(EvalAbstractInput<BioTacFrame>(c, frame_port_))
-                .F_B;
+      [this](const LeafContext& c, VectorRef y) {
+        y = c.abstract_state(state_).estimator.Evaluate(EvalInput(c, frame_port_)).F_B;
       },
       Dependencies::All(), xyz, "force");
   force_P_port_ = DeclareVectorOutputPort(
       "force_P", 3,
-      [this, state_index](const LeafContext& c, VectorRef y) {
-        y = c.abstract_state<EstimatorState>(state_index)
-                .estimator.Evaluate(EvalAbstractInput<BioTacFrame>(c, frame_port_))
-                .F_P;
+      [this](const LeafContext& c, VectorRef y) {
+        y = c.abstract_state(state_).estimator.Evaluate(EvalInput(c, frame_port_)).F_P;
       },
       Dependencies::All(), xyz, "force");
 }

@@ -24,9 +24,13 @@ class ForceEstimatorSystem final : public LeafSystem {
   /// Throws std::invalid_argument like ForceEstimator (no calibration, bad tare settings) or for a period <= 0.
   explicit ForceEstimatorSystem(const ForceEstimatorConfig& config, double frame_period = 0.01);
 
-  InputPort frame() const { return input(frame_port_); }
-  OutputPort force_B() const { return output(force_B_port_); }
-  OutputPort force_P() const { return output(force_P_port_); }
+  const AbstractInputPort<BioTacFrame>& frame_port() const { return frame_port_; }
+  const VectorOutputPort& force_B_port() const { return force_B_port_; }
+  const VectorOutputPort& force_P_port() const { return force_P_port_; }
+  // The same ports under their older names, for code not yet moved to the *_port() accessors.
+  InputPort frame() const { return frame_port_; }
+  OutputPort force_B() const { return force_B_port_; }
+  OutputPort force_P() const { return force_P_port_; }
 
   struct EstimatorState {
     ForceEstimator estimator;
@@ -34,7 +38,9 @@ class ForceEstimatorSystem final : public LeafSystem {
   };
 
  private:
-  int frame_port_ = -1, force_B_port_ = -1, force_P_port_ = -1;
+  AbstractInputPort<BioTacFrame> frame_port_;
+  VectorOutputPort force_B_port_, force_P_port_;
+  AbstractStateSlot<EstimatorState> state_;
 };
 
 }  // namespace palpate

@@ -132,8 +132,8 @@ TEST(OperationalSpaceController, CompliantAxisDropsStiffnessAlongIt) {
   rig.Tick();
   // The position-feedback torque exerts no force along n: f = (J J^T)^-1 J tau_kp.
   const auto x = rig.ctx->discrete_state();
-  const V7 q_d = x.segment<7>(OperationalSpaceController::kQd), qdot_d = x.segment<7>(OperationalSpaceController::kQdotD),
-           qddot = x.segment<7>(OperationalSpaceController::kQddotD);
+  const auto& slots = rig.osc.state_slots();
+  const V7 q_d = slots.q_d(x), qdot_d = slots.qdot_d(x), qddot = slots.qddot_d(x);
   const V7 tau_kp = rig.Out("tau") - rig.robot->mass_.cwiseProduct(qddot) - rig.robot->h0_ - config.K_d.cwiseProduct(qdot_d);
   const Eigen::Matrix<double, 6, 1> f = (J * J.transpose()).ldlt().solve(J * tau_kp);
   EXPECT_NEAR(n.dot(f.tail<3>()), 0, 1e-9);
