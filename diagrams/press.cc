@@ -15,10 +15,29 @@
 namespace palpate {
 namespace {
 
-constexpr double kPress = 2.0, kHold = 3.0, kRetract = 4.0, kDone = 5.0;
+using Phase = ExplorationPhase;
 
 double WallNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool In(const TraceRow& row, Phase phase) { return PhaseOf(row.phase) == phase; }
+
+// The time of the trace's first row after t: its periodic publish offset + k period for the smallest k past t. A
+// row due at t itself ran before the updates at t (the Simulator publishes at the end of the step that reaches a
+// time, and updates at the start of the next), so it shows the state before them. The same arithmetic as the
+// Simulator's event times, so the result is the row's time to the last bit.
+double FirstTraceRowAfter(const ExplorationTrace& trace, double t) {
+  for (const EventDeclaration& e : trace.events()) {
+    if (e.trigger != EventTrigger::kPeriodic || e.action != EventAction::kPublish) continue;
+    const double eps = 1e-10 * std::max(1.0, std::abs(t));  // the Simulator's "same instant"
+    auto time = [&](std::int64_t k) { return e.offset + static_cast<double>(k) * e.period; };
+    std::int64_t k = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((t - e.offset) / e.period)));
+    while (k > 0 && time(k - 1) > t + eps) --k;
+    while (time(k) <= t + eps) ++k;
+    return time(k);
+  }
+  throw std::logic_error(fmt::format("ExplorationTrace '{}' has no periodic record", trace.name()));
 }
 
 }  // namespace
@@ -90,10 +109,10 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     e17_rest /= rest_n;
     e710_rest /= rest_n;
   }
-  // Contact: the first row in press.
+  // Contact: the first row in press (or hold).
   int contact = -1;
   for (int i = 0; i < static_cast<int>(rows.size()); ++i)
-    if (rows[i].phase >= kPress && rows[i].phase <= kHold + 0.5) {
+    if (In(rows[i], Phase::kPress) || In(rows[i], Phase::kHold)) {
       contact = i;
       break;
     }
@@ -111,7 +130,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     const double f = rows[i].F_est_P.z(), d = (rows[i].p_WP_encoders - p0).dot(n0) * 1e3;
     if (p.time_to_target_s < 0 && f >= 0.95 * s.target_force_N) p.time_to_target_s = rows[i].t - p.contact_time_s;
     if (first_crossing == 0 && f >= 5.0) first_crossing = d;
-    if (std::abs(rows[i].phase - kPress) < 0.5 && f >= 4.0 && f <= 6.0) d_on_f.Add(f, d);
+    if (In(rows[i], Phase::kPress) && f >= 4.0 && f <= 6.0) d_on_f.Add(f, d);
   }
   // Alignment: the ramp's pauses and the servo's turning. F_des ramps at force_rate whenever it does not pause, so
   // the pauses are the press's duration less the time its rise took at that rate (from the first press row to the
@@ -122,11 +141,11 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   for (int i = contact + 1; i < static_cast<int>(rows.size()); ++i) {
     const TraceRow &a = rows[i - 1], &b = rows[i];
     const double turn_deg = (std::abs(b.beta - a.beta) + std::abs(b.gamma - a.gamma)) * 180.0 / M_PI;
-    if (std::abs(b.phase - kPress) < 0.5) {
+    if (In(b, Phase::kPress)) {
       p.align.servo_turn_press_deg += turn_deg;
       has_fdes = has_fdes || b.F_des_P.z() > 0;
       press_end = i;
-    } else if (std::abs(b.phase - kHold) < 0.5) {
+    } else if (In(b, Phase::kHold)) {
       if (!held) press_end = i;  // the first hold row: F_des at the target
       held = true;
       p.align.servo_turn_hold_deg += turn_deg;
@@ -140,13 +159,13 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   // Hold window: the last second of the hold phase.
   int hold_end = -1;
   for (int i = static_cast<int>(rows.size()) - 1; i >= 0; --i)
-    if (std::abs(rows[i].phase - kHold) < 0.5) {
+    if (In(rows[i], Phase::kHold)) {
       hold_end = i;
       break;
     }
   if (hold_end < 0) return p;
   int hold_begin = hold_end;
-  while (hold_begin > 0 && std::abs(rows[hold_begin - 1].phase - kHold) < 0.5 &&
+  while (hold_begin > 0 && In(rows[hold_begin - 1], Phase::kHold) &&
          rows[hold_end].t - rows[hold_begin - 1].t <= 1.0 + 1e-9)
     --hold_begin;
   const int n = hold_end - hold_begin + 1;
@@ -191,34 +210,38 @@ SimulatorOptions PressSimulatorOptions(const Scenario& s) {
 }
 
 void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim, const PressChunkCallback& chunk) {
-  // Automatic duration (s.duration_s 0): the run ends at the end of the hold, so every press's trace stops at the
-  // same point of its movement whatever it waited to align. A scenario duration runs that long, or until done.
-  double end = e.duration_s;
-  bool end_known = s.duration_s > 0;
-  std::size_t scanned = 0;  // trace rows already looked at for the hold's start
-  // Chunks of 0.25 s; in contact, while the hold's end is not known, at most half the hold, so that a short hold
-  // cannot begin and end within one chunk (the run would go past its end).
-  const double contact_chunk = std::clamp(0.5 * s.hold_s, 0.01, 0.25);
-  double phase = 0.0, t = 0.0;
-  for (;;) {
-    t = std::min(t + (phase >= kPress && !end_known ? contact_chunk : 0.25), end);
-    sim.AdvanceTo(t);
-    const auto& rows = e.trace->rows(sim.context());
-    phase = rows.empty() ? 0.0 : rows.back().phase;
-    // Automatic duration: end where the hold does. The first hold row is at most one trace period after the hold
-    // began, so the run ends within that period of the hold's end. A hold shorter than a trace period may have no
-    // row: the run then ends at the first row after it.
-    for (; !end_known && scanned < rows.size(); ++scanned) {
-      const double p = rows[scanned].phase;
-      if (std::abs(p - kHold) < 0.5 || (p >= kRetract - 0.5 && p < kDone - 0.5)) {
-        end = std::min(e.duration_s, rows[scanned].t + (p < kRetract - 0.5 ? s.hold_s : 0.0));
-        end_known = true;
-      }
+  // The supervisor's phase after every step (a simulator monitor) ends the run: once it is done or stopped, or, with
+  // the automatic duration (s.duration_s 0), hold_s after the trace's first row of the hold, so that every press's
+  // trace ends at the same point of its movement whatever it waited to align. A scenario duration runs that long.
+  const ExplorationSupervisor& supervisor = *e.supervisor;
+  constexpr double kChunk = 0.25;  // simulated seconds between calls of chunk
+  double end = e.duration_s, next_chunk = sim.time() + kChunk;
+  bool watch_hold = s.duration_s <= 0;
+  sim.set_monitor([&](const Context& c) {
+    const Phase phase = supervisor.state(c).phase;
+    if (chunk && c.time() >= next_chunk) {
+      chunk(c.time(), end, static_cast<double>(phase));
+      next_chunk = c.time() + kChunk;
     }
-    if (chunk) chunk(t, end, phase);
-    // Stop early once the supervisor is done or stopped.
-    if ((phase >= kDone && t > 1.0) || t >= end) break;
+    if ((phase == Phase::kDone || phase == Phase::kStopped) && c.time() > 1.0)
+      return EventStatus::ReachedTermination(&supervisor, PhaseName(phase));
+    if (watch_hold && (phase == Phase::kHold || phase == Phase::kRetract))
+      return EventStatus::ReachedTermination(&supervisor, "the hold began");
+    return EventStatus::Succeeded();
+  });
+  for (;;) {
+    const SimulatorStatus status = sim.AdvanceTo(end);
+    const ExplorationSupervisor::SupervisorState& state = supervisor.state(sim.context());
+    if (!status.reached_termination() || !watch_hold) break;  // at the end, done or stopped
+    // The hold began at state.phase_start_s (or, retracting already, a hold shorter than a step ended then).
+    watch_hold = false;
+    const double hold_start = state.phase == Phase::kHold ? state.phase_start_s : sim.time();
+    const double first_row = FirstTraceRowAfter(*e.trace, hold_start);
+    const bool row_in_hold = state.phase == Phase::kHold && first_row <= hold_start + s.hold_s;
+    end = std::min(e.duration_s, first_row + (row_in_hold ? s.hold_s : 0.0));
   }
+  sim.clear_monitor();
+  if (chunk) chunk(sim.time(), end, static_cast<double>(supervisor.state(sim.context()).phase));
 }
 
 PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressProgress& progress) {

@@ -73,8 +73,8 @@ struct PressResult {
 /// The simulator settings of a scenario (integrator, tolerances, maximum step).
 SimulatorOptions PressSimulatorOptions(const Scenario& s);
 
-/// Called after each chunk of a press (0.25 s; shorter in contact until the hold's end is known): simulated time,
-/// the end the run is heading for (the hold's end once known), and the supervisor's phase in the last trace row.
+/// Called about every 0.25 s of simulated time and once at the end: simulated time, the end the run is heading for
+/// (the hold's end once known), and the supervisor's phase (an ExplorationPhase as a number).
 using PressChunkCallback = std::function<void(double t, double end, double phase)>;
 
 /// Simulates an initialized press to its end: the supervisor done or stopped, the end of the hold (automatic
