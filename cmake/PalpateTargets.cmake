@@ -21,12 +21,13 @@ function(palpate_add_library)
 endfunction()
 
 # palpate_add_test(DIR <tests/sub-folder> DEPS ...)
-#   One GoogleTest program per test folder (tests/<dir>/*_test.cc), registered with CTest test by test.
+#   One GoogleTest program per test folder (tests/<dir>/*_test.cc), registered with CTest test by test. A folder
+#   without tests is an error: a registration that builds nothing would pass unnoticed.
 function(palpate_add_test)
   cmake_parse_arguments(ARG "" "DIR;NAME" "DEPS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/*_test.cc)
   if(NOT _srcs)
-    return()
+    message(FATAL_ERROR "palpate_add_test(DIR ${ARG_DIR}): no *_test.cc in ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}")
   endif()
   set(_name ${ARG_NAME})
   if(NOT _name)

@@ -22,6 +22,11 @@ palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_
 target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:palpate>")
 add_dependencies(integration_tests palpate)
 
+# The worked example runs as a test: it checks its own result and exits non-zero if it is wrong.
+add_test(NAME examples.custom_diagram
+  COMMAND custom_diagram ${CMAKE_CURRENT_BINARY_DIR}/custom_diagram.csv)
+set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
+
 if(PALPATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

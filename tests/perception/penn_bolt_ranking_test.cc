@@ -9,6 +9,7 @@
 
 #include "systems/perception/compliance_index.h"
 #include "systems/perception/recording_press_samples.h"
+#include "tests/support/shared_data.h"
 
 namespace palpate {
 namespace {
@@ -36,7 +37,10 @@ TEST(PennBoltRankingTest, MedianIndexRanksFoamCorkMetal) {
   std::map<std::string, double> median;
   for (const std::string object : {"bouncy_foam", "cork", "metal_bar"}) {
     const std::vector<std::string> runs = Runs(object);
-    if (runs.empty()) GTEST_SKIP() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+    if (runs.empty()) {
+      if (test::SharedDataRequired()) GTEST_FAIL() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+      GTEST_SKIP() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+    }
     std::vector<double> index;
     for (const std::string& path : runs) {
       const PressFeatures f = ComputePressFeatures(PressSamplesFromRecording(BioTacRecording::Read(path)), 0.0);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "systems/sensors/biotac_geometry.h"
+#include "tests/support/shared_data.h"
 
 namespace palpate {
 namespace {
@@ -60,7 +61,10 @@ struct PennBolt {
 class PennBoltTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (Runs("cork", 0).empty()) GTEST_SKIP() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+    if (Runs("cork", 0).empty()) {
+      if (test::SharedDataRequired()) GTEST_FAIL() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+      GTEST_SKIP() << "penn-bolt recordings not found under " << PALPATE_SHARED_DIR;
+    }
   }
 };
 
