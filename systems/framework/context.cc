@@ -41,13 +41,23 @@ Eigen::Map<const Eigen::VectorXd> LeafContext::continuous_state() const {
 }
 
 Eigen::Map<const Eigen::VectorXd> LeafContext::discrete_state() const {
-  if (root_->eval_depth_ > 0) root_->CheckStateRead(leaf_, "its discrete state");
+  if (root_->eval_depth_ > 0) {
+    const Context::EvalFrame& f = root_->eval_stack_[static_cast<std::size_t>(root_->eval_depth_ - 1)];
+    if (f.leaf == leaf_ && f.output >= 0 &&
+        !root_->model_->leaves[leaf_].system->output_dependencies(root_->model_->output_port[f.output]).discrete_state)
+      root_->CheckStateRead(leaf_, "its discrete state");
+  }
   const LeafSlot& s = root_->model_->leaves[leaf_];
   return Eigen::Map<const Eigen::VectorXd>(root_->xd_.data() + s.xd_offset, s.xd_size);
 }
 
 const AbstractValue& LeafContext::abstract_state_value(int index) const {
-  if (root_->eval_depth_ > 0) root_->CheckStateRead(leaf_, "its abstract state");
+  if (root_->eval_depth_ > 0) {
+    const Context::EvalFrame& f = root_->eval_stack_[static_cast<std::size_t>(root_->eval_depth_ - 1)];
+    if (f.leaf == leaf_ && f.output >= 0 &&
+        !root_->model_->leaves[leaf_].system->output_dependencies(root_->model_->output_port[f.output]).discrete_state)
+      root_->CheckStateRead(leaf_, "its abstract state");
+  }
   const LeafSlot& s = root_->model_->leaves[leaf_];
   return *root_->xa_[s.xa_offset + index];
 }
@@ -269,13 +279,20 @@ std::string OutputName(const CompiledModel& m, int o) {
 }
 }  // namespace
 
+// The checks run on every read while something is computed, so the usual case (an output that depends on all its
+// block's inputs, or reads no state of a block that declares it does) costs a few loads; the messages are built
+// out of line.
+namespace {
+const Dependencies& FrameDependencies(const CompiledModel& m, const LeafSystem& sys, int output) {
+  return output >= 0 ? sys.output_dependencies(m.output_port[output]) : sys.derivative_dependencies();
+}
+}  // namespace
+
 void Context::CheckInputRead(int leaf, int port) const {
   const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
-  if (f.leaf != leaf) return;
   const LeafSlot& s = model_->leaves[leaf];
   const bool output = f.output >= 0;
-  const Dependencies& deps =
-      output ? s.system->output_dependencies(model_->output_port[f.output]) : s.system->derivative_dependencies();
+  const Dependencies& deps = FrameDependencies(*model_, *s.system, f.output);
   if (deps.DependsOnInput(port)) return;
   const std::string input = s.path + "." + s.system->input_description(port).name;
   if (output)
@@ -291,9 +308,6 @@ void Context::CheckInputRead(int leaf, int port) const {
 
 void Context::CheckStateRead(int leaf, const char* what) const {
   const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
-  if (f.leaf != leaf || f.output < 0) return;
-  const LeafSlot& s = model_->leaves[leaf];
-  if (s.system->output_dependencies(model_->output_port[f.output]).discrete_state) return;
   throw std::logic_error(fmt::format(
       "output {} reads {}, which its declared Dependencies leave out (declare Dependencies::StateOnly or All): the "
       "simulator would not restart the integrator when the state changes",
@@ -321,7 +335,15 @@ void Context::ThrowReentry(int o) const {
 
 const void* Context::InputSourceData(int leaf, int port, bool abstract) const {
   const CompiledModel& m = *model_;
-  if (eval_depth_ > 0) CheckInputRead(leaf, port);
+  if (eval_depth_ > 0) {
+    const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
+    if (f.leaf == leaf) {
+      const LeafSystem& sys = *m.leaves[leaf].system;
+      const Dependencies& deps = f.output >= 0 ? sys.output_deps_[static_cast<std::size_t>(m.output_port[f.output])]
+                                               : sys.derivative_deps_;
+      if (!deps.all_inputs) CheckInputRead(leaf, port);
+    }
+  }
   const InputSource& src = m.input_source[m.leaves[leaf].input_offset + port];
   switch (src.kind) {
     case InputSource::Kind::kOutput:
