@@ -26,6 +26,7 @@ add_subdirectory(plant)
 add_subdirectory(hardware)
 add_subdirectory(diagrams)
 add_subdirectory(examples)
+add_subdirectory(viewer)       # the page of `palpate view` (three.js from npm, bundled)
 
 if(PALPATE_BUILD_TESTS)
   enable_testing()

@@ -102,7 +102,8 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   // Tilt errors against the true surface normal under the contact: of the true facet (the links' pose), and of the
   // facet the robot believes (forward kinematics of the drive-side encoders), which the cable stretch turns away.
   const Eigen::Vector3d n_W = EvalVectorInput(c, in_normal_).normalized();
-  const Eigen::Vector3d z_P_true = EvalAbstractInput<Eigen::Isometry3d>(c, in_pose_).linear() * BioTacGeometry::R_BP().col(2);
+  r.X_WB = EvalAbstractInput<Eigen::Isometry3d>(c, in_pose_);
+  const Eigen::Vector3d z_P_true = r.X_WB.linear() * BioTacGeometry::R_BP().col(2);
   r.tilt_error_deg = std::acos(std::clamp(-z_P_true.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
   r.tilt_error_encoders_deg = std::acos(std::clamp(-r.z_P_encoders.dot(n_W), -1.0, 1.0)) * 180.0 / M_PI;
   s.rows.push_back(r);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "systems/controllers/controller_math.h"
 #include "systems/framework/leaf_system.h"
@@ -52,6 +53,8 @@ struct TraceRow {
   double indentation_encoder = 0;       ///< facet travel along its normal since the press began (m, encoders)
   double object_indentation_max = 0, object_indentation_mean = 0;  ///< truth (m)
   Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
+  /// The BioTac's true pose (the links' side, truth; kept in memory for the viewer's frames, not in trace.csv).
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
 };
 
 struct ExplorationTraceOptions {

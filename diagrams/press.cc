@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "diagrams/view_frames.h"
 #include "systems/controllers/exploration_supervisor.h"
 #include "systems/perception/line_fit.h"
 
@@ -259,6 +260,8 @@ PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressP
   if (!out_dir.empty()) {
     std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << ToJson(result.summary).dump(2)
                                                                                << "\n";
+    // What `palpate view` needs beyond the trace: the true poses, the object and the skin's load (view_frames.h).
+    WriteViewFrames(e, result.rows, (std::filesystem::path(out_dir) / "view.json").string());
   }
   return result;
 }

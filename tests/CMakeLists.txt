@@ -21,6 +21,8 @@ palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_
 # bridge_process_test spawns the built `palpate` binary (`palpate emulator` and `palpate deploy` as two processes).
 target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:palpate>")
 add_dependencies(integration_tests palpate)
+# The viewer's page in a real browser (tests/viewer/CMakeLists.txt).
+add_subdirectory(viewer)
 
 if(PALPATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

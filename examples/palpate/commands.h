@@ -51,5 +51,9 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry);
 void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry);
 /// `palpate classify` (examples/palpate/perception_commands.cc).
 void RegisterPerceptionCommands(CLI::App& app, CommandRegistry* registry);
+/// `palpate view` (examples/palpate/view_command.cc).
+void RegisterViewCommand(CLI::App& app, CommandRegistry* registry);
+/// The page `palpate view DIR` writes, DIR/view.html; returns its path. Throws std::runtime_error as the command.
+std::string WriteViewPage(const std::string& dir);
 
 }  // namespace palpate

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   RegisterHardwareCommands(app, &extra);
   RegisterSweepCommands(app, &extra);
   RegisterPerceptionCommands(app, &extra);
+  RegisterViewCommand(app, &extra);
 
   try {
     app.parse(argc, argv);
