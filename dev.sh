@@ -10,6 +10,9 @@ cd "$(dirname "$0")"
 PACKAGES=(cmake ninja-build g++ pkg-config libsimbody-dev libsundials-dev libeigen3-dev libfmt-dev libyaml-cpp-dev
   libcli11-dev zlib1g-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev graphviz
   gnuplot-nox)
+# node and npm for the viewer (viewer/): Debian's, unless the machine has them already (NodeSource's nodejs ships its
+# own npm and conflicts with Debian's npm package).
+command -v node >/dev/null && command -v npm >/dev/null || PACKAGES+=(nodejs npm)
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
@@ -26,8 +29,19 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The viewer's npm packages (three, esbuild, puppeteer-core) at the versions of viewer/package-lock.json; again only
+# when the lock file changed. puppeteer-core never downloads a browser (the test uses Debian's chromium).
+install_npm_packages() {
+  local stamp=viewer/node_modules/.palpate-lock
+  if [ -f "$stamp" ] && cmp -s viewer/package-lock.json "$stamp"; then return 0; fi
+  echo "palpate: npm ci in viewer/"
+  (cd viewer && npm ci --no-audit --no-fund --loglevel=error)
+  cp viewer/package-lock.json "$stamp"
+}
+
 build() {
   install_packages
+  install_npm_packages
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
@@ -37,7 +51,7 @@ case "${1:-}" in
     build
     mkdir -p out
     "$BUILD_DIR"/examples/palpate experiment --out out/experiment
-    echo "palpate: results in out/experiment (results.md, figures *.png, one folder per press)"
+    echo "palpate: results in out/experiment (results.md, figures *.png, one folder per press with its 3D page view.html)"
     ;;
   test)
     build

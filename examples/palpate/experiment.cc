@@ -1,7 +1,8 @@
 // `palpate experiment`: the seed paper's experiment. Five materials, all pressed from one orientation and offset
 // the controller is not told (ExperimentOptions: tilt (6, -4) deg, offset (3, -2) mm by default), in parallel on
 // the machine's cores; per press DIR/<material>/{trace.csv,summary.json};
-// then DIR/results.md and results.csv (the table) and the figures DIR/fig05..fig11*.png (gnuplot).
+// then DIR/results.md and results.csv (the table), the figures DIR/fig05..fig11*.png (gnuplot) and each press's
+// 3D page DIR/<material>/view.html (`palpate view`).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -94,6 +95,16 @@ int RunExperiment(const ExperimentOptions& options) {
   WriteResultsTable(options.out, summaries, errors);
   const int figures = DrawFigures(options.out, materials);
   fmt::print("wrote {}/results.md, results.csv and {} figures\n", options.out, figures);
+  // A 3D page per press (`palpate view`); without the viewer's assets the experiment's results stand, the pages
+  // are said to be missing and why.
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    if (!errors[i].empty()) continue;
+    try {
+      WriteViewPage((std::filesystem::path(options.out) / scenarios[i].material).string());
+    } catch (const std::exception& e) {
+      fmt::print("no viewer page for {}: {}\n", materials[i], e.what());
+    }
+  }
   for (const auto& e : errors)
     if (!e.empty()) return 1;
   return 0;

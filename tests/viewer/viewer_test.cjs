@@ -116,9 +116,13 @@ async function main() {
     page.on('request', (r) => { if (!/^(file|data|blob):/.test(r.url())) fetched.push(r.url()); });
     await page.goto('file://' + path.resolve(html), { waitUntil: 'load' });
     await page.waitForFunction(() => window.palpateViewer && window.palpateViewer.ready, { timeout: 30000 });
+    // Playing: the frame advances by itself (SwiftShader renders a frame in a few hundred ms: allow 20 s).
     const f0 = await page.evaluate(() => window.palpateViewer.frame());
-    await new Promise((r) => setTimeout(r, 1500));
-    const f1 = await page.evaluate(() => window.palpateViewer.frame());
+    let f1 = f0;
+    for (let k = 0; k < 40 && f1 <= f0; ++k) {
+      await new Promise((r) => setTimeout(r, 500));
+      f1 = await page.evaluate(() => window.palpateViewer.frame());
+    }
     check(f1 > f0 && (await page.evaluate(() => window.palpateViewer.playing())), `plays on open (frame ${f0} -> ${f1})`);
     await page.click('#play');
     check(!(await page.evaluate(() => window.palpateViewer.playing())), 'the button pauses');

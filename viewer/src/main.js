@@ -71,9 +71,21 @@ function escapeHtml(s) {
 
 // ---------------------------------------------------------------- the 3D scene
 const canvas = document.getElementById('view3d');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-renderer.setClearColor(0x12161c, 1);
+// Without WebGL (a browser or machine that refuses a context) the page still works: the plots, the skin map, the
+// readout and the timeline; the 3D views say why they are off.
+let renderer = null;
+try {
+  renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  renderer.setClearColor(0x12161c, 1);
+} catch (e) {
+  renderer = null;
+  const note = document.createElement('div');
+  note.id = 'no-webgl';
+  note.textContent = 'WebGL is not available in this browser, so the 3D views are off (' + (e && e.message ? e.message : e) +
+    '). The plots, the skin map and the timeline work.';
+  document.getElementById('scene').appendChild(note);
+}
 const scene = new THREE.Scene();
 THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
 
@@ -91,9 +103,9 @@ grid.position.z = -0.6;
 scene.add(grid);
 
 const camera = new THREE.PerspectiveCamera(38, 1, 0.005, 20);
-camera.position.set(0.95, -1.15, 0.22);
+camera.position.set(1.3, -1.6, 0.38);
 const controls = new OrbitControls(camera, canvas);
-controls.target.set(0.36, 0.0, -0.24);
+controls.target.set(0.3, 0.0, -0.22);
 controls.enableDamping = false;
 controls.update();
 const closeCamera = new THREE.PerspectiveCamera(32, 1, 0.001, 2);
@@ -233,12 +245,25 @@ if (object) {
   const mat = new THREE.MeshStandardMaterial({ color, metalness: rigid ? 0.75 : 0.0, roughness: rigid ? 0.35 : 0.8,
     side: THREE.DoubleSide });
   let g;
-  const size = 0.14;
-  if (object.kind === 'sphere') g = new THREE.SphereGeometry(object.radius_m, 220, 160);
+  const size = 0.14, inset = 0.04;
+  if (object.kind === 'sphere') g = new THREE.SphereGeometry(object.radius_m, 160, 120);
   else if (object.kind === 'cylinder') {
-    g = new THREE.CylinderGeometry(object.radius_m, object.radius_m, size, 220, 280, true);
+    g = new THREE.CylinderGeometry(object.radius_m, object.radius_m, size, 160, 200, true);
     g.rotateZ(Math.PI / 2);
-  } else g = new THREE.PlaneGeometry(size, size, 280, 280);
+  } else {
+    // A slab: a fine deformable square (0.4 mm grid) where the fingertip presses, framed by four flat pieces.
+    g = new THREE.PlaneGeometry(inset, inset, 100, 100);
+    const around = (w, h, x, y) => {
+      const m = new THREE.Mesh(new THREE.PlaneGeometry(w, h), mat);
+      m.position.set(x, y, 0);
+      objectGroup.add(m);
+    };
+    const rim = (size - inset) / 2;
+    around(size, rim, 0, (inset + rim) / 2);
+    around(size, rim, 0, -(inset + rim) / 2);
+    around(rim, inset, (inset + rim) / 2, 0);
+    around(rim, inset, -(inset + rim) / 2, 0);
+  }
   surface = new THREE.Mesh(g, mat);
   objectGroup.add(surface);
   surfaceRest = Float32Array.from(g.attributes.position.array);
@@ -256,7 +281,7 @@ if (object) {
 
 // Force arrows: the contact force on the fingertip (the object's reaction), true and estimated, drawn from the
 // facet's contact point.
-const arrowScale = 0.0025;  // m per N
+const arrowScale = 0.0015;  // m per N
 function makeArrow(color) {
   const mat = new THREE.MeshBasicMaterial({ color, depthTest: false, transparent: true, opacity: 0.95 });
   const a = new THREE.Group();
@@ -437,6 +462,7 @@ function setFrame(frame) {
 const split = 0.56;
 function resize() {
   const w = canvas.clientWidth, h = canvas.clientHeight;
+  if (!renderer) { plots.resize(); return; }
   if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) || canvas.height !== Math.floor(h * renderer.getPixelRatio()))
     renderer.setSize(w, h, false);
   camera.aspect = (w * split) / Math.max(1, h);
@@ -445,6 +471,7 @@ function resize() {
 }
 
 function render() {
+  if (!renderer) { skinMap.draw(current); return; }
   const w = canvas.clientWidth, h = canvas.clientHeight;
   const mw = Math.round(w * split);
   renderer.setScissorTest(true);
@@ -483,9 +510,9 @@ window.addEventListener('resize', () => { resize(); render(); });
 function tick(now) {
   if (playing && numFrames > 1) {
     if (lastWall !== null) {
-      // Wall time since the last tick, at most 0.1 s: a stall (the first frames' shader compilation, a background
+      // Wall time since the last tick, at most 0.25 s: a stall (the first frames' shader compilation, a background
       // tab) holds the playback instead of skipping through the press.
-      const dt = Math.min(0.1, (now - lastWall) / 1000);
+      const dt = Math.min(0.25, (now - lastWall) / 1000);
       if (endPause > 0) {
         endPause -= dt;
         if (endPause <= 0) setFrame(0);
