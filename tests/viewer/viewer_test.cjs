@@ -162,8 +162,11 @@ async function main() {
           `the estimated force shown, ${shown.Fest} N, is trace.csv's F_est_Pz ${row.F_est_Pz}`);
     check(row.F_normal_true > 1.0, `the hold presses (${row.F_normal_true} N true)`);
 
-    await page.screenshot({ path: path.join(a.out, 'view.png') });
-    if (a.screenshot) await page.screenshot({ path: a.screenshot });
+    // The viewer itself: the header, the views and plots, the timeline (not the notes below).
+    const bottom = await page.$eval('footer', (e) => e.getBoundingClientRect().bottom);
+    const clip = { x: 0, y: 0, width: 1500, height: Math.ceil(bottom) };
+    await page.screenshot({ path: path.join(a.out, 'view.png'), clip });
+    if (a.screenshot) await page.screenshot({ path: a.screenshot, clip });
     check(errors.length === 0, `no console error${errors.length ? ': ' + errors.join(' | ') : ''}`);
     check(fetched.length === 0, `nothing fetched from outside the file${fetched.length ? ': ' + fetched.join(' ') : ''}`);
   } finally {
