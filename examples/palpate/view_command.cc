@@ -51,7 +51,7 @@ std::string ReadText(const fs::path& path, const char* what) {
 bool Wanted(const std::string& name) {
   static const std::set<std::string> names = [] {
     std::set<std::string> n = {"t_s", "PDC", "phase", "stop_reason", "F_normal_true", "F_lateral_true", "Fx_ref",
-                               "Fy_ref", "Fz_ref", "F_est_Px", "F_est_Py", "F_est_Pz", "F_des_Pz", "force_N",
+                               "Fy_ref", "Fz_ref", "F_est_Px", "F_est_Py", "F_est_Pz", "F_des_Pz", "force_N", "true_normal_force_N",
                                "indentation_encoder_mm", "object_indentation_max_mm", "tilt_error_deg"};
     for (int i = 1; i <= 19; ++i) n.insert(fmt::format("E{}", i));
     for (int i = 1; i <= 7; ++i) n.insert(fmt::format("q{}", i));
@@ -149,7 +149,10 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
   else missing.push_back("summary.json (no material, pose or results)");
   nlohmann::json& s = d["series"];
   PutSeries(&s, "t", trace.get("t_s"), keep, 1e4);
-  PutSeries(&s, "F_true", trace.get("F_normal_true"), keep, 1e5);
+  // The true normal force: a simulated press's F_normal_true, an emulated deploy's true_normal_force_N.
+  const std::vector<double>* f_true = trace.get("F_normal_true") ? trace.get("F_normal_true")
+                                                                  : trace.get("true_normal_force_N");
+  PutSeries(&s, "F_true", f_true, keep, 1e5);
   PutSeries(&s, "F_est", trace.get("F_est_Pz") ? trace.get("F_est_Pz") : trace.get("force_N"), keep, 1e5);
   PutSeries(&s, "F_des", trace.get("F_des_Pz"), keep, 1e5);
   PutSeries(&s, "indent_enc_mm", trace.get("indentation_encoder_mm"), keep, 1e5);
@@ -157,7 +160,7 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
   PutSeries(&s, "PDC", trace.get("PDC"), keep, 1);
   PutSeries(&s, "E17", trace.get("E17"), keep, 1);
   PutSeries(&s, "tilt_error_deg", trace.get("tilt_error_deg"), keep, 1e4);
-  if (!trace.get("F_normal_true")) missing.push_back("the true contact force (F_normal_true)");
+  if (!f_true) missing.push_back("the true contact force (F_normal_true)");
   if (!trace.get("F_est_Pz") && !trace.get("force_N")) missing.push_back("the estimated force (F_est_Pz)");
   if (!trace.get("indentation_encoder_mm")) missing.push_back("the encoder indentation");
   if (!trace.get("PDC")) missing.push_back("PDC");

@@ -101,6 +101,10 @@ export function makePlots(container, data, onScrub) {
         lx += c.measureText(l.label).width + 26 * dpr;
       }
     }
+    if (!p.lines.length) {
+      c.fillStyle = '#8b97a6'; c.textAlign = 'center'; c.textBaseline = 'middle';
+      c.fillText('not recorded in this folder', (x0 + x1) / 2, (y0 + y1) / 2);
+    }
     p.background = bg;
   }
 
