@@ -51,7 +51,8 @@ std::string ReadText(const fs::path& path, const char* what) {
 bool Wanted(const std::string& name) {
   static const std::set<std::string> names = [] {
     std::set<std::string> n = {"t_s", "PDC", "phase", "stop_reason", "F_normal_true", "F_lateral_true", "Fx_ref",
-                               "Fy_ref", "Fz_ref", "F_est_Px", "F_est_Py", "F_est_Pz", "F_des_Pz", "force_N", "true_normal_force_N",
+                               "Fy_ref", "Fz_ref", "F_est_Px", "F_est_Py", "F_est_Pz", "F_des_Pz", "force_N",
+                               "true_normal_force_N",
                                "indentation_encoder_mm", "object_indentation_max_mm", "tilt_error_deg"};
     for (int i = 1; i <= 19; ++i) n.insert(fmt::format("E{}", i));
     for (int i = 1; i <= 7; ++i) n.insert(fmt::format("q{}", i));
@@ -309,7 +310,8 @@ std::string MakePage(const fs::path& assets, const nlohmann::json& data) {
   const std::string css = ReadText(assets / "viewer.css", "the viewer's style sheet");
   std::string js = ReadText(assets / "viewer.bundle.js", "the viewer's script bundle");
   // The same for the script: inside its strings and comments "<\/" reads as "</".
-  for (std::size_t p = js.find("</script"); p != std::string::npos; p = js.find("</script", p + 3)) js.replace(p, 2, "<\\/");
+  for (std::size_t p = js.find("</script"); p != std::string::npos; p = js.find("</script", p + 3))
+    js.replace(p, 2, "<\\/");
   std::string json = data.dump();
   for (std::size_t p = json.find("</"); p != std::string::npos; p = json.find("</", p + 3)) json.replace(p, 2, "<\\/");
   auto replace = [&](const std::string& key, const std::string& with) {

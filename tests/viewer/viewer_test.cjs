@@ -47,7 +47,7 @@ function run(cmd, args) {
 }
 
 // The canvas's pixels read back in the page (the renderer keeps its drawing buffer): the share of pixels that differ
-// from the clear colour, the number of distinct colours, and the pixels themselves subsampled for comparisons.
+// from the views' clear colours, the number of distinct colours, and the pixels themselves subsampled for comparisons.
 async function canvasPixels(page) {
   return page.evaluate(() => {
     const c = document.getElementById('view3d');
@@ -60,9 +60,13 @@ async function canvasPixels(page) {
     const colours = new Set();
     const sample = [];
     for (let i = 0; i < px.length; i += 4) {
-      const clear = Math.abs(px[i] - 0x12) + Math.abs(px[i + 1] - 0x16) + Math.abs(px[i + 2] - 0x1c) < 6;
-      if (!clear) ++lit;
-      if ((i / 4) % 7 === 0) { colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]); sample.push(px[i], px[i + 1], px[i + 2]); }
+      // Neither view's clear colour (the arm's 0x12161c, the close-up's 0x1a2029): something was drawn there.
+      const clearMain = Math.abs(px[i] - 0x12) + Math.abs(px[i + 1] - 0x16) + Math.abs(px[i + 2] - 0x1c) < 6;
+      const clearClose = Math.abs(px[i] - 0x1a) + Math.abs(px[i + 1] - 0x20) + Math.abs(px[i + 2] - 0x29) < 6;
+      if (!clearMain && !clearClose) ++lit;
+      if ((i / 4) % 7 !== 0) continue;
+      colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]);
+      sample.push(px[i], px[i + 1], px[i + 2]);
     }
     return { width: tmp.width, height: tmp.height, lit: lit / (px.length / 4), colours: colours.size, sample };
   });

@@ -59,7 +59,8 @@ function fmtNum(v, digits) { return v === null || v === undefined || !Number.isF
     add('final phase', summary.final_phase, '');
     add('stop reason', summary.stop_reason, '');
     html += '<h2>Summary (summary.json)</h2><table>' + rows.map(([l, v, u]) =>
-      `<tr><td>${escapeHtml(l)}</td><td>${escapeHtml(typeof v === 'number' ? (+v.toFixed(3)).toString() : String(v))} ${u}</td></tr>`).join('') +
+      `<tr><td>${escapeHtml(l)}</td>` +
+      `<td>${escapeHtml(typeof v === 'number' ? (+v.toFixed(3)).toString() : String(v))} ${u}</td></tr>`).join('') +
       '</table>';
   }
   info.innerHTML = html;
@@ -345,7 +346,9 @@ function setSkin(frame) {
       electrodes[e].material.emissive.setRGB(c[0] * 0.35, c[1] * 0.35, c[2] * 0.35);
     }
   if (!patchColors) return;
-  for (let i = 0; i < mesh.patches; ++i) { patchColors[3 * i] = rest.r; patchColors[3 * i + 1] = rest.g; patchColors[3 * i + 2] = rest.b; }
+  for (let i = 0; i < mesh.patches; ++i) {
+    patchColors[3 * i] = rest.r; patchColors[3 * i + 1] = rest.g; patchColors[3 * i + 2] = rest.b;
+  }
   const loaded = data.patches[frame] || [];
   for (const [i, kPa] of loaded) {
     const c = pressureColor(Math.min(1, kPa / maxPressure));
@@ -360,7 +363,7 @@ const spread = 0.0007;  // m
 function setSurface(frame) {
   if (!surface || !data.patches) return;
   const pos = surface.geometry.attributes.position.array;
-  for (const k of displaced) { pos[3 * k] = surfaceRest[3 * k]; pos[3 * k + 1] = surfaceRest[3 * k + 1]; pos[3 * k + 2] = surfaceRest[3 * k + 2]; }
+  for (const k of displaced) for (let d = 0; d < 3; ++d) pos[3 * k + d] = surfaceRest[3 * k + d];
   displaced = [];
   const loaded = (data.patches[frame] || []).filter((p) => p[2] > 0.05);
   if (loaded.length) {
@@ -447,6 +450,9 @@ function setFrame(frame) {
   readout('readout-t', at('t'), 2);
   readout('readout-F_true', at('F_true'), 3);
   readout('readout-F_est', at('F_est'), 3);
+  const vec = (flat) => (flat ? [0, 1, 2].map((k) => flat[3 * current + k].toFixed(2)).join(', ') : '-');
+  document.getElementById('readout-FP_true').textContent = vec(data.force_true_P);
+  document.getElementById('readout-FP_est').textContent = vec(data.force_est_P);
   readout('readout-indent', at('indent_enc_mm'), 2);
   readout('readout-obj', at('indent_obj_mm'), 2);
   readout('readout-PDC', at('PDC'), 0);
@@ -502,7 +508,11 @@ function render() {
 function play() { playing = true; playButton.textContent = 'Pause'; lastWall = null; if (current >= numFrames - 1) setFrame(0); }
 function pause() { playing = false; playButton.textContent = 'Play'; }
 playButton.addEventListener('click', () => (playing ? pause() : play()));
-window.addEventListener('keydown', (e) => { if (e.code === 'Space' && e.target === document.body) { e.preventDefault(); playing ? pause() : play(); } });
+window.addEventListener('keydown', (e) => {
+  if (e.code !== 'Space' || e.target !== document.body) return;
+  e.preventDefault();
+  if (playing) pause(); else play();
+});
 slider.addEventListener('input', () => { pause(); setFrame(+slider.value); });
 controls.addEventListener('change', render);
 window.addEventListener('resize', () => { resize(); render(); });

@@ -26,7 +26,9 @@ export function makePlots(container, data, onScrub) {
     div.appendChild(canvas);
     container.appendChild(div);
     let lo = Infinity, hi = -Infinity;
-    for (const l of lines) for (const v of s[l.key]) if (v !== null && Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    for (const l of lines)
+      for (const v of s[l.key])
+        if (v !== null && Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
     if (!Number.isFinite(lo)) { lo = 0; hi = 1; }
     if (hi - lo < 1e-9) { hi += 0.5; lo -= 0.5; }
     const pad = 0.08 * (hi - lo);
@@ -80,7 +82,8 @@ export function makePlots(container, data, onScrub) {
     }
     c.textAlign = 'center'; c.textBaseline = 'top';
     const span = t[n - 1] - t[0], step = span > 12 ? 2 : span > 5 ? 1 : 0.5;
-    for (let v = Math.ceil(t[0] / step) * step; v <= t[n - 1]; v += step) c.fillText(v.toFixed(step < 1 ? 1 : 0), X(v), y1 + 2 * dpr);
+    for (let v = Math.ceil(t[0] / step) * step; v <= t[n - 1]; v += step)
+      c.fillText(v.toFixed(step < 1 ? 1 : 0), X(v), y1 + 2 * dpr);
     c.textAlign = 'left'; c.textBaseline = 'top'; c.fillStyle = '#dfe6ee';
     c.fillText(p.def.title, x0 + 4 * dpr, 2 * dpr);
     let lx = x0 + c.measureText(p.def.title).width + 16 * dpr;
@@ -123,7 +126,8 @@ export function makePlots(container, data, onScrub) {
     }
     c.font = `600 ${11 * dpr}px system-ui, sans-serif`; c.textAlign = 'right'; c.textBaseline = 'top';
     let boxW = 0;
-    for (const [l, v] of labels) boxW = Math.max(boxW, c.measureText(`${l.label} ${Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2)}`).width);
+    const text = (l, v) => `${l.label} ${Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2)}`;
+    for (const [l, v] of labels) boxW = Math.max(boxW, c.measureText(text(l, v)).width);
     if (labels.length) {
       c.fillStyle = 'rgba(14,18,23,0.82)';
       c.fillRect(p.x1 - boxW - 10 * dpr, p.y0 + 2 * dpr, boxW + 8 * dpr, labels.length * 13 * dpr + 4 * dpr);
@@ -131,7 +135,7 @@ export function makePlots(container, data, onScrub) {
     let y = p.y0 + 4 * dpr;
     for (const [l, v] of labels.reverse()) {
       c.fillStyle = l.color;
-      c.fillText(`${l.label} ${Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2)}`, p.x1 - 4 * dpr, y);
+      c.fillText(text(l, v), p.x1 - 4 * dpr, y);
       y += 13 * dpr;
     }
   }
