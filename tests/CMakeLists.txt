@@ -21,6 +21,8 @@ palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_
 # bridge_process_test spawns the built `palpate` binary (`palpate emulator` and `palpate deploy` as two processes).
 target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:palpate>")
 add_dependencies(integration_tests palpate)
+# The bad-input cases (tests/bad_input/*.cases) run the built `palpate` binary.
+add_subdirectory(bad_input)
 
 if(PALPATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
