@@ -13,10 +13,22 @@ endif()
 
 option(PALPATE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PALPATE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Build only the libFuzzer targets of tests/fuzz (clang, a build folder of their own; ./dev.sh fuzz).
+option(PALPATE_FUZZ "Build only the fuzz targets (tests/fuzz)" OFF)
+if(PALPATE_FUZZ)
+  set(PALPATE_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(PALPATE_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PalpateDependencies)   # find_package for everything, and the Simbody/SUNDIALS traps handled once
 include(PalpateTargets)        # palpate_add_library / palpate_add_test helpers
+include(PalpateSanitizers)     # PALPATE_SANITIZE: the whole build under ASan+UBSan or TSan
+
+if(PALPATE_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 

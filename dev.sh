@@ -3,19 +3,27 @@
 #   ./dev.sh experiment   install the Debian packages (apt-get), build, run the paper's experiment into out/experiment
 #   ./dev.sh test         install what is missing, build, run the whole test suite (ctest)
 #   ./dev.sh build        install what is missing and build only
-# Environment: BUILD_DIR (default build), JOBS (default: number of cores).
+#   ./dev.sh fuzz [SECONDS]   build the fuzz targets (clang, build-fuzz/) and run each SECONDS (default 300);
+#                             fails if any finds a crash (its input is kept in build-fuzz/crashes/)
+#   ./dev.sh sanitize [quick] build under ASan+UBSan (build-asan/) and run the test suite, then the hardware tests
+#                             under TSan (build-tsan/); quick: only the parsers', the hardware's and the bad-input
+#                             tests under ASan+UBSan (what CI runs)
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores), FUZZ_JOBS (fuzz targets run at once,
+# default JOBS).
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config libsimbody-dev libsundials-dev libeigen3-dev libfmt-dev libyaml-cpp-dev
   libcli11-dev zlib1g-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev graphviz
   gnuplot-nox)
+# The fuzz targets' compiler, linker and runtime (clang's libFuzzer and sanitizers), and its symbolizer.
+FUZZ_PACKAGES=(clang lld libclang-rt-14-dev llvm-14)
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
 install_packages() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -32,6 +40,85 @@ build() {
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
+# The sanitizers' reports are fatal (a test that triggers one fails) and name the source line.
+sanitizer_env() {
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+}
+
+# fuzz [SECONDS]: every target of build-fuzz/fuzz_targets.txt for SECONDS, FUZZ_JOBS at a time, each with its seed
+# corpus (tests/fuzz/corpus/<target>, read only) and a working corpus in build-fuzz/corpus/<target>.
+fuzz() {
+  local seconds=${1:-300}
+  local dir=${FUZZ_BUILD_DIR:-build-fuzz}
+  install_packages "${FUZZ_PACKAGES[@]}"
+  CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DPALPATE_FUZZ=ON >/dev/null
+  cmake --build "$dir" -j "$JOBS" --target palpate_fuzzers
+  [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
+  sanitizer_env
+  mkdir -p "$dir/crashes" "$dir/logs"
+  local targets=() pids=() failed=()
+  mapfile -t targets < "$dir/fuzz_targets.txt"
+  local at_once=${FUZZ_JOBS:-$JOBS}
+  for t in "${targets[@]}"; do
+    mkdir -p "$dir/corpus/$t"
+    # -timeout: one input running this long is a hang; -rss_limit_mb: a reader that runs away with memory is one too.
+    "$dir/tests/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$dir/crashes/$t-" "$dir/corpus/$t" "tests/fuzz/corpus/$t" >"$dir/logs/$t.log" 2>&1 &
+    pids+=("$!:$t")
+    if [ ${#pids[@]} -ge "$at_once" ]; then
+      wait_fuzz "${pids[0]}" || failed+=("${pids[0]#*:}")
+      pids=("${pids[@]:1}")
+    fi
+  done
+  for p in "${pids[@]}"; do wait_fuzz "$p" || failed+=("${p#*:}"); done
+  if [ ${#failed[@]} -ne 0 ]; then
+    echo "palpate fuzz: FAILED: ${failed[*]} (logs in $dir/logs, inputs in $dir/crashes)" >&2
+    return 1
+  fi
+  echo "palpate fuzz: ${#targets[@]} targets ran $seconds s each, no crash (logs in $dir/logs)"
+}
+
+wait_fuzz() {
+  local pid=${1%%:*} t=${1#*:}
+  if wait "$pid"; then
+    echo "palpate fuzz: $t: $(grep -E '^stat::number_of_executed_units' "${FUZZ_BUILD_DIR:-build-fuzz}/logs/$t.log" | awk '{print $2}') runs, no crash"
+    return 0
+  fi
+  echo "palpate fuzz: $t found a defect:" >&2
+  grep -E -A30 '^==[0-9]+==ERROR|runtime error|^SUMMARY|deadly signal|ERROR: libFuzzer' \
+    "${FUZZ_BUILD_DIR:-build-fuzz}/logs/$t.log" | head -60 >&2
+  return 1
+}
+
+# The programs of the quick sanitizer pass: the readers of files and values (common, sensors, perception), the
+# hardware (bridge, executor, safety, emulator) and the bad-input cases (every command's refusals, through the
+# sanitized palpate program). ctest runs the tests of the programs that are built, and no _NOT_BUILT placeholder.
+QUICK_ASAN_TESTS=(common_tests sensors_tests perception_tests hardware_tests bad_input_tests)
+
+# sanitize [quick]: ASan+UBSan on the suite (quick: on QUICK_ASAN_TESTS), then TSan on the hardware tests.
+sanitize() {
+  install_packages
+  sanitizer_env
+  local asan=${ASAN_BUILD_DIR:-build-asan} tsan=${TSAN_BUILD_DIR:-build-tsan}
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPALPATE_SANITIZE=address,undefined \
+    -DPALPATE_BUILD_BENCHMARKS=OFF >/dev/null
+  if [ "${1:-}" = quick ]; then
+    cmake --build "$asan" -j "$JOBS" --target "${QUICK_ASAN_TESTS[@]}"
+    ctest --test-dir "$asan" --output-on-failure -j "$JOBS" -E '_NOT_BUILT$'
+  else
+    cmake --build "$asan" -j "$JOBS"
+    ctest --test-dir "$asan" --output-on-failure -j "$JOBS"
+  fi
+  cmake -S . -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPALPATE_SANITIZE=thread \
+    -DPALPATE_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$tsan" -j "$JOBS" --target hardware_tests
+  # The threads: the executor and its watchdog, the bridge's receiver thread and seqlocks, the SPSC ring, the
+  # emulator's world thread.
+  "$tsan"/tests/hardware_tests
+}
+
 case "${1:-}" in
   experiment)
     build
@@ -46,8 +133,14 @@ case "${1:-}" in
   build)
     build
     ;;
+  fuzz)
+    fuzz "${2:-300}"
+    ;;
+  sanitize)
+    sanitize "${2:-}"
+    ;;
   *)
-    echo "usage: ./dev.sh experiment | test | build" >&2
+    echo "usage: ./dev.sh experiment | test | build | fuzz [SECONDS] | sanitize [quick]" >&2
     exit 2
     ;;
 esac

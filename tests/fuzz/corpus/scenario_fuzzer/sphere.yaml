@@ -1,0 +1,2 @@
+material: neoprene_50a
+object: sphere:20
