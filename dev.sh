@@ -7,7 +7,7 @@
 #                             fails if any finds a crash (its input is kept in build-fuzz/crashes/)
 #   ./dev.sh sanitize [quick] build under ASan+UBSan (build-asan/) and run the test suite, then the hardware tests
 #                             under TSan (build-tsan/); quick: only the parsers', the hardware's and the bad-input
-#                             tests under ASan+UBSan (what CI runs)
+#                             tests under ASan+UBSan (what CI runs); SANITIZE_TSAN=0 leaves TSan out
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), FUZZ_JOBS (fuzz targets run at once,
 # default JOBS).
 set -euo pipefail
@@ -111,6 +111,7 @@ sanitize() {
     cmake --build "$asan" -j "$JOBS"
     ctest --test-dir "$asan" --output-on-failure -j "$JOBS"
   fi
+  [ "${SANITIZE_TSAN:-1}" = 0 ] && return 0
   cmake -S . -B "$tsan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPALPATE_SANITIZE=thread \
     -DPALPATE_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$tsan" -j "$JOBS" --target hardware_tests
