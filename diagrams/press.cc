@@ -284,8 +284,7 @@ PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressP
     // The scenario the press ran with, every field, beside what it measured.
     nlohmann::json summary = ToJson(result.summary);
     summary["scenario"] = ScenarioToJson(s);
-    std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << summary.dump(2) << "
-";
+    std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << summary.dump(2) << "\n";
     // What `palpate view` needs beyond the trace: the true poses, the object and the skin's load (view_frames.h).
     WriteViewFrames(e, result.rows, (std::filesystem::path(out_dir) / "view.json").string());
   }

@@ -23,6 +23,8 @@ target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:
 add_dependencies(integration_tests palpate)
 # The viewer's page in a real browser (tests/viewer/CMakeLists.txt).
 add_subdirectory(viewer)
+# The bad-input cases (tests/bad_input/*.cases) run the built `palpate` binary.
+add_subdirectory(bad_input)
 
 # The worked example runs as a test: it checks its own result and exits non-zero if it is wrong.
 add_test(NAME examples.custom_diagram
