@@ -56,7 +56,10 @@ class CompliantObject {
   /// Short name of the shape ("slab", "sphere", ...), for messages.
   virtual const char* shape_name() const = 0;
 
-  /// Penetration, normal and local stiffness for the point p_OQ (in O).
+  /// Penetration, normal and local stiffness for the point p_OQ (in O). The depth must change by no more than the
+  /// query point moves, |depth(p) - depth(q)| <= |p - q| (a signed distance to the surface, or to its tangent plane,
+  /// as for every object here): SkinContact relies on it to rule out a whole cluster of patches with one query at
+  /// the cluster's centre.
   virtual ObjectContactPoint CalcContactPoint(const Eigen::Vector3d& p_OQ) const = 0;
 
  protected:

@@ -1,6 +1,8 @@
 #include "plant/skin_contact.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -95,6 +97,39 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
       if (r < q_offset_.col(centre_[i]).norm()) centre_[i] = i * nq_ + j;
     }
   }
+  // Clusters: the patches binned on a grid in B whose cells are about eight patches' area across. A cluster's
+  // radius counts each patch's reach, so that a cluster ruled out holds no patch the per-patch test would keep.
+  const Eigen::Vector3d lo = outer_B_.rowwise().minCoeff();
+  const double mean_area = outer_area_.sum() / n;
+  const double cell = mean_area > 0.0 ? std::sqrt(8.0 * mean_area) : (outer_B_.rowwise().maxCoeff() - lo).norm();
+  std::map<std::array<long, 3>, std::vector<int>> bins;  // ordered: the same clusters on every build
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d u = (outer_B_.col(i) - lo) / cell;
+    bins[{std::lround(std::floor(u.x())), std::lround(std::floor(u.y())), std::lround(std::floor(u.z()))}]
+        .push_back(i);
+  }
+  auto bound = [&](const int* begin, const int* end) {
+    Cluster c{Eigen::Vector3d::Zero(), 0.0, 0, 0};
+    for (const int* i = begin; i != end; ++i) c.centre_B += outer_B_.col(*i);
+    c.centre_B /= static_cast<double>(end - begin);
+    for (const int* i = begin; i != end; ++i)
+      c.radius = std::max(c.radius, (outer_B_.col(*i) - c.centre_B).norm() + reach_[*i]);
+    // A margin for the rounding of the bound's own arithmetic (1e-12 m against patches of millimetres).
+    c.radius += 1e-12;
+    return c;
+  };
+  order_.clear();
+  clusters_.clear();
+  for (const auto& bin : bins) {
+    Cluster c = bound(bin.second.data(), bin.second.data() + bin.second.size());
+    c.begin = static_cast<int>(order_.size());
+    order_.insert(order_.end(), bin.second.begin(), bin.second.end());
+    c.end = static_cast<int>(order_.size());
+    clusters_.push_back(c);
+  }
+  all_ = bound(order_.data(), order_.data() + order_.size());
+  all_.begin = 0;
+  all_.end = n;
   own_workspace_ = MakeWorkspace();
 }
 
@@ -162,7 +197,11 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
   Evaluate(X_WB, V_WB, object, shear_B, &own_workspace_, skin, result);
 }
 
-void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
+// Inlined into the loop that calls it (also into that loop's x86-64-v3 clone below).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
                             const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
                             int* m) const {
   const int j = (*m)++;
@@ -222,43 +261,52 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   // the series model with its own projected area and obliquity.
   const Eigen::Matrix3d& R_WB = X_WB.linear();
   int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d q_O = R_OB * outer_B_.col(i) + p_OB;
-    const ObjectContactPoint cp = object.CalcContactPoint(q_O);
-    if (!(cp.depth > -reach_[i])) continue;
-    const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
-    // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
-    // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
-    if (nq_ > 1) {
-      double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
-      double sw = 0.0, swd = 0.0, swc = 0.0;
+  // A cluster (or the whole skin) whose bounding sphere lies outside the object holds no patch within reach of it.
+  auto out_of_reach = [&](const Cluster& c) {
+    return !(object.CalcContactPoint(R_OB * c.centre_B + p_OB).depth + c.radius > 0.0);
+  };
+  const int num_clusters = out_of_reach(all_) ? 0 : static_cast<int>(clusters_.size());
+  for (int b = 0; b < num_clusters; ++b) {
+    if (out_of_reach(clusters_[b])) continue;
+    for (int k = clusters_[b].begin; k < clusters_[b].end; ++k) {
+      const int i = order_[k];
+      const Eigen::Vector3d q_O = R_OB * outer_B_.col(i) + p_OB;
+      const ObjectContactPoint cp = object.CalcContactPoint(q_O);
+      if (!(cp.depth > -reach_[i])) continue;
+      const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
+      // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
+      // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
+      if (nq_ > 1) {
+        double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
+        double sw = 0.0, swd = 0.0, swc = 0.0;
+        for (int j = 0; j < nq_; ++j) {
+          const int col = i * nq_ + j;
+          const double d = cp.depth - q_offset_.col(col).dot(nu_B);
+          const double c = -q_normal_.col(col).dot(nu_B);
+          d_min = std::min(d_min, d);
+          d_max = std::max(d_max, d);
+          c_min = std::min(c_min, c);
+          c_max = std::max(c_max, c);
+          sw += q_weight_[col];
+          swd += q_weight_[col] * d;
+          swc += q_weight_[col] * c;
+        }
+        if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
+            c_max - c_min <= 1e-3) {
+          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, R_WO * cp.normal_O,
+                    X_WO * q_O, ws, &m);
+          continue;
+        }
+      }
       for (int j = 0; j < nq_; ++j) {
         const int col = i * nq_ + j;
         const double d = cp.depth - q_offset_.col(col).dot(nu_B);
+        if (!(d > 0.0)) continue;
         const double c = -q_normal_.col(col).dot(nu_B);
-        d_min = std::min(d_min, d);
-        d_max = std::max(d_max, d);
-        c_min = std::min(c_min, c);
-        c_max = std::max(c_max, c);
-        sw += q_weight_[col];
-        swd += q_weight_[col] * d;
-        swc += q_weight_[col] * c;
+        if (c <= options_.min_cosine) continue;
+        AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], R_WO * cp.normal_O,
+                  X_WO * q_O + R_WB * q_offset_.col(col), ws, &m);
       }
-      if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
-          c_max - c_min <= 1e-3) {
-        AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, R_WO * cp.normal_O,
-                  X_WO * q_O, ws, &m);
-        continue;
-      }
-    }
-    for (int j = 0; j < nq_; ++j) {
-      const int col = i * nq_ + j;
-      const double d = cp.depth - q_offset_.col(col).dot(nu_B);
-      if (!(d > 0.0)) continue;
-      const double c = -q_normal_.col(col).dot(nu_B);
-      if (c <= options_.min_cosine) continue;
-      AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], R_WO * cp.normal_O,
-                X_WO * q_O + R_WB * q_offset_.col(col), ws, &m);
     }
   }
 
@@ -402,7 +450,8 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
     // Penetration rate (object static) and the share of it the object takes (P fixed): dw/ddelta = c/(c + k s').
     const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
     const double delta_rate = -nu.dot(v_q);
-    const double ck = c / k, g = 1.0 / (ck + ws->ds[j]);
+    // The joint solve left 1 / (ck + ds) of each column's final ds in g (the nested solve does not).
+    const double ck = joint_ok ? ws->ck[j] : c / k, g = joint_ok ? ws->g[j] : 1.0 / (ck + ws->ds[j]);
     const double dw_ddelta = ck * g;  // = c / (c + k s')
     dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
     dP_den += ws->a_vol[j] * ws->ds[j] * dw_ddelta;

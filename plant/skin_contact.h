@@ -187,6 +187,18 @@ class SkinContact {
   Eigen::VectorXd q_weight_;
   Eigen::VectorXd reach_;     // farthest quadrature point of each patch from its centre
   std::vector<int> centre_;   // the quadrature column at each patch's centre
+  // Patches grouped by where they sit on the skin, for a bounding test before the per-patch work: cluster c holds
+  // the patches order_[begin, end), all within radius (counting each patch's reach) of centre_B. One query at the
+  // centre rules out the whole cluster (CompliantObject's depth changes no faster than the query point moves), and
+  // one at the mesh's centre rules out the whole skin in free motion.
+  struct Cluster {
+    Eigen::Vector3d centre_B;
+    double radius;
+    int begin, end;
+  };
+  std::vector<Cluster> clusters_;
+  std::vector<int> order_;
+  Cluster all_{};
   mutable SkinContactWorkspace own_workspace_;
 };
 
