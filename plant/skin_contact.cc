@@ -29,7 +29,9 @@ SkinContactWorkspace::SkinContactWorkspace(int num_points, int num_patches)
       tau(num_points), tau_start(num_points), s(num_points), ds(num_points), rres(num_points), ck(num_points),
       g(num_points),
       q_W(3, num_points), nu_W(3, num_points),
-      patch_area(Eigen::VectorXd::Zero(num_patches)) {}
+      patch_area(Eigen::VectorXd::Zero(num_patches)),
+      point_depth(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))),
+      point_cosine(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))) {}
 
 namespace {
 
@@ -214,17 +216,7 @@ inline void SkinContact::AddColumn(int patch, int col, double delta, double cosi
   ws->a_force[j] = area * cosine;
   ws->nu_W.col(j) = nu_W;
   ws->q_W.col(j) = q_W;
-  if (ws->active_prev[col]) {
-    // First-order predictor from the last solution: dtau/ddelta = c / (c/k + ds/dtau) at fixed P.
-    ws->tau[j] = ws->tau_prev[col] +
-                 (delta - ws->delta_prev[col]) * cosine / (cosine / k + ws->ds_prev[col]);
-  } else {
-    // Cold start: the series combination of the object-only and skin-only (linearized at the knee) stresses.
-    const double t_obj = k * delta;
-    const double t_skin = options_.stress_scale * cosine * delta / mesh_->fluid_gap;
-    ws->tau[j] = 1.0 / (1.0 / t_obj + 1.0 / t_skin);
-  }
-  ws->tau_start[j] = ws->tau[j];
+  // Its warm start is set once all columns are known (Evaluate, after the geometry pass).
 }
 
 // Two builds of this function, picked once at load time by the CPU (GCC's target_clones, an ifunc): one for
@@ -261,6 +253,8 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   // the series model with its own projected area and obliquity.
   const Eigen::Matrix3d& R_WB = X_WB.linear();
   int m = 0;
+  double* const point_depth = ws->point_depth.data();
+  double* const point_cosine = ws->point_cosine.data();
   // A cluster (or the whole skin) whose bounding sphere lies outside the object holds no patch within reach of it.
   auto out_of_reach = [&](const Cluster& c) {
     return !(object.CalcContactPoint(R_OB * c.centre_B + p_OB).depth + c.radius > 0.0);
@@ -274,6 +268,13 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
       const ObjectContactPoint cp = object.CalcContactPoint(q_O);
       if (!(cp.depth > -reach_[i])) continue;
       const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
+      const Eigen::Vector3d nu_W = R_WO * cp.normal_O, q_W = X_WO * q_O;
+      // Each quadrature point's penetration and obliquity, computed once for the merge test and the columns.
+      for (int j = 0; j < nq_; ++j) {
+        const int col = i * nq_ + j;
+        point_depth[j] = cp.depth - q_offset_.col(col).dot(nu_B);
+        point_cosine[j] = -q_normal_.col(col).dot(nu_B);
+      }
       // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
       // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
       if (nq_ > 1) {
@@ -281,8 +282,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
         double sw = 0.0, swd = 0.0, swc = 0.0;
         for (int j = 0; j < nq_; ++j) {
           const int col = i * nq_ + j;
-          const double d = cp.depth - q_offset_.col(col).dot(nu_B);
-          const double c = -q_normal_.col(col).dot(nu_B);
+          const double d = point_depth[j], c = point_cosine[j];
           d_min = std::min(d_min, d);
           d_max = std::max(d_max, d);
           c_min = std::min(c_min, c);
@@ -293,21 +293,40 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
         }
         if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
             c_max - c_min <= 1e-3) {
-          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, R_WO * cp.normal_O,
-                    X_WO * q_O, ws, &m);
+          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, nu_W, q_W, ws, &m);
           continue;
         }
       }
       for (int j = 0; j < nq_; ++j) {
         const int col = i * nq_ + j;
-        const double d = cp.depth - q_offset_.col(col).dot(nu_B);
+        const double d = point_depth[j];
         if (!(d > 0.0)) continue;
-        const double c = -q_normal_.col(col).dot(nu_B);
+        const double c = point_cosine[j];
         if (c <= options_.min_cosine) continue;
-        AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], R_WO * cp.normal_O,
-                  X_WO * q_O + R_WB * q_offset_.col(col), ws, &m);
+        AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], nu_W, q_W + R_WB * q_offset_.col(col),
+                  ws, &m);
       }
     }
+  }
+
+  // Warm start of every column in one pass over the columns, branch-free so that its divisions vectorize: where
+  // the column was loaded at the last evaluation, the first-order predictor from that solution, dtau/ddelta =
+  // c / (c/k + ds/dtau) at fixed P; elsewhere the series combination of the object-only and skin-only (linearized at
+  // the knee) stresses. The last solution is gathered first (into scratch the solve overwrites).
+  for (int j = 0; j < m; ++j) {
+    const int col = ws->point[j];
+    ws->tau_start[j] = ws->tau_prev[col];
+    ws->rres[j] = ws->delta_prev[col];
+    ws->g[j] = ws->ds_prev[col];
+    ws->s[j] = ws->active_prev[col] ? 1.0 : 0.0;
+  }
+  const double skin_scale = options_.stress_scale / mesh_->fluid_gap;
+  for (int j = 0; j < m; ++j) {
+    const double c = ws->cosine[j], k = ws->k[j], d = ws->delta[j];
+    const double warm = ws->tau_start[j] + (d - ws->rres[j]) * c / (c / k + ws->g[j]);
+    const double cold = 1.0 / (1.0 / (k * d) + 1.0 / (skin_scale * c * d));
+    ws->tau[j] = ws->s[j] != 0.0 ? warm : cold;
+    ws->tau_start[j] = ws->tau[j];
   }
 
   // 2. The bordered solve. First a joint Newton iteration on all column stresses tau_j and P at once: one

@@ -129,6 +129,7 @@ class SkinContactWorkspace {
   Eigen::VectorXd delta, cosine, k, a_force, a_vol, tau, tau_start, s, ds, rres, ck, g;  // g = 1 / (ck + ds)
   Eigen::Matrix3Xd q_W, nu_W;
   Eigen::VectorXd patch_area;  // scratch per patch
+  Eigen::VectorXd point_depth, point_cosine;  // scratch per quadrature point of one patch
 };
 
 /// The skin-and-fluid contact between the BioTac and one CompliantObject (see the file comment).

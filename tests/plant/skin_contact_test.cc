@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -353,6 +354,46 @@ TEST(SkinContactTest, ObjectDampingFadesInFromFirstTouch) {
   EXPECT_NEAR(damping_faded_deep, damping_full_deep, 0.05 * damping_full_deep);
   std::printf("damping force at 10 nm: %.3g N full, %.3g N faded (elastic %.3g N); at 0.5 mm: %.3g vs %.3g N\n",
               damping_full_touch, damping_faded_touch, elastic_touch, damping_full_deep, damping_faded_deep);
+}
+
+// The clusters' bounding test must keep every patch that touches: at twenty orientations, a slab placed 1 um above
+// the skin's deepest quadrature point loads it, and 1 um below it nothing.
+TEST(SkinContactTest, BoundingTestKeepsThePatchThatJustTouches) {
+  SkinMeshOptions mo;
+  mo.num_patches = 200;
+  const auto mesh = BioTacCoreGeometry().MakeSkinMesh(mo);
+  const SkinContact contact(mesh);
+  SkinState skin;
+  skin.Resize(mesh);
+  SkinContactWorkspace ws = contact.MakeWorkspace();
+  SkinContactResult r;
+  const double H = mesh->fluid_gap + mesh->skin_thickness;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.linear() = Eigen::AngleAxisd(0.37 * trial, Eigen::Vector3d(std::sin(trial), std::cos(1.3 * trial), 0.4)
+                                                        .normalized()).toRotationMatrix();
+    X_WB.translation() = Eigen::Vector3d(0.01 * trial, -0.02, 0.3);
+    double z_min = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < mesh->num_patches(); ++i)
+      for (int j = 0; j < mesh->quadrature_points; ++j) {
+        const Eigen::Vector3d p_B = mesh->position.col(i) + H * mesh->normal.col(i) +
+                                    mesh->quadrature_offset.col(i * mesh->quadrature_points + j);
+        z_min = std::min(z_min, (X_WB * p_B).z());
+      }
+    for (const double gap : {-1e-6, 1e-6}) {
+      Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+      X_WO.translation().z() = z_min + gap;
+      const CompliantSlab slab(MaterialByName("neoprene_50a"), X_WO);
+      ws.Reset();
+      contact.Evaluate(X_WB, Vector6d::Zero(), slab, Eigen::Vector3d::Zero(), &ws, &skin, &r);
+      if (gap > 0.0) {
+        EXPECT_GE(r.num_contact_patches, 1) << "trial " << trial;
+        EXPECT_GT(r.normal_force, 0.0) << "trial " << trial;
+      } else {
+        EXPECT_EQ(r.num_contact_patches, 0) << "trial " << trial;
+      }
+    }
+  }
 }
 
 TEST(SkinContactTest, ThrowsOnUnsizedStateAndBadOptions) {
