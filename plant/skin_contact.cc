@@ -1,6 +1,8 @@
 #include "plant/skin_contact.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -27,7 +29,9 @@ SkinContactWorkspace::SkinContactWorkspace(int num_points, int num_patches)
       tau(num_points), tau_start(num_points), s(num_points), ds(num_points), rres(num_points), ck(num_points),
       g(num_points),
       q_W(3, num_points), nu_W(3, num_points),
-      patch_area(Eigen::VectorXd::Zero(num_patches)) {}
+      patch_area(Eigen::VectorXd::Zero(num_patches)),
+      point_depth(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))),
+      point_cosine(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))) {}
 
 namespace {
 
@@ -95,6 +99,39 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
       if (r < q_offset_.col(centre_[i]).norm()) centre_[i] = i * nq_ + j;
     }
   }
+  // Clusters: the patches binned on a grid in B whose cells are about eight patches' area across. A cluster's
+  // radius counts each patch's reach, so that a cluster ruled out holds no patch the per-patch test would keep.
+  const Eigen::Vector3d lo = outer_B_.rowwise().minCoeff();
+  const double mean_area = outer_area_.sum() / n;
+  const double cell = mean_area > 0.0 ? std::sqrt(8.0 * mean_area) : (outer_B_.rowwise().maxCoeff() - lo).norm();
+  std::map<std::array<long, 3>, std::vector<int>> bins;  // ordered: the same clusters on every build
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d u = (outer_B_.col(i) - lo) / cell;
+    bins[{std::lround(std::floor(u.x())), std::lround(std::floor(u.y())), std::lround(std::floor(u.z()))}]
+        .push_back(i);
+  }
+  auto bound = [&](const int* begin, const int* end) {
+    Cluster c{Eigen::Vector3d::Zero(), 0.0, 0, 0};
+    for (const int* i = begin; i != end; ++i) c.centre_B += outer_B_.col(*i);
+    c.centre_B /= static_cast<double>(end - begin);
+    for (const int* i = begin; i != end; ++i)
+      c.radius = std::max(c.radius, (outer_B_.col(*i) - c.centre_B).norm() + reach_[*i]);
+    // A margin for the rounding of the bound's own arithmetic (1e-12 m against patches of millimetres).
+    c.radius += 1e-12;
+    return c;
+  };
+  order_.clear();
+  clusters_.clear();
+  for (const auto& bin : bins) {
+    Cluster c = bound(bin.second.data(), bin.second.data() + bin.second.size());
+    c.begin = static_cast<int>(order_.size());
+    order_.insert(order_.end(), bin.second.begin(), bin.second.end());
+    c.end = static_cast<int>(order_.size());
+    clusters_.push_back(c);
+  }
+  all_ = bound(order_.data(), order_.data() + order_.size());
+  all_.begin = 0;
+  all_.end = n;
   own_workspace_ = MakeWorkspace();
 }
 
@@ -162,7 +199,11 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
   Evaluate(X_WB, V_WB, object, shear_B, &own_workspace_, skin, result);
 }
 
-void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
+// Inlined into the loop that calls it (also into that loop's x86-64-v3 clone below).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
                             const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
                             int* m) const {
   const int j = (*m)++;
@@ -175,17 +216,7 @@ void SkinContact::AddColumn(int patch, int col, double delta, double cosine, dou
   ws->a_force[j] = area * cosine;
   ws->nu_W.col(j) = nu_W;
   ws->q_W.col(j) = q_W;
-  if (ws->active_prev[col]) {
-    // First-order predictor from the last solution: dtau/ddelta = c / (c/k + ds/dtau) at fixed P.
-    ws->tau[j] = ws->tau_prev[col] +
-                 (delta - ws->delta_prev[col]) * cosine / (cosine / k + ws->ds_prev[col]);
-  } else {
-    // Cold start: the series combination of the object-only and skin-only (linearized at the knee) stresses.
-    const double t_obj = k * delta;
-    const double t_skin = options_.stress_scale * cosine * delta / mesh_->fluid_gap;
-    ws->tau[j] = 1.0 / (1.0 / t_obj + 1.0 / t_skin);
-  }
-  ws->tau_start[j] = ws->tau[j];
+  // Its warm start is set once all columns are known (Evaluate, after the geometry pass).
 }
 
 // Two builds of this function, picked once at load time by the CPU (GCC's target_clones, an ifunc): one for
@@ -222,44 +253,80 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   // the series model with its own projected area and obliquity.
   const Eigen::Matrix3d& R_WB = X_WB.linear();
   int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d q_O = R_OB * outer_B_.col(i) + p_OB;
-    const ObjectContactPoint cp = object.CalcContactPoint(q_O);
-    if (!(cp.depth > -reach_[i])) continue;
-    const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
-    // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
-    // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
-    if (nq_ > 1) {
-      double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
-      double sw = 0.0, swd = 0.0, swc = 0.0;
+  double* const point_depth = ws->point_depth.data();
+  double* const point_cosine = ws->point_cosine.data();
+  // A cluster (or the whole skin) whose bounding sphere lies outside the object holds no patch within reach of it.
+  auto out_of_reach = [&](const Cluster& c) {
+    return !(object.CalcContactPoint(R_OB * c.centre_B + p_OB).depth + c.radius > 0.0);
+  };
+  const int num_clusters = out_of_reach(all_) ? 0 : static_cast<int>(clusters_.size());
+  for (int b = 0; b < num_clusters; ++b) {
+    if (out_of_reach(clusters_[b])) continue;
+    for (int k = clusters_[b].begin; k < clusters_[b].end; ++k) {
+      const int i = order_[k];
+      const Eigen::Vector3d q_O = R_OB * outer_B_.col(i) + p_OB;
+      const ObjectContactPoint cp = object.CalcContactPoint(q_O);
+      if (!(cp.depth > -reach_[i])) continue;
+      const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
+      const Eigen::Vector3d nu_W = R_WO * cp.normal_O, q_W = X_WO * q_O;
+      // Each quadrature point's penetration and obliquity, computed once for the merge test and the columns.
       for (int j = 0; j < nq_; ++j) {
         const int col = i * nq_ + j;
-        const double d = cp.depth - q_offset_.col(col).dot(nu_B);
-        const double c = -q_normal_.col(col).dot(nu_B);
-        d_min = std::min(d_min, d);
-        d_max = std::max(d_max, d);
-        c_min = std::min(c_min, c);
-        c_max = std::max(c_max, c);
-        sw += q_weight_[col];
-        swd += q_weight_[col] * d;
-        swc += q_weight_[col] * c;
+        point_depth[j] = cp.depth - q_offset_.col(col).dot(nu_B);
+        point_cosine[j] = -q_normal_.col(col).dot(nu_B);
       }
-      if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
-          c_max - c_min <= 1e-3) {
-        AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, R_WO * cp.normal_O,
-                  X_WO * q_O, ws, &m);
-        continue;
+      // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
+      // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
+      if (nq_ > 1) {
+        double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
+        double sw = 0.0, swd = 0.0, swc = 0.0;
+        for (int j = 0; j < nq_; ++j) {
+          const int col = i * nq_ + j;
+          const double d = point_depth[j], c = point_cosine[j];
+          d_min = std::min(d_min, d);
+          d_max = std::max(d_max, d);
+          c_min = std::min(c_min, c);
+          c_max = std::max(c_max, c);
+          sw += q_weight_[col];
+          swd += q_weight_[col] * d;
+          swc += q_weight_[col] * c;
+        }
+        if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
+            c_max - c_min <= 1e-3) {
+          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, nu_W, q_W, ws, &m);
+          continue;
+        }
+      }
+      for (int j = 0; j < nq_; ++j) {
+        const int col = i * nq_ + j;
+        const double d = point_depth[j];
+        if (!(d > 0.0)) continue;
+        const double c = point_cosine[j];
+        if (c <= options_.min_cosine) continue;
+        AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], nu_W, q_W + R_WB * q_offset_.col(col),
+                  ws, &m);
       }
     }
-    for (int j = 0; j < nq_; ++j) {
-      const int col = i * nq_ + j;
-      const double d = cp.depth - q_offset_.col(col).dot(nu_B);
-      if (!(d > 0.0)) continue;
-      const double c = -q_normal_.col(col).dot(nu_B);
-      if (c <= options_.min_cosine) continue;
-      AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], R_WO * cp.normal_O,
-                X_WO * q_O + R_WB * q_offset_.col(col), ws, &m);
-    }
+  }
+
+  // Warm start of every column in one pass over the columns, branch-free so that its divisions vectorize: where
+  // the column was loaded at the last evaluation, the first-order predictor from that solution, dtau/ddelta =
+  // c / (c/k + ds/dtau) at fixed P; elsewhere the series combination of the object-only and skin-only (linearized at
+  // the knee) stresses. The last solution is gathered first (into scratch the solve overwrites).
+  for (int j = 0; j < m; ++j) {
+    const int col = ws->point[j];
+    ws->tau_start[j] = ws->tau_prev[col];
+    ws->rres[j] = ws->delta_prev[col];
+    ws->g[j] = ws->ds_prev[col];
+    ws->s[j] = ws->active_prev[col] ? 1.0 : 0.0;
+  }
+  const double skin_scale = options_.stress_scale / mesh_->fluid_gap;
+  for (int j = 0; j < m; ++j) {
+    const double c = ws->cosine[j], k = ws->k[j], d = ws->delta[j];
+    const double warm = ws->tau_start[j] + (d - ws->rres[j]) * c / (c / k + ws->g[j]);
+    const double cold = 1.0 / (1.0 / (k * d) + 1.0 / (skin_scale * c * d));
+    ws->tau[j] = ws->s[j] != 0.0 ? warm : cold;
+    ws->tau_start[j] = ws->tau[j];
   }
 
   // 2. The bordered solve. First a joint Newton iteration on all column stresses tau_j and P at once: one
@@ -402,7 +469,8 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
     // Penetration rate (object static) and the share of it the object takes (P fixed): dw/ddelta = c/(c + k s').
     const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
     const double delta_rate = -nu.dot(v_q);
-    const double ck = c / k, g = 1.0 / (ck + ws->ds[j]);
+    // The joint solve left 1 / (ck + ds) of each column's final ds in g (the nested solve does not).
+    const double ck = joint_ok ? ws->ck[j] : c / k, g = joint_ok ? ws->g[j] : 1.0 / (ck + ws->ds[j]);
     const double dw_ddelta = ck * g;  // = c / (c + k s')
     dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
     dP_den += ws->a_vol[j] * ws->ds[j] * dw_ddelta;
