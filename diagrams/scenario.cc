@@ -1,5 +1,7 @@
 #include "diagrams/scenario.h"
 
+#include "diagrams/object_spec.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -81,29 +83,22 @@ std::string Num(double v) { return fmt::format("{}", v == 0.0 ? 0.0 : v); }
 
 // Checks an object shape; the lump must lie inside a slab of thickness_mm.
 void CheckObject(const std::string& o, double thickness_mm, std::string_view what) {
-  auto bad = [&] {
-    return ParseError(fmt::format("{}: '{}' is not {}", what, o, ObjectSyntaxHelp()));
-  };
-  if (o == "slab") return;
-  for (const char* shape : {"sphere:", "cylinder:"}) {
-    const std::string prefix = shape;
-    if (o.rfind(prefix, 0) == 0) {
-      ParseDouble(std::string_view(o).substr(prefix.size()), fmt::format("{}: radius of '{}' (mm)", what, o),
-                  kRadiusRange);
+  // The syntax is the one object parser's (diagrams/object_spec.h); the ranges that depend on the scenario are here.
+  const ObjectSpec spec = ParseObjectSpec(o, what);
+  switch (spec.shape) {
+    case ObjectSpec::Shape::kSlab:
       return;
-    }
+    case ObjectSpec::Shape::kSphere:
+    case ObjectSpec::Shape::kCylinder:
+      CheckValue(spec.radius_mm, fmt::format("{}: radius of '{}' (mm)", what, o), kRadiusRange);
+      return;
+    case ObjectSpec::Shape::kLump:
+      if (!(spec.depth_mm > spec.radius_mm && spec.depth_mm + spec.radius_mm < thickness_mm))
+        throw ParseError(fmt::format("{}: lump radius {} mm at depth {} mm must lie inside the {} mm slab (R < D and "
+                                     "D + R < thickness_mm)",
+                                     what, Num(spec.radius_mm), Num(spec.depth_mm), Num(thickness_mm)));
+      return;
   }
-  if (o.rfind("lump:", 0) == 0) {
-    const std::vector<double> rd =
-        ParseDoubleList(std::string_view(o).substr(5), ':', 2, fmt::format("{}: lump:R:D '{}' (mm)", what, o),
-                        ValueRange::Positive());
-    if (!(rd[1] > rd[0] && rd[1] + rd[0] < thickness_mm))
-      throw ParseError(fmt::format("{}: lump radius {} mm at depth {} mm must lie inside the {} mm slab (R < D and "
-                                   "D + R < thickness_mm)",
-                                   what, Num(rd[0]), Num(rd[1]), Num(thickness_mm)));
-    return;
-  }
-  throw bad();
 }
 
 void CheckKnotRate(double v, std::string_view what, const ValueRange& range) {

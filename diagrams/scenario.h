@@ -67,8 +67,8 @@ using ScenarioPair = std::array<double, 2>;
     "add the fluid-pressure term to the estimated normal force; false: the electrodes alone, as in the paper")         \
   F(sensor, int, dynamics_patches, 200, "", Whole(0, 5000),                                                            \
     "patches of the coarser mesh the mechanics use: 0 the sensor's mesh, else in [50, patches]")                       \
-  F(simulation, std::string, plant, "simbody", "", OneOf({"simbody", "fast"}),                                          \
-    "who computes the arm's link dynamics: simbody (the reference) or fast (the recursion compiled from it)")          \
+  F(simulation, std::string, plant, "fast", "", OneOf({"fast", "simbody"}),                                             \
+    "who computes the arm's link dynamics: fast (the recursion compiled from the Simbody model) or simbody itself")    \
   F(simulation, std::string, integrator, "arkode-erk", "", OneOf(IntegratorNames), "the integrator of the plant")      \
   F(simulation, double, rtol, 1e-5, "", Range(ValueRange{0.0, 0.1, true, true}),                                       \
     "the integrator's relative tolerance")                                                                             \

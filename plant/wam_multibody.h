@@ -61,7 +61,8 @@ const char* WamDynamicsName(WamDynamics dynamics);
 struct WamMultibodyOptions {
   bool friction = true;  ///< viscous + smoothed Coulomb joint friction
   bool damping = true;   ///< cable damping d_j
-  WamDynamics dynamics = WamDynamics::kSimbody;
+  /// The recursion by default: the same dynamics as Simbody's to ~1e-13 at about a tenth of the cost.
+  WamDynamics dynamics = WamDynamics::kFast;
 };
 
 class WamMultibody {

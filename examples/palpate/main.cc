@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
       fmt::print("palpate press: {} ({}), tilt {},{} deg, offset {},{} mm, target {} N, {}\n",
                  s.modulus_MPa > 0 ? fmt::format("E = {} MPa", s.modulus_MPa) : s.material, s.object, s.tilt_deg[0],
                  s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1], s.target_force_N, s.integrator);
+      std::fflush(stdout);  // the first progress line, seen at once also when stdout is a file or a pipe
       const PressResult r = RunPress(s, press.out, [](double t, double total, double wall) {
         fmt::print("  t = {:5.2f} / {:5.2f} s simulated, {:5.1f} s wall\n", t, total, wall);
         std::fflush(stdout);

@@ -253,6 +253,7 @@ TEST(ScenarioTest, EveryFieldOfTheTableIsReadIntoItsMember) {
   other.estimator_frame = "P";
   other.estimator_pdc_fusion = false;
   other.dynamics_patches = 100;
+  other.plant = "simbody";
   other.integrator = "cvode-bdf";
   other.rtol = 1e-6;
   other.atol = 1e-8;

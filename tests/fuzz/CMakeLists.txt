@@ -31,6 +31,7 @@ add_library(palpate_fuzz_code STATIC
   ${_s}/systems/sensors/biotac_geometry.cc
   # The scenario loader: the material names, the integrator names, the sensor's knot rates.
   ${_s}/diagrams/scenario.cc
+  ${_s}/diagrams/object_spec.cc
   ${_s}/plant/materials.cc
   ${_s}/systems/analysis/integrators/integrator_factory.cc
   ${_s}/systems/sensors/biotac_sensor.cc
