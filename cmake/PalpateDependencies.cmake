@@ -1,5 +1,5 @@
-# Every external dependency is found here, and the three Debian traps of ../shared/design/DEBIAN-PITFALLS.md are
-# handled here once, so no target has to remember them.
+# Every external dependency is found here, and the three Debian traps of docs/debian-build.md are handled here once,
+# so no target has to remember them.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(Simbody REQUIRED)

@@ -1,5 +1,5 @@
 #pragma once
-// The exploration diagram of the seed paper's experiment (ARCHITECTURE.md "Data flow"), built from a Scenario:
+// The exploration diagram of the seed paper's experiment (docs/architecture.md, "Data flow"), built from a Scenario:
 //
 //   WamBioTacPlant --skin_state--> BioTacSensor --frame--> ForceEstimatorSystem --force_P--+
 //        ^   |                          |                                                  v

@@ -74,7 +74,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   r.q = enc.head<7>();
   const auto wrench = EvalVectorInput(c, in_wrench_);
   r.F_ref_B = -wrench.tail<3>();
-  // Facet frame P in B (ARCHITECTURE.md Conventions): x_P = y_B, y_P = (0.866, 0, 0.5), z_P = (0.5, 0, -0.866).
+  // Facet frame P in B (docs/conventions.md): x_P = y_B, y_P = (0.866, 0, 0.5), z_P = (0.5, 0, -0.866).
   const Eigen::Vector3d x_P(0, 1, 0), y_P(0.866, 0, 0.5), z_P(0.5, 0, -0.866);
   r.F_true_P << x_P.dot(r.F_ref_B), y_P.dot(r.F_ref_B), z_P.dot(r.F_ref_B);
   r.F_est_P = EvalVectorInput(c, in_fp_);

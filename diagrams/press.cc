@@ -192,7 +192,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   p.e17_drop_counts = e17_rest - e17;
   p.e7_10_drop_counts = e710_rest - e710;
   p.reached_target = std::abs(p.hold.normal_force_est_N - s.target_force_N) <= 0.5;
-  // A first compliance index (issue 7; systems/perception refines it): the spread of deformation to the lateral
+  // A first compliance index (systems/perception refines it): the spread of deformation to the lateral
   // electrode E17 relative to the facet electrodes (the paper's Figure 11) times the indentation per newton
   // (Figure 9). Both grow with softness; the product keeps the order where one of them saturates.
   const double spread = p.e7_10_drop_counts > 1 ? p.e17_drop_counts / p.e7_10_drop_counts : 0.0;

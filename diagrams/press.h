@@ -13,7 +13,7 @@
 
 namespace palpate {
 
-/// The fields of summary.json (see issue 7). Forces at hold are means over the last second of the hold (or all of
+/// The fields of summary.json. Forces at hold are means over the last second of the hold (or all of
 /// it if shorter), in the facet frame P: normal = along z_P (what the controller regulates), lateral = along x_P
 /// (across the finger, the paper's "X force"), axial tangential = along x_B (the BioTac's long axis, the paper's
 /// ~4 N at 10 N from the 30-degree facet).

@@ -1,5 +1,5 @@
 #pragma once
-// A sweep of simulated presses (issue 9): the cartesian product of materials, poses, objects and repeats, run in
+// A sweep of simulated presses: the cartesian product of materials, poses, objects and repeats, run in
 // parallel, resumably and shardably, into one results table.
 //
 //   DIR/sweep.json            the spec and its hash (spec_hash); a resumed or merged sweep must match it

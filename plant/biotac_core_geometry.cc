@@ -45,7 +45,7 @@ BioTacCoreGeometry::BioTacCoreGeometry(const Params& params) : params_(params) {
     throw std::invalid_argument("BioTacCoreGeometry::Params: 'facet_normal' must be a (near) unit vector");
   }
   n_ = params.facet_normal.normalized();
-  // Distal in-plane direction y_P = n x (0,1,0) rotated: the component of +x orthogonal to n (ARCHITECTURE.md).
+  // Distal in-plane direction y_P = n x (0,1,0) rotated: the component of +x orthogonal to n (docs/conventions.md).
   y_P_ = (Eigen::Vector3d::UnitX() - n_.x() * n_).normalized();
 }
 

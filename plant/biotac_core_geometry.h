@@ -1,7 +1,6 @@
 #pragma once
-// The rigid core of the BioTac (the seed paper's Figure 1) and the skin patch mesh over it, in the frame B of
-// ../shared/data/biotac/electrodes.csv (SI metres: origin at the centre of the tip hemisphere, +x toward the tip,
-// -z toward the pad).
+// The rigid core of the BioTac (the seed paper's Figure 1) and the skin patch mesh over it, in the BioTac frame B of
+// docs/conventions.md (SI metres: origin at the centre of the tip hemisphere, +x toward the tip, -z toward the pad).
 
 #include <memory>
 
@@ -29,7 +28,7 @@ struct SkinMeshOptions {
 /// The BioTac's rigid core: a cylinder of radius 5.08 mm around x (the shaft, x from -shaft_length to 0) closed by
 /// a hemisphere of the same radius centred at the origin, with the flat 30-degree facet n.p = 4.399 mm,
 /// n = (0.5, 0, -0.866), that carries E7-E10. A plain hemisphere cut by that plane leaves a flat disc of only
-/// 2.54 mm radius, which misses E7 (5.30 mm from the origin, SKIN-MODEL.md). So the core is the implicit body
+/// 2.54 mm radius, which misses E7 (5.30 mm from the origin, docs/skin-model.md). So the core is the implicit body
 ///   g(p) = smax_k( n.p - d,  smin_k(capsule(p), pad(p)) ) <= 0
 /// capsule(): signed distance to the cylinder + hemisphere. pad(): a rounded slab (rim radius 0.5 mm) whose top
 /// lies 2k above the facet plane and whose outline is a stadium of radius 2.9 mm around the in-plane segment from
@@ -53,7 +52,7 @@ class BioTacCoreGeometry {
     double pad_radius = 2.9e-3;      ///< stadium radius of the pad, rim included
     double pad_rim_radius = 0.5e-3;  ///< rounding of the pad's rim
     double blend_radius = 0.15e-3;   ///< k of the smooth union / cut
-    double fluid_gap = 1.0e-3;       ///< g0 (SKIN-MODEL.md)
+    double fluid_gap = 1.0e-3;       ///< g0 (docs/skin-model.md)
     double skin_thickness = 0.6e-3;  ///< with g0 the 1.6 mm skin+fluid layer of the FE model
   };
 

@@ -5,17 +5,17 @@
 //   k = E / ((1 - nu^2) h_eff)
 // the foundation that carries what an elastic half-space carries under a flat punch. A rigid punch of radius a on a
 // half-space takes 2 a E / (1 - nu^2) per unit depth (Johnson, Contact Mechanics, 3.4); a Winkler disc of radius a
-// takes pi a^2 k; the two agree for h_eff = pi a / 2. SKIN-MODEL.md found h_eff about 1.2x the contact radius
-// (about 6 mm for a BioTac at 10 N) to reproduce the envelopment of soft samples; a 25.4 mm slab then behaves as a
+// takes pi a^2 k; the two agree for h_eff = pi a / 2. An h_eff of about 1.2x the contact radius (about 6 mm for a
+// BioTac at 10 N) reproduces the envelopment of soft samples (docs/skin-model.md); a 25.4 mm slab then behaves as a
 // half-space. So h_eff = min(contact thickness (default 6 mm), the real thickness of material under the surface),
 // and 6 mm matches the flat punch of radius 3.8 mm, the hard samples' contact at mid force.
-// Why not the constrained (oedometric) modulus E (1 - nu) / ((1 + nu)(1 - 2 nu)) of the materials README's layer
-// formula: that is a layer that cannot bulge sideways, right for a layer much thinner than the contact, not for an
-// inch-thick slab under a fingertip. With nu capped at 0.45 it was 2.9x stiffer than this for the rubbers (nu 0.49),
-// and the model's 30 00 then indented 2.3 mm at 10 N against the 5-9 mm the README's Hertz estimate gives. This one
-// indents neoprene 0.4 mm, 30A 0.9 mm, 50 00 3.0 mm and 30 00 4.5 mm with the facet pressed normal at 10 N
-// (tests/plant/skin_contact_press_test.cc, FiveMaterialsOrderAsInThePaper). Aluminium gets k ~ 1.3e13 Pa/m: huge
-// but finite, so the same series solve treats it as rigid without a special case.
+// The constrained (oedometric) modulus E (1 - nu) / ((1 + nu)(1 - 2 nu)) is not used: it describes a layer that
+// cannot bulge sideways, right for a layer much thinner than the contact, not for an inch-thick slab under a
+// fingertip, and for nearly incompressible rubbers (nu 0.49) it is several times stiffer than the half-space. This
+// foundation indents neoprene 0.4 mm, 30A 0.9 mm, 50 00 3.0 mm and 30 00 4.5 mm with the facet pressed normal at
+// 10 N (tests/plant/skin_contact_press_test.cc, FiveMaterialsOrderAsInThePaper), the scale of the materials' Hertz
+// estimate. Aluminium gets k ~ 1.3e13 Pa/m: huge but finite, so the same series solve treats it as rigid without a
+// special case.
 // Objects are static in W; their pose X_WO is what the controllers are never told.
 
 #include <Eigen/Core>
@@ -25,7 +25,7 @@
 
 namespace palpate {
 
-/// Default effective foundation thickness h_eff (m): about 1.2x a 5 mm contact radius (SKIN-MODEL.md).
+/// Default effective foundation thickness h_eff (m): about 1.2x a 5 mm contact radius (docs/skin-model.md).
 inline constexpr double kDefaultContactThickness = 6.0e-3;
 /// The seed paper's samples are one inch thick.
 inline constexpr double kDefaultSlabThickness = 25.4e-3;

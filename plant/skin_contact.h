@@ -1,19 +1,19 @@
 #pragma once
-// The BioTac's distributed skin-and-fluid contact (issue 4, "Distributed skin contact"; SKIN-MODEL.md).
+// The BioTac's distributed skin-and-fluid contact (docs/skin-model.md).
 //
 // Per patch i of the skin mesh, the undeformed outer skin point q_i (core point + 1.6 mm along the normal)
 // penetrates the object by delta_i along the object's normal nu_i. That penetration is shared, as springs in
 // series, between the object (Winkler: p = k w) and the skin-and-fluid layer, whose normal compression s obeys
 //   s(tau) = g0 sat(psi(x)) + tau0 psi(x) / k_a,   x = tau / tau0,   sat(y) = y / (1 + y^m)^(1/m)
-// (SKIN-MODEL.md's compliance form; g0 = 1 mm, tau0 = 0.04 MPa, m = 8, k_a = 10 N/mm^3). tau = p - P is the
+// (docs/skin-model.md, "The skin law"; g0 = 1 mm, tau0 = 0.04 MPa, m = 8, k_a = 10 N/mm^3). tau = p - P is the
 // contact pressure minus the fluid back-pressure P. psi(x) = x^2 / (x + eps) (x > 0, else 0) switches the law on
 // with a continuous slope, so s is C1 and exactly zero for tau <= 0: a patch pressed less than P stays put and no
-// false volume leaks (SKIN-MODEL.md pitfall). Geometry of a tilted patch (angle theta between its normal and
+// false volume leaks (docs/skin-model.md). Geometry of a tilted patch (angle theta between its normal and
 // -nu): the patch is a column along nu of cross-section a = A_outer cos(theta); the skin gives u = s / cos(theta)
 // of the penetration, so w + s / cos(theta) = delta, and the column displaces a s / cos(theta) = A_outer s of
-// fluid, 1/cos(theta) more per unit force (SKIN-MODEL.md: projected area, penetration along the object normal).
-// One area per patch (the outer skin's) serves force and volume, as in SKIN-MODEL.md's V = sum(projected area x
-// inward displacement); the thin-layer difference between outer and fluid-side areas is neglected.
+// fluid, 1/cos(theta) more per unit force (projected area, penetration along the object normal).
+// One area per patch (the outer skin's) serves force and volume, V = sum(projected area x inward displacement)
+// (docs/skin-model.md, "The fluid"); the thin-layer difference between outer and fluid-side areas is neglected.
 // Integration over a patch: the mesh's quadrature points (3 x 3 per patch from BioTacCoreGeometry) are the columns
 // above, each with its own penetration, obliquity and share of the patch's outer area, so force and volume stay
 // continuous (C1 up to solver tolerance) as the contact edge sweeps over a coarse patch and across the facet's
@@ -55,7 +55,7 @@ namespace palpate {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-/// Parameters of the skin contact. Defaults are SKIN-MODEL.md's values.
+/// Parameters of the skin contact. Defaults are the values of docs/skin-model.md.
 struct SkinContactOptions {
   // Skin law (the fluid gap g0 comes from the mesh).
   double stress_scale = 0.04e6;        ///< tau0 (Pa)

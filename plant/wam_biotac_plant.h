@@ -1,5 +1,5 @@
 #pragma once
-// WamBioTacPlant: the continuous plant of the exploration diagram (ARCHITECTURE.md "Data flow"): the Simbody WAM
+// WamBioTacPlant: the continuous plant of the exploration diagram (docs/architecture.md, "Data flow"): the Simbody WAM
 // with cable drives, the BH-280 finger and the BioTac body (WamMultibody), pressing a compliant object of a pose
 // the controllers are not told, through the distributed skin contact (SkinContact).
 //

@@ -34,8 +34,7 @@
 // - Drive modes: sqrt(k/I_m) = 45 77 59 71 168 168 173 rad/s. The linearized 28-state system at rest in the pressing
 //   pose (wam_multibody_test, FastestEigenvalueOfTheDriveModes): fastest eigenvalue -81 +/- 190i 1/s (|.| = 207)
 //   with friction off; with friction on the smoothed Coulomb slope fc/v_c at u = 0 adds a real one at -503 1/s
-//   (-1920 1/s with v_c = 0.01), which bounds explicit steps (RK4: h < 2.8/503 = 5.6 ms). Softer than the ~930 1/s
-//   of DEBIAN-PITFALLS.md because this fit's springs are softer.
+//   (-1920 1/s with v_c = 0.01), which bounds explicit steps (RK4: h < 2.8/503 = 5.6 ms).
 
 #include <array>
 #include <memory>

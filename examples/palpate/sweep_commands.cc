@@ -1,4 +1,4 @@
-// `palpate sweep` and `palpate sweep-merge` (issue 9): many simulated presses over materials, poses and objects, in
+// `palpate sweep` and `palpate sweep-merge`: many simulated presses over materials, poses and objects, in
 // parallel, resumable and shardable (diagrams/sweep.h), and the merge of a sharded sweep's directories.
 #include <algorithm>
 #include <cmath>

@@ -22,7 +22,7 @@
 // own safety: a torque that is not finite is a fault (and the arm holds), a finite one is limited to the joint's
 // continuous torque (WamConfig::continuous_torque; stats().clamped_commands counts them).
 //
-// This is the one place in hardware/ that needs plant/ (ARCHITECTURE.md): it lives alone in hardware/emulated.
+// This is the one place in hardware/ that needs plant/ (docs/architecture.md): it lives alone in hardware/emulated.
 
 #include <semaphore.h>
 

@@ -21,7 +21,7 @@ using Matrix67d = Eigen::Matrix<double, 6, kArmJoints>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-/// The quaternion with its scalar made non-negative (q and -q are the same rotation; ARCHITECTURE.md).
+/// The quaternion with its scalar made non-negative (q and -q are the same rotation; docs/conventions.md).
 Eigen::Quaterniond CanonicalQuaternion(const Eigen::Quaterniond& q);
 
 /// Equation 2: e_o = eta_d eps - eta eps_d + eps_d x eps, for the current orientation q = (eta, eps) and the desired
@@ -36,7 +36,7 @@ Eigen::Vector3d QuaternionError(const Eigen::Quaterniond& q, const Eigen::Quater
 
 /// Table 1's R_local(beta, gamma) in the facet frame P: pitch beta about y_P, then roll gamma about x_P, both in the
 /// fingertip's own (moving) frame: R_local = Ry(beta) Rx(gamma). With z_P pointing into the object, +beta moves the
-/// -x_P side (E8) deeper and +gamma the +y_P side (E7) deeper (ARCHITECTURE.md Conventions).
+/// -x_P side (E8) deeper and +gamma the +y_P side (E7) deeper (docs/conventions.md, "Table 1").
 Eigen::Matrix3d LocalPitchRoll(double beta, double gamma);
 
 /// The RobotModel a controller block queries. RobotModel::SetState is non-const, but setting the state of the

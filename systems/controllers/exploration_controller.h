@@ -1,5 +1,5 @@
 #pragma once
-// MakeExplorationController: the controller subdiagram of the exploration (ARCHITECTURE.md's data flow), the one
+// MakeExplorationController: the controller subdiagram of the exploration (docs/architecture.md, "Data flow"), the one
 // that runs unchanged under the simulator and on the hardware executor.
 //
 //   encoders (q; qdot, 14) --+--> ExplorationSupervisor --(pose, twist, force_d, enables, axis)--+

@@ -76,7 +76,7 @@ struct ExplorationSupervisorConfig {
   int electrode_max_count = 4095;       ///< ... or at or above this
 };
 
-/// The phase logic around the controllers (ARCHITECTURE.md's ExplorationSupervisor).
+/// The phase logic around the controllers (docs/architecture.md, "Data flow").
 ///
 ///   [ encoders (14) ] ->                         -> [ position_d (3, W), velocity_d (3, W)     ]
 ///   [ force (3, P)  ] -> ExplorationSupervisor   -> [ orientation_d (4), omega_d (3, W)        ]

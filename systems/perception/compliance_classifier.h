@@ -1,5 +1,5 @@
 #pragma once
-// A discrimination model of compliance trained on press features (issue 9): nearest centroids for the material
+// A discrimination model of compliance trained on press features: nearest centroids for the material
 // and a least-squares regression of log modulus, both on measured features only.
 
 #include <string>

@@ -17,7 +17,7 @@ struct ComplianceEstimatorConfig {
   PressFeatureOptions features;
 };
 
-/// Running press features and compliance index (issue 9, compliance_index.h).
+/// Running press features and compliance index (compliance_index.h), computed online as the press goes.
 ///
 ///   frame (BioTacFrame) ---------+
 ///   force_P (3, N, facet frame) -+--> ComplianceEstimator --> compliance_index (1; NaN until measurable)

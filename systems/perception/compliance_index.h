@@ -1,5 +1,5 @@
 #pragma once
-// The compliance index of one press (issue 9): a single number that grows with the object's softness.
+// The compliance index of one press: a single number that grows with the object's softness.
 
 #include "systems/perception/press_features.h"
 

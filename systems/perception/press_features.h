@@ -1,5 +1,5 @@
 #pragma once
-// Features of one press (issue 9): what a robot measures of a press, reduced to a row of numbers that a classifier
+// Features of one press: what a robot measures of a press, reduced to a row of numbers that a classifier
 // or the compliance index (compliance_index.h) turns into a judgement of the object's softness.
 
 #include <array>

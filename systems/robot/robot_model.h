@@ -1,5 +1,5 @@
 #pragma once
-// RobotModel: the robot as the controllers see it (ARCHITECTURE.md). The controllers include this, never plant/,
+// RobotModel: the robot as the controllers see it (docs/architecture.md). The controllers include this, never plant/,
 // so one controller diagram runs in simulation and on hardware. Implementations:
 //   - DhRobotModel (systems/robot/dh_robot_model.h): allocation-free Eigen, recursive Newton-Euler and composite
 //     rigid bodies from DH and inertial parameters; what the controllers use.

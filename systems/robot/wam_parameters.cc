@@ -167,7 +167,7 @@ Eigen::Isometry3d BioTacInDistal(const WamConfig& c) {
 }
 
 Eigen::Isometry3d FacetInBioTac(const WamConfig& c) {
-  // ARCHITECTURE.md Conventions / biotac README: z_P = (0.5, 0, -0.866), y_P = (0.866, 0, 0.5), x_P = (0, 1, 0).
+  // docs/conventions.md, "The facet frame P": z_P = (0.5, 0, -0.866), y_P = (0.866, 0, 0.5), x_P = (0, 1, 0).
   const double s3 = std::sqrt(3.0) / 2.0;
   Eigen::Matrix3d R;
   R.col(0) = Eigen::Vector3d(0, 1, 0);

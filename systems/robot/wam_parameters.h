@@ -11,7 +11,7 @@
 //   T       "finger_tip": the finger's tip frame (modified DH frame 4), fixed to the distal link.
 //   B       "biotac": frame of electrodes.csv (origin at the tip-hemisphere centre, +x toward the tip, -z toward
 //           the pad); +x_B continues the distal link, -z_B faces the finger's pad (grasping) side.
-//   P       "facet": origin at the E7-E10 centroid, z_P the flat facet's outward normal (ARCHITECTURE.md).
+//   P       "facet": origin at the E7-E10 centroid, z_P the flat facet's outward normal (docs/conventions.md).
 
 #include <array>
 #include <cmath>
@@ -94,7 +94,7 @@ struct WamConfig {
   RigidBodyParameters palm;     ///< palm + the two unmodelled fingers + the modelled finger's knuckle, in H
   FingerConfig finger;
   BioTacMountConfig biotac;
-  // --- facet frame P in B (ARCHITECTURE.md Conventions) ---
+  // --- facet frame P in B (docs/conventions.md) ---
   Eigen::Vector3d p_BP = Eigen::Vector3d(3.031e-3, 0.0, -3.330e-3);
 };
 

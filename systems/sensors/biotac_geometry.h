@@ -28,7 +28,7 @@ class BioTacGeometry {
   static const ElectrodeMatrix& N();
 
   /// The facet frame P in B: origin at the E7-E10 centroid, z_P the facet's outward normal, y_P from E10 toward
-  /// E7, x_P = y_P x z_P (from E8 toward E9). ARCHITECTURE.md, Conventions.
+  /// E7, x_P = y_P x z_P (from E8 toward E9). docs/conventions.md, "The facet frame P".
   static const Eigen::Isometry3d& X_BP();
   static Eigen::Matrix3d R_BP() { return X_BP().linear(); }
   static Eigen::Vector3d p_BP() { return X_BP().translation(); }

@@ -238,17 +238,16 @@ void BioTacSensorModel::ElectrodeValues(const SkinState& skin, std::array<double
         // The asperities carry load as the skin approaches the core.
         double load = 0.0;
         if (have_pressure && s > 0.0) {
-          // Share s / g0, not (s / g0)^2 or a sharp ^8: the asperities take load in proportion to how far the skin
-          // has closed the gap, which keeps the drops about linear in force below the knee too. ^8 read 1 N as
-          // 0.4 N with the estimator fitted to 12 N; ^2 still made the facet drops grow as F^1.5 below ~3 N (29
-          // counts at 0.8 N, 328 at 3.7 N on the force plate), 5% RMS of the normal force range on its own.
+          // Share s / g0: the asperities take load in proportion to how far the skin has closed the gap, which
+          // keeps the drops about linear in force below the knee too. A steeper share ((s / g0)^2 or ^8) makes the
+          // facet drops grow faster than the force below ~3 N, so the linear estimator reads light presses low.
           const double r = std::min(s / g0, 1.0);
           load = skin.contact_pressure[j] * r;
         }
         // Channels close about linearly with load up to asperity_pressure, then smoothly to zero (the same knee
-        // form as the skin law, SKIN-MODEL.md): depth = h (1 - x / (1 + x^8)^(1/8)), x = load / p_a. A hyperbolic
-        // closure h / (1 + x) flattened the facet counts above ~6 N on the force plate (12% RMS of the linear
-        // estimator); a linear one keeps the drops about proportional to force up to ~15 N.
+        // form as the skin law, docs/skin-model.md): depth = h (1 - x / (1 + x^8)^(1/8)), x = load / p_a. Closing
+        // linearly keeps the drops about proportional to force up to ~15 N; a hyperbolic closure h / (1 + x) would
+        // flatten the facet counts above ~6 N, beyond what the linear estimator can follow.
         const double x = load * inv_pa, x2 = x * x, x4 = x2 * x2;
         const double knee = x / std::sqrt(std::sqrt(std::sqrt(1.0 + x4 * x4)));
         G += kernels_->weight[k] * (gap + h_asp * (1.0 - knee));

@@ -13,9 +13,9 @@
 
 namespace palpate {
 
-/// Parameters of BioTacSensorModel. Defaults follow shared/data/biotac/README.md (resting levels, noise sigmas measured
-/// on the penn-bolt recordings) and shared/design/SKIN-MODEL.md (the ~2 mm sensing footprint); where no measured
-/// number exists the default is a stated approximation (see each comment).
+/// Parameters of BioTacSensorModel. Resting levels and noise sigmas are the ones measured on real BioTac recordings
+/// (the penn-bolt set); the ~2 mm sensing footprint is docs/skin-model.md's; where no measured number exists the
+/// default is a stated approximation (see each comment).
 struct BioTacSensorModelConfig {
   std::uint64_t seed = 1;  ///< picks the per-sensor resting values and the noise sequence
 
@@ -27,10 +27,9 @@ struct BioTacSensorModelConfig {
   /// counts nearly flat for small compressions and drop sharply as the gap closes (impedance ~ 1/gap).
   /// Approximation, chosen (with the asperity values below) so the facet electrodes' drops stay about proportional
   /// to normal force from 0 to ~16 N on the simulated force plate, as the paper's linear estimator assumes: E7-E10
-  /// fall 47-62 counts at 1 N and 286-363 at 4 N on aluminium (the recordings: 70-530 at a few newtons; it was 32-43
-  /// and 270-350 with the former (s/g0)^2 asperity load share, biotac_sensor_model.cc), and the estimator
-  /// fitted to 12 N reads the plate within 3% RMS (it was 0.1 before: the counts flattened above ~6 N, 12-14% RMS,
-  /// and a press could not reach 10 N estimated).
+  /// fall 47-62 counts at 1 N and 286-363 at 4 N on aluminium (the recordings: 70-530 at a few newtons), and the
+  /// estimator fitted to 12 N reads the plate within 3% RMS. A share of 0.1 flattens the counts above ~6 N (12-14%
+  /// RMS), and a press then cannot reach 10 N estimated.
   double fluid_impedance_share = 1.0;
   /// The skin's inner asperities (the paper, "prevent saturation"): once the skin reaches the core, fluid still
   /// flows in channels between them, of depth asperity_channel x g0, which close about linearly with the load on
@@ -49,13 +48,13 @@ struct BioTacSensorModelConfig {
   /// 1 / (1 + asperity_channel) = 0.048 here; but the skin pulled taut onto the core on the trailing side (and
   /// lifted on the leading side) also closes (opens) the asperity channels, which carry most of G, so the response
   /// is larger. 0.1 (about twice the shift alone) makes a tangential newton move the counts about as much as a
-  /// normal newton (the facet-frame scales S_x/S_z = 1.1 on the simulated force plate). It was 0.04 (below the
-  /// shift alone): tangential force then moved the counts 4x less than normal force, and the axial tangential
-  /// force was lost under the normal force's share of the same electrodes (diagrams/force_plate_calibration.cc).
+  /// normal newton (the facet-frame scales S_x/S_z = 1.1 on the simulated force plate). A gain below the shift
+  /// alone makes tangential force move the counts several times less than normal force, and the axial tangential
+  /// force is lost under the normal force's share of the same electrodes (diagrams/force_plate_calibration.cc).
   double shear_gap_gain = 0.1;
   /// Distance from the contact centre over which the skin's shear moves fluid (m, Gaussian scale). The skin is
   /// anchored only at the base, ~20 mm behind the facet (and at the nail), so its displacement reaches the shaft
-  /// electrodes (E17 at 6 mm, E18 at 13 mm, E19 at 17 mm); 8 mm gave E18/E19 almost none of it.
+  /// electrodes (E17 at 6 mm, E18 at 13 mm, E19 at 17 mm); a scale of 8 mm would leave E18/E19 almost none of it.
   double shear_spread = 12.0e-3;
 
   // Pressure.
@@ -84,7 +83,7 @@ struct BioTacSensorModelConfig {
   double electrode_sigma = 0.45, pdc_sigma = 0.23, pac_sigma = 3.2, tdc_sigma = 0.3, tac_sigma = 1.1;
 };
 
-/// BioTac sensor model (SKIN-MODEL.md; shared/data/biotac/README.md). Pure C++: the 100 Hz frame and the 2200 Hz
+/// BioTac sensor model (docs/skin-model.md, "From skin state to counts"). Pure C++: the 100 Hz frame and the 2200 Hz
 /// PAC samples are produced by two calls so a block can schedule them:
 ///   SamplePressure(t, skin)      every 1/2200 s: one PAC sample (high-passed fluid pressure);
 ///   MakeFrame(t, skin, &frame)   every 1/100 s: electrodes, PDC, TDC, TAC, and the last 22 PAC samples.

@@ -44,7 +44,7 @@ struct ForceCalibration {
   /// electrode estimator alone): F_P.z += pdc_scale x max(0, PDC - PDC_rest - pdc_knee). The electrodes see the skin
   /// pressed onto the core; where a soft object wraps the fingertip much of the load is carried by the fluid instead
   /// (contact pressure balanced by fluid pressure, no gap change), which only PDC sees. A rigid plate's contact is
-  /// small, and its PDC rise levels off (at ~720 counts above rest for this model, SKIN-MODEL.md's plateau): pressure
+  /// small, and its PDC rise levels off (at ~720 counts above rest for this model; docs/skin-model.md): pressure
   /// beyond that knee is the wrap's load. The knee comes from the rigid-plate recording, the scale from one on a soft
   /// pad (CalibrateOnSimulatedForcePlate).
   double pdc_knee = kNaN;

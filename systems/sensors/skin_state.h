@@ -1,7 +1,8 @@
 #pragma once
 // The skin state: what the plant's distributed skin contact (plant/skin_contact.h) hands the BioTac sensor model
 // (systems/sensors/biotac_sensor.h). It lives in systems/ so the sensor model needs nothing of plant/.
-// SI units; positions and directions in the BioTac frame B of ARCHITECTURE.md (+x toward the tip, -z toward the pad).
+// SI units; positions and directions in the BioTac frame B of docs/conventions.md (+x toward the tip, -z toward
+// the pad).
 
 #include <memory>
 #include <vector>

@@ -51,8 +51,8 @@ class SmallLinear : public OdeSystem {
 };
 
 /// 14 masses of 0.1 kg in a chain of springs of 2.5e4 N/m and dampers of 5 N s/m, the first driven by the input:
-/// 28 states with frequencies up to about 1000 rad/s (like the spring-coupled drives of DEBIAN-PITFALLS.md, whose
-/// eigenvalues sit near 930 1/s).
+/// 28 states with frequencies up to about 1000 rad/s (the scale of a stiff fit of the WAM's spring-coupled cable
+/// drives, with eigenvalues near 930 1/s).
 class OscillatorChain : public OdeSystem {
  public:
   static constexpr int kMasses = 14;

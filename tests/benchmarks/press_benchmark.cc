@@ -1,5 +1,5 @@
 // deps: palpate_diagrams
-// Speed and memory of one simulated press (issue 7, "Speed and memory"): for each material, the press of
+// Speed and memory of one simulated press: for each material, the press of
 // `palpate press` (the paper's scenario defaults, no files written) is simulated in 0.25 s chunks on one thread, and
 // the table reports, per phase group (free motion before contact, and in contact), the simulated seconds, the
 // thread's CPU seconds, the integrator steps and right-hand-side evaluations, and the cost of one right-hand side;

@@ -1,5 +1,5 @@
 // deps: palpate_diagrams Threads::Threads
-// Parallel speedup of `palpate sweep` (issue 9: a 40-press sweep with --jobs 2 at least 1.7x faster than with
+// Parallel speedup of `palpate sweep` (the target: a 40-press sweep with --jobs 2 at least 1.7x faster than with
 // --jobs 1). The same sweep runs into a fresh directory once with one worker thread and once with two; the table
 // gives both wall times, presses per minute and the speedup.
 //
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
       fmt::print("{:>6} {:>10.1f} {:>10.1f} {:>12.2f} {:>14.2f} {:>8} {:>10.2f}\n", j, palpate::g_wall[j],
                  palpate::g_cpu[j], palpate::g_cpu[j] / palpate::g_wall[j], 60.0 * c.presses / palpate::g_wall[j],
                  palpate::g_failed[j], palpate::g_load[j]);
-    fmt::print("speedup jobs 2 / jobs 1 (wall): {:.2f}x (issue 9 asks >= 1.7x): {}\n", speedup,
+    fmt::print("speedup jobs 2 / jobs 1 (wall): {:.2f}x (target >= 1.7x): {}\n", speedup,
                speedup >= 1.7 ? "met" : "NOT met");
     // On a shared machine the wall times depend on the other load; the CPU time does not. cpu/wall is the number
     // of cores the sweep got: the speedup only measures the sweep if jobs 2 got about 2 cores and jobs 1 about 1.

@@ -118,8 +118,9 @@ TEST(OrientationServo, ComparesChangesRelativeToEachElectrodesRest) {
   EXPECT_DOUBLE_EQ(raw_rig.servo.PairDifference(-360, 3600, -310, 3100, 1.0), -50.0);
 }
 
-// The servo's purpose (ARCHITECTURE.md): the less compressed electrode of a pair (the higher count) is pressed
-// deeper, i.e. moved along +z_P of the current facet frame, by the desired orientation. Checked in a rotated pose.
+// The servo's purpose (docs/conventions.md, "Table 1"): the less compressed electrode of a pair (the higher count)
+// is pressed deeper, i.e. moved along +z_P of the current facet frame, by the desired orientation. Checked in a
+// rotated pose.
 TEST(OrientationServo, PressesTheLessCompressedSideDeeper) {
   Eigen::Matrix<double, 7, 1> q;
   q << 0.1, 0.2, 0.3, 0.4, -0.3, 1.0, 0;

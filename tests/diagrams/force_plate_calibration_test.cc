@@ -57,7 +57,7 @@ TEST(ForcePlateCalibrationTest, PdcFusionReadsASofterPadItNeverSaw) {
   const ForceCalibration fused = AddPdcFusion(setup, plain);
   ASSERT_TRUE(fused.has_pdc_fusion());
   std::printf("PDC fusion: knee %.0f counts, scale %.4g N per count\n", fused.pdc_knee, fused.pdc_scale);
-  EXPECT_GT(fused.pdc_knee, 300.0);  // the rigid plate's plateau (SKIN-MODEL.md: ~18 kPa, ~720 counts)
+  EXPECT_GT(fused.pdc_knee, 300.0);  // the rigid plate's plateau (~18 kPa, ~720 counts; docs/skin-model.md)
   EXPECT_GT(fused.pdc_scale, 0.0);
   const auto peak_errors = [&](double pad_MPa, double* plain_ratio, double* fused_ratio) {
     ForcePlateProtocol p;

@@ -1,4 +1,4 @@
-// A small version of the generalization evaluation of examples/README.md (issue 9): real paper presses run as
+// A small version of the generalization evaluation of examples/README.md: real paper presses run as
 // sweeps, their features read back from results.csv, a classifier trained on some poses and tested on poses, an
 // offset and a hardness it never saw. The documented example trains on 45 presses and tests on 48; this one trains
 // on 10 (tilts 0 and 10 degrees about x_W) and tests on 6 (tilt 5 degrees about y_W at another offset, and a 0.41 MPa

@@ -1,5 +1,6 @@
 // The seed paper's press (its Figures 9 and 10): the fingertip, facet normal to the surface, pressed
-// quasi-statically to 10 N onto each of the five materials (issue 4, "Must show"; SKIN-MODEL.md's findings).
+// quasi-statically to 10 N onto each of the five materials: the PDC plateau on hard objects, the envelopment of
+// soft ones and the order of the five (docs/skin-model.md).
 #include <cmath>
 #include <cstdio>
 #include <vector>

@@ -113,10 +113,11 @@ TEST(ForceCalibrationFitTest, RefusesAllZeroReferenceForces) {
 
 // A simulated force plate (the paper's Figure 4 protocol) with a simple quasi-static skin instead of the plant's
 // contact solver: the facet is kept parallel to a rigid plate; a normal force Fn spreads as a Hertz-like pressure
-// p0 sqrt(1 - r^2/a^2) over a disc whose radius grows as Fn^(1/3); each facet patch compresses by SKIN-MODEL.md's law
-// s = g0 x / (1 + x^m)^(1/m) + tau / k_a (x = tau / tau0); the fluid pressure is the displaced volume over a lumped
-// compliance; a tangential force Ft drags the skin by Ft / k_t. The reference force is what the fingertip applies to
-// the plate: Fn z_P + Ft. It exercises the sensor model and the fit end to end, not the plant.
+// p0 sqrt(1 - r^2/a^2) over a disc whose radius grows as Fn^(1/3); each facet patch compresses by the skin law of
+// docs/skin-model.md, s = g0 x / (1 + x^m)^(1/m) + tau / k_a (x = tau / tau0); the fluid pressure is the displaced
+// volume over a lumped compliance; a tangential force Ft drags the skin by Ft / k_t. The reference force is what
+// the fingertip applies to the plate: Fn z_P + Ft. It exercises the sensor model and the fit end to end, not the
+// plant.
 struct Plate {
   test::SyntheticSkin skin = test::MakeSyntheticSkin();
   double tau0 = 0.04e6, m = 8, k_a = 10e9, compliance = 3000e-9 / 1e6, k_t = 3000.0;

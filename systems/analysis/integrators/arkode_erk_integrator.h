@@ -7,8 +7,7 @@ namespace palpate {
 
 /// "arkode-erk": SUNDIALS ARKODE's ERKStep with the adaptive explicit Dormand-Prince 5(4) pair (7 stages, FSAL),
 /// for non-stiff problems. One-step: Restart is ERKStepReset, which keeps the current step size (a full
-/// ERKStepReInit would re-estimate it at a cost of about 25 right-hand sides per 2 ms window,
-/// DEBIAN-PITFALLS.md).
+/// ERKStepReInit would re-estimate it at a cost of about 25 right-hand sides per 2 ms window).
 class ArkodeErkIntegrator final : public SundialsIntegrator {
  public:
   ArkodeErkIntegrator();

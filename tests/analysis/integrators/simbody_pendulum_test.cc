@@ -1,6 +1,6 @@
 // A Simbody pendulum integrated in one binary by palpate's CVODE and ARKODE (through an OdeSystem over a
 // SimTK::State) and by Simbody's own RungeKuttaMersonIntegrator and CPodesIntegrator. CPodes uses the private
-// 2007 copy of SUNDIALS inside libSimTKmath, whose symbol names clash with SUNDIALS 6 (DEBIAN-PITFALLS.md, trap 3):
+// 2007 copy of SUNDIALS inside libSimTKmath, whose symbol names clash with SUNDIALS 6 (docs/debian-build.md, trap 3):
 // it runs correctly here only because palpate_integrators links SUNDIALS 6 statically and hidden.
 // Compiled with -UNDEBUG (palpate::simbody, trap 1); no `using namespace SimTK` (trap 2).
 
