@@ -109,7 +109,7 @@ wait_fuzz() {
 # The programs of the quick sanitizer pass: the readers of files and values (common, sensors, perception), the
 # hardware (bridge, executor, safety, emulator) and the bad-input cases (every command's refusals, through the
 # sanitized palpate program). ctest runs the tests of the programs that are built, and no _NOT_BUILT placeholder.
-QUICK_ASAN_TESTS=(common_tests sensors_tests perception_tests hardware_tests bad_input_tests)
+QUICK_ASAN_TESTS=(common_tests sensors_tests perception_tests hardware_tests bad_input_tests custom_diagram)
 
 # sanitize [quick]: ASan+UBSan on the suite (quick: on QUICK_ASAN_TESTS), then TSan on the hardware tests.
 sanitize() {
