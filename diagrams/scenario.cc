@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 
@@ -376,24 +377,49 @@ std::string ScenarioFieldTableMarkdown() {
   return out;
 }
 
+// The line after a '---' marker (in column 0) that starts a second document, or 0: a marker before any content
+// starts the first document and is allowed.
+static int SecondDocumentLine(const std::string& text) {
+  bool content = false, marker = false;
+  int line = 0;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view l(text.data() + start, end - start);
+    ++line;
+    const bool is_marker = l.rfind("---", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (is_marker) {
+      if (content || marker) return line + 1;
+      marker = true;
+    } else {
+      const std::size_t first = l.find_first_not_of(" \t\r");
+      if (first != std::string_view::npos && l[first] != '#') content = true;
+    }
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return 0;
+}
+
 Scenario LoadScenario(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("{}: cannot open the scenario file", path));
   Scenario s;
   s.source = path;
   try {
-    std::vector<YAML::Node> documents;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // A second document is found by its '---' marker, not by YAML::LoadAll: yaml-cpp 0.7's LoadAll loops forever
+    // on some malformed input (found by tests/fuzz/scenario_fuzzer), while Load returns or throws.
+    if (const int line = SecondDocumentLine(text); line > 0)
+      throw std::invalid_argument(fmt::format("{}:{}: a second YAML document (after '---'): a scenario file holds one "
+                                              "map of fields",
+                                              path, line));
+    YAML::Node root;
     try {
-      documents = YAML::LoadAll(in);
+      root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
     }
-    if (documents.empty()) return s;
-    if (documents.size() > 1)
-      throw std::invalid_argument(fmt::format("{}: a second YAML document (after '---'): a scenario file holds one "
-                                              "map of fields",
-                                              Where(path, documents[1])));
-    const YAML::Node& root = documents[0];
+    if (!root.IsDefined()) return s;
     if (root.IsNull()) return s;
     if (!root.IsMap())
       throw std::invalid_argument(fmt::format("{}: a scenario is a map of fields (key: value), see "
