@@ -23,80 +23,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#ifndef PALPATE_EXE
-#error "PALPATE_EXE (the palpate binary's path) must be defined by tests/CMakeLists.txt"
-#endif
+#include "tests/support/palpate_child.h"
 
 namespace palpate {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using test_support::Clock;
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// A child process running `palpate args...`, its stdout and stderr to log. Killed (SIGKILL) if still running when
-// destroyed.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& log) : log_(log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::FILE* f = std::fopen(log.c_str(), "w");
-      if (f != nullptr) {
-        dup2(fileno(f), 1);
-        dup2(fileno(f), 2);
-      }
-      std::vector<char*> argv;
-      std::string exe = PALPATE_EXE;
-      argv.push_back(exe.data());
-      std::vector<std::string> copy = args;
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(exe.c_str(), argv.data());
-      std::perror("execv");
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status_, 0);
-    }
-  }
-  pid_t pid() const { return pid_; }
-  /// Waits up to timeout_s for the child to exit; false (and the child killed) past it.
-  bool Wait(double timeout_s) {
-    const auto t0 = Clock::now();
-    while (Since(t0) < timeout_s) {
-      const pid_t r = waitpid(pid_, &status_, WNOHANG);
-      if (r == pid_) {
-        reaped_ = true;
-        return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status_, 0);
-    reaped_ = true;
-    return false;
-  }
-  bool exited_normally() const { return exited_with(0); }
-  bool exited_with(int code) const { return reaped_ && WIFEXITED(status_) && WEXITSTATUS(status_) == code; }
-  bool killed_by(int sig) const { return reaped_ && WIFSIGNALED(status_) && WTERMSIG(status_) == sig; }
-  std::string log() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool reaped_ = false;
-};
+using test_support::Since;
+using Child = test_support::PalpateChild;
 
 bool WaitForFile(const std::string& path, double timeout_s) {
   const auto t0 = Clock::now();

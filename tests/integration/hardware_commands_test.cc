@@ -23,6 +23,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/palpate_child.h"
+
 #include "hardware/bridge_device.h"
 #include "hardware/bridge_protocol.h"
 #include "hardware/bridge_server.h"
@@ -30,74 +32,14 @@
 #include "systems/common/subprocess.h"
 #include "systems/robot/wam_parameters.h"
 
-#ifndef PALPATE_EXE
-#error "PALPATE_EXE (the palpate binary's path) must be defined by tests/CMakeLists.txt"
-#endif
-
 namespace palpate {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using test_support::Clock;
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// `palpate args...` in the background, its output to log; killed if still running when destroyed.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& log) : log_(log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::FILE* f = std::fopen(log.c_str(), "w");
-      if (f != nullptr) {
-        dup2(fileno(f), 1);
-        dup2(fileno(f), 2);
-      }
-      std::vector<std::string> copy = args;
-      std::string exe = PALPATE_EXE;
-      std::vector<char*> argv = {exe.data()};
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(exe.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status_, 0);
-    }
-  }
-  void Signal(int sig) { kill(pid_, sig); }
-  /// Waits up to timeout_s; false (and the child killed) past it.
-  bool Wait(double timeout_s) {
-    const auto t0 = Clock::now();
-    while (Since(t0) < timeout_s) {
-      if (waitpid(pid_, &status_, WNOHANG) == pid_) {
-        reaped_ = true;
-        return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status_, 0);
-    reaped_ = true;
-    return false;
-  }
-  int exit_code() const { return reaped_ && WIFEXITED(status_) ? WEXITSTATUS(status_) : -1; }
-  std::string log() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool reaped_ = false;
-};
+using test_support::Since;
+using Child = test_support::PalpateChild;
 
 bool WaitFor(const std::function<bool()>& ready, double timeout_s) {
   const auto t0 = Clock::now();
