@@ -3,6 +3,7 @@
 #   ./dev.sh experiment   install the Debian packages (apt-get), build, run the paper's experiment into out/experiment
 #   ./dev.sh test         install what is missing, build, run the whole test suite (ctest)
 #   ./dev.sh build        install what is missing and build only
+#   ./dev.sh format       rewrite the C++ sources to .clang-format (the suite's lint.clang_format test checks them)
 #   ./dev.sh fuzz [SECONDS]   build the fuzz targets (clang, build-fuzz/) and run each SECONDS (default 300);
 #                             fails if any finds a crash (its input is kept in build-fuzz/crashes/)
 #   ./dev.sh sanitize [quick] build under ASan+UBSan (build-asan/) and run the test suite, then the hardware tests
@@ -15,7 +16,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config libsimbody-dev libsundials-dev libeigen3-dev libfmt-dev libyaml-cpp-dev
   libcli11-dev zlib1g-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev liborocos-kdl-dev
-  graphviz gnuplot-nox)
+  graphviz gnuplot-nox clang-format)
 # node and npm for the viewer (viewer/): Debian's, unless the machine has them already (NodeSource's nodejs ships its
 # own npm and conflicts with Debian's npm package).
 command -v node >/dev/null && command -v npm >/dev/null || PACKAGES+=(nodejs npm)
@@ -148,6 +149,10 @@ case "${1:-}" in
   build)
     build
     ;;
+  format)
+    install_packages
+    git ls-files '*.cc' '*.h' | xargs "$(command -v clang-format-14 || command -v clang-format)" -i
+    ;;
   fuzz)
     fuzz "${2:-300}"
     ;;
@@ -155,7 +160,7 @@ case "${1:-}" in
     sanitize "${2:-}"
     ;;
   *)
-    echo "usage: ./dev.sh experiment | test | build | fuzz [SECONDS] | sanitize [quick]" >&2
+    echo "usage: ./dev.sh experiment | test | build | format | fuzz [SECONDS] | sanitize [quick]" >&2
     exit 2
     ;;
 esac

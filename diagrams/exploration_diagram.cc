@@ -3,17 +3,17 @@
 #include <cmath>
 #include <future>
 #include <map>
-#include <tuple>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "diagrams/force_plate_calibration.h"
 #include "diagrams/object_spec.h"
 #include "plant/materials.h"
-#include "plant/wam_multibody.h"
 #include "plant/plant_biotac_sensor.h"
+#include "plant/wam_multibody.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/robot/dh_robot_model.h"
 #include "systems/robot/wam_parameters.h"
@@ -183,8 +183,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
     ContactNormal() {
       contact_ = DeclareAbstractInputPort<SkinContactResult>("contact");
       normal_ = DeclareVectorOutputPort(
-          "normal_W", 3,
-          [this](const LeafContext& c, VectorRef y) { y = EvalInput(c, contact_).contact_normal_W; },
+          "normal_W", 3, [this](const LeafContext& c, VectorRef y) { y = EvalInput(c, contact_).contact_normal_W; },
           Dependencies::AllInputs());
     }
     AbstractInputPort<SkinContactResult> contact_;
@@ -219,8 +218,8 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   // hold. Without the wait budget a press that paused to align would lose the end of its hold.
   const double approach = (s.surface_gap_mm + 10.0) * 1e-3 / (s.approach_speed_mm_per_s / 1000.0);
   e.duration_s = s.duration_s > 0 ? s.duration_s
-                                   : s.reach_duration_s + approach + s.target_force_N / s.force_rate_N_per_s +
-                                         s.align_max_wait_s + 2.0 + s.hold_s;
+                                  : s.reach_duration_s + approach + s.target_force_N / s.force_rate_N_per_s +
+                                        s.align_max_wait_s + 2.0 + s.hold_s;
   return e;
 }
 

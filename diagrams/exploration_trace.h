@@ -34,14 +34,14 @@ namespace palpate {
 struct TraceRow {
   double t = 0;
   BioTacFrame frame;
-  Eigen::Vector3d F_ref_B = Eigen::Vector3d::Zero();  ///< true force of the fingertip on the object, B
-  Eigen::Vector3d F_true_P = Eigen::Vector3d::Zero(); ///< the same in the facet frame P (z: normal)
+  Eigen::Vector3d F_ref_B = Eigen::Vector3d::Zero();   ///< true force of the fingertip on the object, B
+  Eigen::Vector3d F_true_P = Eigen::Vector3d::Zero();  ///< the same in the facet frame P (z: normal)
   Eigen::Vector3d F_est_P = Eigen::Vector3d::Zero();
   Eigen::Vector3d F_est_B = Eigen::Vector3d::Zero();
   /// The supervisor's desired force in P (z: the press's F_des ramp; flat while the press pauses to align).
   Eigen::Vector3d F_des_P = Eigen::Vector3d::Zero();
   double phase = 0, stop_reason = 0;
-  double beta = 0, gamma = 0;           ///< the servo's pitch and roll corrections (rad)
+  double beta = 0, gamma = 0;                               ///< the servo's pitch and roll corrections (rad)
   Eigen::Vector3d p_WP_encoders = Eigen::Vector3d::Zero();  ///< facet position from the drive-side encoders
   Eigen::Vector3d z_P_encoders = Eigen::Vector3d::Zero();   ///< facet normal from the encoders
   /// The true facet normal (the links' pose, X_WB R_BP) vs the true surface normal under the contact (deg): what the
@@ -50,7 +50,7 @@ struct TraceRow {
   /// The facet normal the robot believes (drive-side encoders) vs the true surface normal (deg). It differs from
   /// tilt_error_deg by the cable stretch under the press (the wrist cables turn the facet ~3 deg at 10 N).
   double tilt_error_encoders_deg = 0;
-  double indentation_encoder = 0;       ///< facet travel along its normal since the press began (m, encoders)
+  double indentation_encoder = 0;  ///< facet travel along its normal since the press began (m, encoders)
   double object_indentation_max = 0, object_indentation_mean = 0;  ///< truth (m)
   Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
   /// The BioTac's true pose (the links' side, truth; kept in memory for the viewer's frames, not in trace.csv).
@@ -59,8 +59,8 @@ struct TraceRow {
 
 struct ExplorationTraceOptions {
   double rate_hz = 100.0;
-  std::string csv_path;      ///< empty: memory only
-  int reserve_rows = 4000;   ///< rows preallocated (40 s at 100 Hz)
+  std::string csv_path;     ///< empty: memory only
+  int reserve_rows = 4000;  ///< rows preallocated (40 s at 100 Hz)
 };
 
 class ExplorationTrace final : public LeafSystem {
@@ -80,8 +80,8 @@ class ExplorationTrace final : public LeafSystem {
   ExplorationTraceOptions options_;
   RobotModelAccess model_;
   int storage_ = -1;
-  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_fd_, in_angles_, in_wrench_, in_indent_,
-      in_normal_, in_pose_;
+  int in_frame_, in_enc_, in_fp_, in_fb_, in_phase_, in_reason_, in_fd_, in_angles_, in_wrench_, in_indent_, in_normal_,
+      in_pose_;
 };
 
 }  // namespace palpate

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <memory>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "plant/compliant_object.h"
 #include "plant/materials.h"
@@ -61,9 +61,9 @@ BioTacRecording SimulateForcePlate(const ForcePlateProtocol& protocol, const For
   double depth_prev = 0.0;
   const double force_max = force_at(max_depth);  // evaluated once: the search's upper end
   auto depth_for = [&](double force) {
-    constexpr double kForceTol = 1e-7;  // N
+    constexpr double kForceTol = 1e-7;   // N
     constexpr double kDepthTol = 1e-13;  // m
-    double lo = 0.0, f_lo = -force;  // no contact at depth 0
+    double lo = 0.0, f_lo = -force;      // no contact at depth 0
     double hi = max_depth, f_hi = force_max - force;
     if (!(f_hi > 0.0)) return max_depth;  // beyond the protocol's range: pressed to its limit
     // First trial: the previous depth (frames are 10 ms apart), else the middle.
@@ -164,8 +164,8 @@ ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, Fo
 ForceCalibration CalibrateOnSimulatedForcePlate(const ForcePlateSetup& setup, const BioTacRecording& recording,
                                                 ForceCalibration::Frame frame) {
   ForceCalibration cal = ForceCalibrationFit::Fit(recording, {}, frame);
-  cal.fitted_from = "simulated force plate (diagrams/force_plate_calibration.cc), sensor seed " +
-                    std::to_string(setup.sensor.seed);
+  cal.fitted_from =
+      "simulated force plate (diagrams/force_plate_calibration.cc), sensor seed " + std::to_string(setup.sensor.seed);
   cal.notes = "press-slide along x_P and along y_P, 3 cycles each to 7.2-12 N, slides to 0.6 mu N";
   return cal;
 }
@@ -177,8 +177,7 @@ ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration cal
 ForceCalibration AddPdcFusion(const ForcePlateSetup& setup, ForceCalibration calibration,
                               const BioTacRecording& rigid_recording, double pad_modulus_MPa) {
   if (!(pad_modulus_MPa > 0)) {
-    throw std::invalid_argument("AddPdcFusion: pad_modulus_MPa = " + std::to_string(pad_modulus_MPa) +
-                                " must be > 0");
+    throw std::invalid_argument("AddPdcFusion: pad_modulus_MPa = " + std::to_string(pad_modulus_MPa) + " must be > 0");
   }
   ForcePlateProtocol pad;
   pad.pad_modulus_MPa = pad_modulus_MPa;

@@ -21,10 +21,10 @@ struct ForcePlateProtocol {
   double max_force_N = 12.0;
   int cycles = 3;
   double cycle_s = 4.0;
-  double slide_fraction = 0.6;               ///< tangential force reached, as a fraction of mu N
+  double slide_fraction = 0.6;  ///< tangential force reached, as a fraction of mu N
   Eigen::Vector2d slide_direction_P{1.0, 0.0};
-  double rest_s = 0.6;                       ///< out of contact at the start (the tare)
-  bool staircase = false;                    ///< hold the depth in steps instead of a smooth press
+  double rest_s = 0.6;     ///< out of contact at the start (the tare)
+  bool staircase = false;  ///< hold the depth in steps instead of a smooth press
   /// > 0: the plate is covered by a 25.4 mm pad of this Young's modulus (MPa), pressed in up to 25 mm; 0: the rigid
   /// aluminium plate. The soft pad's recording fits the estimator's PDC fusion (ForceCalibration::pdc_scale).
   double pad_modulus_MPa = 0.0;

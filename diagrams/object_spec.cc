@@ -23,9 +23,7 @@ ObjectSpec ParseObjectSpec(std::string_view text, std::string_view what) {
   auto number = [&](std::string_view part, const char* name) {
     try {
       return ParseDouble(part, name, ValueRange::Positive());
-    } catch (const ParseError& e) {
-      throw bad(fmt::format(": {}", e.what()));
-    }
+    } catch (const ParseError& e) { throw bad(fmt::format(": {}", e.what())); }
   };
   ObjectSpec o;
   const std::string_view shape = parts[0];
@@ -43,7 +41,10 @@ ObjectSpec ParseObjectSpec(std::string_view text, std::string_view what) {
   }
   if (shape == "slab" || shape == "sphere" || shape == "cylinder" || shape == "lump")
     throw bad(fmt::format(": {} has {} ':'-separated part{}, {} takes {}", shape, parts.size(),
-                          parts.size() == 1 ? "" : "s", shape, shape == "slab" ? 1 : shape == "lump" ? 3 : 2));
+                          parts.size() == 1 ? "" : "s", shape,
+                          shape == "slab"   ? 1
+                          : shape == "lump" ? 3
+                                            : 2));
   throw bad("");
 }
 

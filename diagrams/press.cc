@@ -18,9 +18,7 @@ namespace {
 
 using Phase = ExplorationPhase;
 
-double WallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double WallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 bool In(const TraceRow& row, Phase phase) { return PhaseOf(row.phase) == phase; }
 
@@ -73,10 +71,10 @@ nlohmann::json ToJson(const PressSummary& s) {
   j["compliance_index"] = s.compliance_index;
   j["final_phase"] = s.final_phase;
   j["stop_reason"] = s.stop_reason;
-  j["sim"] = {{"simulated_s", s.sim.simulated_s}, {"wall_s", s.sim.wall_s},
-              {"realtime_factor", s.sim.realtime_factor}, {"integrator", s.sim.integrator},
-              {"steps", s.sim.steps}, {"rhs_evals", s.sim.rhs_evals}, {"rejected_steps", s.sim.rejected_steps},
-              {"restarts", s.sim.restarts}};
+  j["sim"] = {
+      {"simulated_s", s.sim.simulated_s},       {"wall_s", s.sim.wall_s},    {"realtime_factor", s.sim.realtime_factor},
+      {"integrator", s.sim.integrator},         {"steps", s.sim.steps},      {"rhs_evals", s.sim.rhs_evals},
+      {"rejected_steps", s.sim.rejected_steps}, {"restarts", s.sim.restarts}};
   return j;
 }
 
@@ -153,8 +151,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
     }
   }
   const double rise = rows[press_end].F_des_P.z() - rows[contact].F_des_P.z();
-  p.align.paused_s =
-      has_fdes ? std::max(0.0, rows[press_end].t - rows[contact].t - rise / s.force_rate_N_per_s) : -1.0;
+  p.align.paused_s = has_fdes ? std::max(0.0, rows[press_end].t - rows[contact].t - rise / s.force_rate_N_per_s) : -1.0;
   const double d5 = d_on_f.At(5.0);
   p.indentation_encoder_at_5N_mm = d_on_f.n >= 5 && std::isfinite(d5) ? d5 : first_crossing;
   // Hold window: the last second of the hold phase.

@@ -45,7 +45,7 @@ struct PressSummary {
     double facet_tilt_error_encoders_deg = 0;  ///< the encoders' facet normal vs the same (adds the cable stretch)
     double duration_s = 0;
   } hold;
-  double indentation_encoder_mm = 0;     ///< facet travel along its normal since contact, from the encoders
+  double indentation_encoder_mm = 0;        ///< facet travel along its normal since contact, from the encoders
   double indentation_encoder_at_5N_mm = 0;  ///< the same at 5 N estimated: a line over 4-6 N of the press (press.cc)
   double object_indentation_true_mm = 0;
   double pdc_rise_counts = 0, e17_drop_counts = 0, e7_10_drop_counts = 0;

@@ -95,9 +95,10 @@ void CheckObject(const std::string& o, double thickness_mm, std::string_view wha
       return;
     case ObjectSpec::Shape::kLump:
       if (!(spec.depth_mm > spec.radius_mm && spec.depth_mm + spec.radius_mm < thickness_mm))
-        throw ParseError(fmt::format("{}: lump radius {} mm at depth {} mm must lie inside the {} mm slab (R < D and "
-                                     "D + R < thickness_mm)",
-                                     what, Num(spec.radius_mm), Num(spec.depth_mm), Num(thickness_mm)));
+        throw ParseError(
+            fmt::format("{}: lump radius {} mm at depth {} mm must lie inside the {} mm slab (R < D and "
+                        "D + R < thickness_mm)",
+                        what, Num(spec.radius_mm), Num(spec.depth_mm), Num(thickness_mm)));
       return;
   }
 }
@@ -202,8 +203,7 @@ struct Field {
       else
         CheckValue(s.*number, what, rule.range);
     } else if (pair) {
-      for (int k = 0; k < 2; ++k)
-        CheckValue((s.*pair)[k], fmt::format("{} (value {} of 2)", what, k + 1), rule.range);
+      for (int k = 0; k < 2; ++k) CheckValue((s.*pair)[k], fmt::format("{} (value {} of 2)", what, k + 1), rule.range);
     } else if (integer) {
       if (s.*integer < rule.lo || s.*integer > rule.hi)
         throw ParseError(fmt::format("{}: {} is out of range (allowed: {})", what, s.*integer, Allowed()));
@@ -298,8 +298,8 @@ void ReadField(const std::string& file, const Field& f, const YAML::Node& key, c
   const std::string what = fmt::format("{}: field '{}'", Where(file, v.IsNull() ? key : v), f.info.name);
   if (f.pair) {
     if (!v.IsSequence() || v.size() != 2)
-      throw ParseError(fmt::format("{}: expected a list of two numbers, e.g. [10, -5] (allowed: {})", what,
-                                   f.Allowed()));
+      throw ParseError(
+          fmt::format("{}: expected a list of two numbers, e.g. [10, -5] (allowed: {})", what, f.Allowed()));
     for (int k = 0; k < 2; ++k) {
       const YAML::Node& e = v[k];
       const std::string ewhat = fmt::format("{}: field '{}' (value {} of 2)", Where(file, e), f.info.name, k + 1);
@@ -371,8 +371,8 @@ nlohmann::json ScenarioToJson(const Scenario& s, const std::vector<std::string>&
 std::string ScenarioFieldTableMarkdown() {
   std::string out = "| group | field | type | default | unit | allowed | meaning |\n|---|---|---|---|---|---|---|\n";
   for (const ScenarioFieldInfo& f : ScenarioFields()) {
-    out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {} |\n", f.group, f.name, Cell(f.type),
-                       Cell(f.default_text), f.unit, Cell(f.allowed), Cell(f.doc));
+    out += fmt::format("| {} | `{}` | {} | {} | {} | {} | {} |\n", f.group, f.name, Cell(f.type), Cell(f.default_text),
+                       f.unit, Cell(f.allowed), Cell(f.doc));
   }
   return out;
 }
@@ -410,9 +410,10 @@ Scenario LoadScenario(const std::string& path) {
     // A second document is found by its '---' marker, not by YAML::LoadAll: yaml-cpp 0.7's LoadAll loops forever
     // on some malformed input (found by tests/fuzz/scenario_fuzzer), while Load returns or throws.
     if (const int line = SecondDocumentLine(text); line > 0)
-      throw std::invalid_argument(fmt::format("{}:{}: a second YAML document (after '---'): a scenario file holds one "
-                                              "map of fields",
-                                              path, line));
+      throw std::invalid_argument(
+          fmt::format("{}:{}: a second YAML document (after '---'): a scenario file holds one "
+                      "map of fields",
+                      path, line));
     YAML::Node root;
     try {
       root = YAML::Load(text);
@@ -422,19 +423,20 @@ Scenario LoadScenario(const std::string& path) {
     if (!root.IsDefined()) return s;
     if (root.IsNull()) return s;
     if (!root.IsMap())
-      throw std::invalid_argument(fmt::format("{}: a scenario is a map of fields (key: value), see "
-                                              "diagrams/scenarios/paper.yaml",
-                                              Where(path, root)));
+      throw std::invalid_argument(
+          fmt::format("{}: a scenario is a map of fields (key: value), see "
+                      "diagrams/scenarios/paper.yaml",
+                      Where(path, root)));
     std::map<std::string, int> seen;  // field -> line of its first appearance
     for (const auto& kv : root) {
       if (!kv.first.IsScalar())
-        throw std::invalid_argument(fmt::format("{}: a field's name must be a plain word (fields: {})",
-                                                Where(path, kv.first), FieldNames()));
+        throw std::invalid_argument(
+            fmt::format("{}: a field's name must be a plain word (fields: {})", Where(path, kv.first), FieldNames()));
       const std::string key = kv.first.Scalar();
       const Field* f = FindField(key);
       if (!f)
-        throw std::invalid_argument(fmt::format("{}: unknown field '{}' (known fields: {})", Where(path, kv.first),
-                                                key, FieldNames()));
+        throw std::invalid_argument(
+            fmt::format("{}: unknown field '{}' (known fields: {})", Where(path, kv.first), key, FieldNames()));
       const int line = kv.first.Mark().line + 1;
       const auto [it, first] = seen.emplace(key, line);
       if (!first)
@@ -448,9 +450,7 @@ Scenario LoadScenario(const std::string& path) {
   }
   try {
     ValidateScenario(s);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
-  }
+  } catch (const std::invalid_argument& e) { throw std::invalid_argument(fmt::format("{}: {}", path, e.what())); }
   return s;
 }
 
@@ -458,9 +458,10 @@ void ValidateScenario(const Scenario& s) {
   for (const Field& f : Fields()) f.Check(s, fmt::format("field '{}'", f.info.name));
   // Checks between fields.
   if (!(s.dynamics_patches == 0 || (s.dynamics_patches >= 50 && s.dynamics_patches <= s.patches)))
-    throw std::invalid_argument(fmt::format("field 'dynamics_patches': {} must be 0 (the sensor's mesh) or in [50, "
-                                            "patches = {}]",
-                                            s.dynamics_patches, s.patches));
+    throw std::invalid_argument(
+        fmt::format("field 'dynamics_patches': {} must be 0 (the sensor's mesh) or in [50, "
+                    "patches = {}]",
+                    s.dynamics_patches, s.patches));
 }
 
 }  // namespace palpate

@@ -88,10 +88,9 @@ const SummaryColumn kSummaryColumns[] = {
     {"sim_rejected_steps", "/sim/rejected_steps"},
     {"sim_restarts", "/sim/restarts"},
 };
-const char* const kInputColumns[] = {"run_index", "run_id",         "status",       "material", "modulus_MPa",
-                                     "object",    "tilt_a_deg",     "tilt_b_deg",   "offset_x_mm",
-                                     "offset_y_mm", "repeat",       "seed",         "target_force_N",
-                                     "integrator", "rtol"};
+const char* const kInputColumns[] = {"run_index", "run_id",     "status",         "material",    "modulus_MPa",
+                                     "object",    "tilt_a_deg", "tilt_b_deg",     "offset_x_mm", "offset_y_mm",
+                                     "repeat",    "seed",       "target_force_N", "integrator",  "rtol"};
 
 std::string JsonText(const nlohmann::json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
@@ -118,18 +117,35 @@ std::string FileHash(const fs::path& path) { return Hex(Fnv1a64(FileText(path)))
 
 // Every field of a resolved scenario except where it came from: two presses with equal JSON are the same press.
 nlohmann::json ScenarioJson(const Scenario& s) {
-  return {{"material", s.material}, {"modulus_MPa", s.modulus_MPa}, {"object", s.object},
-          {"thickness_mm", s.thickness_mm}, {"tilt_deg", {s.tilt_deg[0], s.tilt_deg[1]}},
-          {"offset_mm", {s.offset_mm[0], s.offset_mm[1]}}, {"surface_gap_mm", s.surface_gap_mm},
-          {"target_force_N", s.target_force_N}, {"force_rate_N_per_s", s.force_rate_N_per_s}, {"hold_s", s.hold_s},
-          {"duration_s", s.duration_s}, {"seed", s.seed}, {"patches", s.patches},
-          {"estimator_frame", s.estimator_frame}, {"estimator_pdc_fusion", s.estimator_pdc_fusion},
-          {"dynamics_patches", s.dynamics_patches}, {"integrator", s.integrator}, {"rtol", s.rtol},
-          {"atol", s.atol}, {"max_step", s.max_step}, {"trace_rate_hz", s.trace_rate_hz},
-          {"pac_knot_rate_hz", s.pac_knot_rate_hz}, {"control_rate_hz", s.control_rate_hz},
-          {"servo_step_deg", s.servo_step_deg}, {"servo_deadband_counts", s.servo_deadband_counts},
-          {"align_imbalance", s.align_imbalance}, {"align_max_wait_s", s.align_max_wait_s},
-          {"force_ki", s.force_ki}, {"force_window_s", s.force_window_s}};
+  return {{"material", s.material},
+          {"modulus_MPa", s.modulus_MPa},
+          {"object", s.object},
+          {"thickness_mm", s.thickness_mm},
+          {"tilt_deg", {s.tilt_deg[0], s.tilt_deg[1]}},
+          {"offset_mm", {s.offset_mm[0], s.offset_mm[1]}},
+          {"surface_gap_mm", s.surface_gap_mm},
+          {"target_force_N", s.target_force_N},
+          {"force_rate_N_per_s", s.force_rate_N_per_s},
+          {"hold_s", s.hold_s},
+          {"duration_s", s.duration_s},
+          {"seed", s.seed},
+          {"patches", s.patches},
+          {"estimator_frame", s.estimator_frame},
+          {"estimator_pdc_fusion", s.estimator_pdc_fusion},
+          {"dynamics_patches", s.dynamics_patches},
+          {"integrator", s.integrator},
+          {"rtol", s.rtol},
+          {"atol", s.atol},
+          {"max_step", s.max_step},
+          {"trace_rate_hz", s.trace_rate_hz},
+          {"pac_knot_rate_hz", s.pac_knot_rate_hz},
+          {"control_rate_hz", s.control_rate_hz},
+          {"servo_step_deg", s.servo_step_deg},
+          {"servo_deadband_counts", s.servo_deadband_counts},
+          {"align_imbalance", s.align_imbalance},
+          {"align_max_wait_s", s.align_max_wait_s},
+          {"force_ki", s.force_ki},
+          {"force_window_s", s.force_window_s}};
 }
 
 // The hash of a row's cells before its row_hash (so an edited cell is seen).
@@ -149,9 +165,21 @@ void FinishRow(std::vector<std::string>& row, const SweepRun& run, const std::st
 std::vector<std::string> InputFields(const SweepRun& run, const std::string& status) {
   const Scenario& s = run.scenario;
   const double modulus = s.modulus_MPa > 0 ? s.modulus_MPa : ScenarioMaterial(s).youngs_modulus * 1e-6;
-  return {fmt::format("{}", run.index), run.id, status, run.material, Num(modulus), s.object, Num(s.tilt_deg[0]),
-          Num(s.tilt_deg[1]), Num(s.offset_mm[0]), Num(s.offset_mm[1]), fmt::format("{}", run.repeat),
-          fmt::format("{}", run.seed), Num(s.target_force_N), s.integrator, Num(s.rtol)};
+  return {fmt::format("{}", run.index),
+          run.id,
+          status,
+          run.material,
+          Num(modulus),
+          s.object,
+          Num(s.tilt_deg[0]),
+          Num(s.tilt_deg[1]),
+          Num(s.offset_mm[0]),
+          Num(s.offset_mm[1]),
+          fmt::format("{}", run.repeat),
+          fmt::format("{}", run.seed),
+          Num(s.target_force_N),
+          s.integrator,
+          Num(s.rtol)};
 }
 
 std::string FormatDuration(double s) {
@@ -170,8 +198,8 @@ fs::path RunDir(const fs::path& dir, const SweepRun& run) {
   const fs::path runs = fs::weakly_canonical(dir / "runs");
   const fs::path d = fs::weakly_canonical(runs / run.id);
   if (d.parent_path() != runs)
-    throw std::invalid_argument(fmt::format("the folder of run '{}' ({}) does not lie under {}", run.id, d.string(),
-                                            runs.string()));
+    throw std::invalid_argument(
+        fmt::format("the folder of run '{}' ({}) does not lie under {}", run.id, d.string(), runs.string()));
   return d;
 }
 
@@ -190,8 +218,8 @@ bool ReadRunRecord(const fs::path& run_dir, RunRecord* r) {
     r->trace_hash = j.at("trace_hash").get<std::string>();
     r->summary_hash = j.at("summary_hash").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(fmt::format("{}: fields spec_hash, trace_hash, summary_hash expected ({})",
-                                         path.string(), e.what()));
+    throw std::runtime_error(
+        fmt::format("{}: fields spec_hash, trace_hash, summary_hash expected ({})", path.string(), e.what()));
   }
   return true;
 }
@@ -219,9 +247,7 @@ std::array<double, 2> ParseSweepPair(const std::string& text, const std::string&
   for (int i = 0; i < 2; ++i) {
     try {
       out[i] = ParseDouble(parts[i], option);  // the whole part, finite ("0x10" and "1e400" refused)
-    } catch (const ParseError&) {
-      throw bad();
-    }
+    } catch (const ParseError&) { throw bad(); }
   }
   return out;
 }
@@ -239,9 +265,7 @@ SweepShard ParseSweepShard(const std::string& text) {
   try {
     s.k = static_cast<int>(ParseInteger(text.substr(0, slash), "--shard", 1, 1000000));
     s.K = static_cast<int>(ParseInteger(text.substr(slash + 1), "--shard", 1, 1000000));
-  } catch (const ParseError&) {
-    throw bad("is out of range");
-  }
+  } catch (const ParseError&) { throw bad("is out of range"); }
   if (s.K < 1 || s.k < 1 || s.k > s.K) throw bad("is out of range");
   return s;
 }
@@ -279,8 +303,8 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
     try {
       MaterialByName(m);
     } catch (const std::exception&) {
-      throw std::invalid_argument(fmt::format("--materials: unknown material '{}' (allowed: {})", m,
-                                              Join(KnownMaterialNames())));
+      throw std::invalid_argument(
+          fmt::format("--materials: unknown material '{}' (allowed: {})", m, Join(KnownMaterialNames())));
     }
     Check(s, "--materials", m);
     materials.push_back({m, m, 0.0});
@@ -320,9 +344,8 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
     s.tilt_deg[0] = t[0], s.tilt_deg[1] = t[1];
     Check(s, "--tilts", Num(t[0]) + ":" + Num(t[1]));
   }
-  auto offsets = spec.offsets_mm.empty()
-                     ? std::vector<std::array<double, 2>>{{base.offset_mm[0], base.offset_mm[1]}}
-                     : spec.offsets_mm;
+  auto offsets = spec.offsets_mm.empty() ? std::vector<std::array<double, 2>>{{base.offset_mm[0], base.offset_mm[1]}}
+                                         : spec.offsets_mm;
   for (const auto& x : offsets) {
     Scenario s = base;
     s.offset_mm[0] = x[0], s.offset_mm[1] = x[1];
@@ -357,13 +380,15 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
             run.id = fmt::format("{}.{}.t{}_{}.o{}_{}.r{}", m.modulus > 0 ? "E" + Num(m.modulus) + "MPa" : m.name,
                                  ObjectIdPart(o), Num(t[0]), Num(t[1]), Num(x[0]), Num(x[1]), r);
             if (!IsSafePathComponent(run.id))
-              throw std::invalid_argument(fmt::format("run id '{}' (from its material, object, tilt and offset) is "
-                                                      "not a safe folder name",
-                                                      run.id));
+              throw std::invalid_argument(
+                  fmt::format("run id '{}' (from its material, object, tilt and offset) is "
+                              "not a safe folder name",
+                              run.id));
             if (!ids.insert(run.id).second)
-              throw std::invalid_argument(fmt::format("the sweep has run '{}' twice: is a value listed twice in "
-                                                      "--materials/--moduli/--objects/--tilts/--offsets?",
-                                                      run.id));
+              throw std::invalid_argument(
+                  fmt::format("the sweep has run '{}' twice: is a value listed twice in "
+                              "--materials/--moduli/--objects/--tilts/--offsets?",
+                              run.id));
             runs.push_back(std::move(run));
           }
   // Each run's spec hash: the sweep's settings and the run's resolved scenario. A run folder or results row with
@@ -371,8 +396,12 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
   const nlohmann::json sweep = SpecJsonOfRuns(runs, spec.repeats);
   for (SweepRun& run : runs) {
     const nlohmann::json j = {{"sweep", sweep},
-                              {"run", {{"index", run.index}, {"id", run.id}, {"material", run.material},
-                                       {"repeat", run.repeat}, {"canonical", run.canonical}}},
+                              {"run",
+                               {{"index", run.index},
+                                {"id", run.id},
+                                {"material", run.material},
+                                {"repeat", run.repeat},
+                                {"canonical", run.canonical}}},
                               {"scenario", ScenarioJson(run.scenario)}};
     run.spec_hash = Hex(Fnv1a64(j.dump()));
   }
@@ -381,8 +410,8 @@ std::vector<SweepRun> ExpandSweep(const SweepSpec& spec) {
 
 std::vector<SweepRun> ShardRuns(const std::vector<SweepRun>& runs, SweepShard shard) {
   if (shard.K < 1 || shard.k < 1 || shard.k > shard.K)
-    throw std::invalid_argument(fmt::format("--shard: {}/{} is out of range (expected k/K with 1 <= k <= K)",
-                                            shard.k, shard.K));
+    throw std::invalid_argument(
+        fmt::format("--shard: {}/{} is out of range (expected k/K with 1 <= k <= K)", shard.k, shard.K));
   std::vector<SweepRun> out;
   for (const auto& r : runs)
     if (r.index % shard.K == shard.k - 1) out.push_back(r);
@@ -408,10 +437,12 @@ nlohmann::json SpecJsonOfRuns(const std::vector<SweepRun>& runs, int repeats) {
   nlohmann::json j;
   j["materials"] = unique([](const SweepRun& r) { return r.material; });
   j["objects"] = unique([](const SweepRun& r) { return r.scenario.object; });
-  j["tilts_deg"] =
-      unique([](const SweepRun& r) { return std::vector<double>{r.scenario.tilt_deg[0], r.scenario.tilt_deg[1]}; });
-  j["offsets_mm"] =
-      unique([](const SweepRun& r) { return std::vector<double>{r.scenario.offset_mm[0], r.scenario.offset_mm[1]}; });
+  j["tilts_deg"] = unique([](const SweepRun& r) {
+    return std::vector<double>{r.scenario.tilt_deg[0], r.scenario.tilt_deg[1]};
+  });
+  j["offsets_mm"] = unique([](const SweepRun& r) {
+    return std::vector<double>{r.scenario.offset_mm[0], r.scenario.offset_mm[1]};
+  });
   j["repeats"] = repeats;
   j["runs"] = runs.size();
   // Every scenario field but the axes' (the runs' own inputs and seeds).
@@ -481,9 +512,10 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
       if (diffs.size() == 4) break;
     }
     if (!diffs.empty())
-      throw std::invalid_argument(fmt::format("{}/sweep.json holds another sweep ({}): resume with the same options "
-                                              "or use a new --out",
-                                              out_dir, Join(diffs, "; ")));
+      throw std::invalid_argument(
+          fmt::format("{}/sweep.json holds another sweep ({}): resume with the same options "
+                      "or use a new --out",
+                      out_dir, Join(diffs, "; ")));
   }
 
   // The run folders already there. One that records another spec (sweep.json deleted or replaced, then the sweep
@@ -503,8 +535,8 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
         continue;
       }
       if (rec.spec_hash != run.spec_hash) {
-        foreign.push_back(fmt::format("{}/run.json (spec_hash {}, this run's {})", run_dir.string(), rec.spec_hash,
-                                      run.spec_hash));
+        foreign.push_back(
+            fmt::format("{}/run.json (spec_hash {}, this run's {})", run_dir.string(), rec.spec_hash, run.spec_hash));
         continue;
       }
       try {
@@ -517,10 +549,10 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
       done.emplace(run.id, rec);
     }
     if (!foreign.empty())
-      throw std::invalid_argument(fmt::format("{} holds {} press{} of another spec (other options or scenario), e.g. "
-                                              "{}: resume with the options it was run with or use a new --out",
-                                              out_dir, foreign.size(), foreign.size() == 1 ? "" : "es",
-                                              foreign.front()));
+      throw std::invalid_argument(
+          fmt::format("{} holds {} press{} of another spec (other options or scenario), e.g. "
+                      "{}: resume with the options it was run with or use a new --out",
+                      out_dir, foreign.size(), foreign.size() == 1 ? "" : "es", foreign.front()));
   }
   if (!fs::exists(dir / "sweep.json")) WriteFileAtomically(dir / "sweep.json", meta.dump(2) + "\n");
 
@@ -532,9 +564,10 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
   if (fs::exists(dir / "results.csv")) {
     const SweepTable old = ReadSweepTable((dir / "results.csv").string());
     if (old.header != SweepColumns())
-      throw std::invalid_argument(fmt::format("{}/results.csv has other columns than this version of palpate "
-                                              "writes; move it away to resume",
-                                              out_dir));
+      throw std::invalid_argument(
+          fmt::format("{}/results.csv has other columns than this version of palpate "
+                      "writes; move it away to resume",
+                      out_dir));
     const int id_col = old.Column("run_id"), status_col = old.Column("status");
     for (const auto& r : old.rows)
       if (r[status_col] == "ok" && done.count(r[id_col])) kept.emplace(r[id_col], r);
@@ -592,9 +625,9 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
   const std::string shard_text =
       options.shard.K > 1 ? fmt::format(" [shard {}/{}]", options.shard.k, options.shard.K) : "";
   if (options.progress)
-    std::fprintf(stderr, "sweep%s: %d runs, %d already done, %d to run on %d thread%s into %s\n",
-                 shard_text.c_str(), report.total, report.skipped, static_cast<int>(todo.size()), jobs,
-                 jobs == 1 ? "" : "s", out_dir.c_str());
+    std::fprintf(stderr, "sweep%s: %d runs, %d already done, %d to run on %d thread%s into %s\n", shard_text.c_str(),
+                 report.total, report.skipped, static_cast<int>(todo.size()), jobs, jobs == 1 ? "" : "s",
+                 out_dir.c_str());
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(todo.size()); i = next++) {
       const SweepRun& run = *todo[i];
@@ -608,7 +641,9 @@ SweepReport RunSweep(const SweepSpec& spec, const std::string& out_dir, const Sw
         press(run.scenario, run_dir.string());
         row = SweepResultRow(run, run_dir.string());
         // Last: the record that the folder holds this spec's finished press, with the hashes of what it wrote.
-        const nlohmann::json rec = {{"run_id", run.id}, {"run_index", run.index}, {"spec_hash", run.spec_hash},
+        const nlohmann::json rec = {{"run_id", run.id},
+                                    {"run_index", run.index},
+                                    {"spec_hash", run.spec_hash},
                                     {"trace_hash", row[n_columns - 2]},
                                     {"summary_hash", FileHash(run_dir / "summary.json")}};
         WriteFileAtomically(run_dir / "run.json", rec.dump(2) + "\n");

@@ -33,27 +33,27 @@ namespace palpate {
 
 /// What to sweep. Empty axes take the base scenario's value (one entry).
 struct SweepSpec {
-  std::vector<std::string> materials;              ///< named materials (plant/materials.h)
-  std::vector<double> moduli_MPa;                  ///< rubbers given by modulus alone, after the named ones
-  std::vector<std::array<double, 2>> tilts_deg;    ///< A:B pairs (palpate press --tilt-deg)
-  std::vector<std::array<double, 2>> offsets_mm;   ///< X:Y pairs (palpate press --offset-mm)
-  std::vector<std::string> objects;                ///< slab | sphere:R | cylinder:R (mm)
-  int repeats = 1;                                 ///< runs per combination, each with its own seed
-  double target_force_N = 0;                       ///< > 0: overrides base.target_force_N
-  std::string integrator;                          ///< non-empty: overrides base.integrator
-  double rtol = 0;                                 ///< > 0: overrides base.rtol
-  Scenario base;                                   ///< everything else of each press
+  std::vector<std::string> materials;             ///< named materials (plant/materials.h)
+  std::vector<double> moduli_MPa;                 ///< rubbers given by modulus alone, after the named ones
+  std::vector<std::array<double, 2>> tilts_deg;   ///< A:B pairs (palpate press --tilt-deg)
+  std::vector<std::array<double, 2>> offsets_mm;  ///< X:Y pairs (palpate press --offset-mm)
+  std::vector<std::string> objects;               ///< slab | sphere:R | cylinder:R (mm)
+  int repeats = 1;                                ///< runs per combination, each with its own seed
+  double target_force_N = 0;                      ///< > 0: overrides base.target_force_N
+  std::string integrator;                         ///< non-empty: overrides base.integrator
+  double rtol = 0;                                ///< > 0: overrides base.rtol
+  Scenario base;                                  ///< everything else of each press
 };
 
 /// One press of a sweep.
 struct SweepRun {
-  int index = 0;            ///< position in the full (unsharded) run list
-  std::string id;           ///< stable, filesystem-safe, from the inputs, e.g. "neoprene_50a.sphere20.t10_-5.o0_0.r0"
-  std::string canonical;    ///< the input string the seed is hashed from
-  std::string material;     ///< the material's name, or "E=<MPa>MPa"
+  int index = 0;          ///< position in the full (unsharded) run list
+  std::string id;         ///< stable, filesystem-safe, from the inputs, e.g. "neoprene_50a.sphere20.t10_-5.o0_0.r0"
+  std::string canonical;  ///< the input string the seed is hashed from
+  std::string material;   ///< the material's name, or "E=<MPa>MPa"
   int repeat = 0;
   std::uint64_t seed = 0;
-  Scenario scenario;        ///< base with this run's inputs and seed
+  Scenario scenario;  ///< base with this run's inputs and seed
   /// Hex FNV-1a of the sweep's settings (SweepSpecToJson) and this run's resolved scenario and inputs: results rows
   /// and run folders carry it, so a resume never takes another spec's press for this run.
   std::string spec_hash;
@@ -86,17 +86,17 @@ nlohmann::json SweepSpecToJson(const SweepSpec& spec);
 using SweepPressFunction = std::function<void(const Scenario& s, const std::string& run_dir)>;
 
 struct SweepOptions {
-  int jobs = 0;             ///< worker threads; 0: one per core
+  int jobs = 0;  ///< worker threads; 0: one per core
   SweepShard shard;
-  bool progress = true;     ///< a progress line on stderr as each press finishes
-  SweepPressFunction press; ///< empty: RunPress (writes run_dir/trace.csv and summary.json)
+  bool progress = true;      ///< a progress line on stderr as each press finishes
+  SweepPressFunction press;  ///< empty: RunPress (writes run_dir/trace.csv and summary.json)
 };
 
 struct SweepReport {
-  int total = 0;      ///< runs in this shard
-  int ran = 0;        ///< presses run now (including failed ones)
-  int skipped = 0;    ///< already done (summary.json present)
-  int rebuilt = 0;    ///< of those, rows rebuilt from the run directory because results.csv lacked them
+  int total = 0;    ///< runs in this shard
+  int ran = 0;      ///< presses run now (including failed ones)
+  int skipped = 0;  ///< already done (summary.json present)
+  int rebuilt = 0;  ///< of those, rows rebuilt from the run directory because results.csv lacked them
   int failed = 0;
   double wall_s = 0;
 };
@@ -119,11 +119,9 @@ std::string SweepRowHash(const std::vector<std::string>& row);
 /// computed from the trace as written, so a rebuilt row equals the one written when the press finished).
 std::vector<std::string> SweepResultRow(const SweepRun& run, const std::string& run_dir);
 
-
 /// Merges shard directories of one sweep into out_dir/results.csv (and failures.csv, sweep.json), rows ordered by
 /// run index. Throws std::invalid_argument if the shards come from different sweeps, overlap (a run in two of
 /// them), or, when all K shards of a K-way split are given, if a run is missing. Returns the number of rows.
 int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
-
 
 }  // namespace palpate

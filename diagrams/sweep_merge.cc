@@ -22,8 +22,8 @@ T MetaField(const nlohmann::json& meta, const std::string& pointer, const fs::pa
     return meta.at(nlohmann::json::json_pointer(pointer)).get<T>();
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("sweep-merge: {}: field '{}' is missing or not {} ({})", file.string(),
-                                            pointer.substr(1), std::is_same_v<T, std::string> ? "a string" : "a number",
-                                            e.what()));
+                                         pointer.substr(1), std::is_same_v<T, std::string> ? "a string" : "a number",
+                                         e.what()));
   }
 }
 
@@ -41,9 +41,10 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
   for (const auto& d : shard_dirs) {
     const fs::path p(d);
     if (!fs::exists(p / "sweep.json") || !fs::exists(p / "results.csv"))
-      throw std::invalid_argument(fmt::format("sweep-merge: {} is not a sweep directory (no sweep.json and "
-                                              "results.csv)",
-                                              d));
+      throw std::invalid_argument(
+          fmt::format("sweep-merge: {} is not a sweep directory (no sweep.json and "
+                      "results.csv)",
+                      d));
     if (fs::exists(out_dir) && fs::equivalent(p, out_dir))
       throw std::invalid_argument(fmt::format("sweep-merge: --out {} is one of the shard directories", out_dir));
     const fs::path meta_file = p / "sweep.json";
@@ -56,15 +57,16 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     }
     const int runs = MetaField<int>(meta, "/spec/runs", meta_file);
     if (runs < 1)
-      throw std::runtime_error(fmt::format("sweep-merge: {}: field 'spec/runs': {} must be >= 1", meta_file.string(),
-                                              runs));
+      throw std::runtime_error(
+          fmt::format("sweep-merge: {}: field 'spec/runs': {} must be >= 1", meta_file.string(), runs));
     if (spec.is_null()) {
       spec = meta.at("spec");
       K = shard.K;
     } else if (meta.at("spec") != spec || shard.K != K) {
-      throw std::invalid_argument(fmt::format("sweep-merge: {} is from another sweep than {} (different options "
-                                              "or shard count)",
-                                              d, shard_dirs.front()));
+      throw std::invalid_argument(
+          fmt::format("sweep-merge: {} is from another sweep than {} (different options "
+                      "or shard count)",
+                      d, shard_dirs.front()));
     }
     if (!shards_seen.insert(shard.k).second)
       throw std::invalid_argument(fmt::format("sweep-merge: shard {}/{} is given twice ({})", shard.k, K, d));
@@ -82,20 +84,21 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
         throw std::runtime_error(e.what());  // a bad file, not a bad option
       }
       if (index % K != shard.k - 1)
-        throw std::runtime_error(fmt::format("{}: run {} is not in shard {}/{} (its runs have index % {} == {})",
-                                                where, index, shard.k, K, K, shard.k - 1));
+        throw std::runtime_error(fmt::format("{}: run {} is not in shard {}/{} (its runs have index % {} == {})", where,
+                                             index, shard.k, K, K, shard.k - 1));
       return index;
     };
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
       const auto& r = t.rows[i];
       const int index = run_index(r[0], results, t.lines[i]);
       if (r.back() != SweepRowHash(r))
-        throw std::runtime_error(fmt::format("sweep-merge: {}:{}: field 'row_hash': the row of run {} was changed "
-                                                "after it was written (resume the shard's sweep to rebuild it)",
-                                                results, t.lines[i], index));
+        throw std::runtime_error(
+            fmt::format("sweep-merge: {}:{}: field 'row_hash': the row of run {} was changed "
+                        "after it was written (resume the shard's sweep to rebuild it)",
+                        results, t.lines[i], index));
       if (!rows.emplace(index, r).second)
-        throw std::invalid_argument(fmt::format("sweep-merge: run {} ({}) is in both {} and {}", index, r[1],
-                                                from[index], d));
+        throw std::invalid_argument(
+            fmt::format("sweep-merge: run {} ({}) is in both {} and {}", index, r[1], from[index], d));
       from[index] = d;
     }
     if (fs::exists(p / "failures.csv")) {
@@ -110,9 +113,10 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     std::vector<int> missing;
     for (int i = 0; i < total && missing.size() < 5; ++i)
       if (!rows.count(i)) missing.push_back(i);
-    throw std::invalid_argument(fmt::format("sweep-merge: all {} shards given but {} of {} runs have rows (missing "
-                                            "e.g. run {}): resume the unfinished shard(s) first",
-                                            K, rows.size(), total, fmt::join(missing, ", ")));
+    throw std::invalid_argument(
+        fmt::format("sweep-merge: all {} shards given but {} of {} runs have rows (missing "
+                    "e.g. run {}): resume the unfinished shard(s) first",
+                    K, rows.size(), total, fmt::join(missing, ", ")));
   }
   fs::create_directories(out_dir);
   std::string text = CsvLine(SweepColumns());

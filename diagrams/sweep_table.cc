@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <iterator>
-#include <string_view>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -39,9 +39,12 @@ std::vector<std::string> ParseCsvLine(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        out.back() += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        out.back() += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -116,8 +119,8 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
   for (std::size_t i = 0; i < header.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (header[i] == header[j])
-        throw std::runtime_error(fmt::format("{}:1: column '{}' appears twice (columns {} and {})", path, header[i],
-                                             j + 1, i + 1));
+        throw std::runtime_error(
+            fmt::format("{}:1: column '{}' appears twice (columns {} and {})", path, header[i], j + 1, i + 1));
   // Every column is found by its own name (never as an offset from another), so a trace with its columns in
   // another order is read correctly and one that lacks a column is refused.
   auto col = [&](const std::string& name) {
@@ -132,11 +135,10 @@ std::vector<TraceRow> ReadTraceCsv(const std::string& path) {
   const auto fref = col3("Fx_ref", "Fy_ref", "Fz_ref"), fest_p = col3("F_est_Px", "F_est_Py", "F_est_Pz"),
              fest_b = col3("F_est_Bx", "F_est_By", "F_est_Bz"), facet = col3("facet_x", "facet_y", "facet_z"),
              normal = col3("facet_nx", "facet_ny", "facet_nz");
-  const int phase = col("phase"), reason = col("stop_reason"), fn = col("F_normal_true"),
-            fl = col("F_lateral_true"), beta = col("pitch_beta_deg"), gamma = col("roll_gamma_deg"),
-            tilt = col("tilt_error_deg"), tilt_enc = col("tilt_error_encoders_deg"),
-            indent = col("indentation_encoder_mm"), imax = col("object_indentation_max_mm"),
-            imean = col("object_indentation_mean_mm");
+  const int phase = col("phase"), reason = col("stop_reason"), fn = col("F_normal_true"), fl = col("F_lateral_true"),
+            beta = col("pitch_beta_deg"), gamma = col("roll_gamma_deg"), tilt = col("tilt_error_deg"),
+            tilt_enc = col("tilt_error_encoders_deg"), indent = col("indentation_encoder_mm"),
+            imax = col("object_indentation_max_mm"), imean = col("object_indentation_mean_mm");
   std::array<int, 7> q{};
   for (int i = 0; i < 7; ++i) q[i] = col(fmt::format("q{}", i + 1));
   // Optional: traces written before the column existed have no F_des.

@@ -17,7 +17,7 @@ namespace palpate {
 struct SweepTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  std::vector<int> lines;  ///< the file's line number (1-based) of each row, for messages
+  std::vector<int> lines;                     ///< the file's line number (1-based) of each row, for messages
   int Column(const std::string& name) const;  ///< -1 if absent
 };
 SweepTable ReadSweepTable(const std::string& csv_path);

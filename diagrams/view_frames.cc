@@ -18,8 +18,8 @@ double Round(double v, double scale) { return std::round(v * scale) / scale; }
 nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
   const Eigen::Vector3d p = X.translation();
-  return {Round(p.x(), 1e7), Round(p.y(), 1e7), Round(p.z(), 1e7),
-          Round(q.w(), 1e6), Round(q.x(), 1e6), Round(q.y(), 1e6), Round(q.z(), 1e6)};
+  return {Round(p.x(), 1e7), Round(p.y(), 1e7), Round(p.z(), 1e7), Round(q.w(), 1e6),
+          Round(q.x(), 1e6), Round(q.y(), 1e6), Round(q.z(), 1e6)};
 }
 
 nlohmann::json ObjectJson(const CompliantObject& o) {
@@ -127,8 +127,8 @@ nlohmann::json MakeViewFrames(const ExplorationDiagram& e, const std::vector<Tra
       const double pressure = skin.contact_pressure[p];
       if (pressure <= 0) continue;
       // The object's indentation under the patch: its pressure over the foundation's local stiffness.
-      const Eigen::Vector3d q_W = r.X_WB * (mesh.position.col(p) + (mesh.fluid_gap + mesh.skin_thickness) *
-                                                                      mesh.normal.col(p));
+      const Eigen::Vector3d q_W =
+          r.X_WB * (mesh.position.col(p) + (mesh.fluid_gap + mesh.skin_thickness) * mesh.normal.col(p));
       const ObjectContactPoint cp = object.CalcContactPoint(object.X_WO().inverse() * q_W);
       const double w = cp.stiffness > 0 ? pressure / cp.stiffness : 0.0;
       patches.push_back({p, Round(pressure * 1e-3, 100), Round(w * 1e6, 10)});

@@ -51,13 +51,12 @@ class FrameChannels final : public LeafSystem {
  public:
   FrameChannels() {
     frame_ = DeclareAbstractInputPort<BioTacFrame>("frame");
-    channels_ = DeclareVectorOutputPort(
-        "pdc_e17", 2,
-        [this](const LeafContext& c, VectorRef y) {
-          const BioTacFrame& f = EvalInput(c, frame_);
-          y << f.pdc, f.E(17);
-        },
-        Dependencies::AllInputs(), {"PDC", "E17"});
+    channels_ = DeclareVectorOutputPort("pdc_e17", 2,
+                                        [this](const LeafContext& c, VectorRef y) {
+                                          const BioTacFrame& f = EvalInput(c, frame_);
+                                          y << f.pdc, f.E(17);
+                                        },
+                                        Dependencies::AllInputs(), {"PDC", "E17"});
   }
   const AbstractInputPort<BioTacFrame>& frame_port() const { return frame_; }
   const VectorOutputPort& channels_port() const { return channels_; }
@@ -106,13 +105,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto first = data.row(1), last = data.row(data.num_rows() - 1);
-  fmt::print("simulated {:.2f} s in {:.2f} s wall ({} steps): PDC {:.0f} -> {:.0f}, E17 {:.0f} -> {:.0f} counts; "
-             "every 10 ms in {}\n",
-             sim.time(), sim.stats().wall_s, sim.stats().steps, first[0], last[0], first[1], last[1], csv);
+  fmt::print(
+      "simulated {:.2f} s in {:.2f} s wall ({} steps): PDC {:.0f} -> {:.0f}, E17 {:.0f} -> {:.0f} counts; "
+      "every 10 ms in {}\n",
+      sim.time(), sim.stats().wall_s, sim.stats().steps, first[0], last[0], first[1], last[1], csv);
   // The arm sags into the slab: the skin is pressed, so the fluid pressure rises.
   if (!std::isfinite(last[0]) || !(last[0] > first[0])) {
-    fmt::print(stderr, "custom_diagram: PDC did not rise ({} -> {}): the fingertip did not reach the slab\n",
-               first[0], last[0]);
+    fmt::print(stderr, "custom_diagram: PDC did not rise ({} -> {}): the fingertip did not reach the slab\n", first[0],
+               last[0]);
     return 1;
   }
   return 0;

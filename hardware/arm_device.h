@@ -11,9 +11,9 @@ namespace palpate {
 
 /// One reading of the arm. The executor sizes q and qdot to num_joints() once; ReadArm fills them in place.
 struct ArmReading {
-  double t = 0.0;         ///< device timestamp (s, the device's own clock)
-  Eigen::VectorXd q;      ///< drive-side (motor encoder) joint angles, rad
-  Eigen::VectorXd qdot;   ///< drive-side joint rates, rad/s
+  double t = 0.0;        ///< device timestamp (s, the device's own clock)
+  Eigen::VectorXd q;     ///< drive-side (motor encoder) joint angles, rad
+  Eigen::VectorXd qdot;  ///< drive-side joint rates, rad/s
 };
 
 class ArmDevice : public virtual Device {

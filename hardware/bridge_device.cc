@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -37,7 +37,6 @@ long ReceivePacket(int fd, std::uint8_t* buf, std::size_t cap, double timeout_s)
   if (n < 0) return -2;
   return static_cast<long>(n);
 }
-
 
 }  // namespace
 
@@ -79,8 +78,7 @@ void BridgeDevice::Configure() {
   rx_sequence_ = 0;
   tx_sequence_.store(0);
   stop_sent_.store(false);
-  while (sem_trywait(&arm_posted_) == 0) {
-  }
+  while (sem_trywait(&arm_posted_) == 0) {}
   arm_count_ = consumed_count_ = waits_ = 0;
   max_wait_s_ = read_t_ = read_age_s_ = 0.0;
   driver_lockstep_ = false;
@@ -97,11 +95,11 @@ void BridgeDevice::Configure() {
     std::strcpy(addr.sun_path, options_.socket_path.c_str());
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.connect_timeout_s);
     while (connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-      if ((errno != ENOENT && errno != ECONNREFUSED && errno != EAGAIN) ||
-          std::chrono::steady_clock::now() > deadline)
-        throw std::runtime_error(fmt::format("BridgeDevice: cannot connect to the driver at '{}': {} (is the driver "
-                                             "or `palpate emulator --socket {}` running?)",
-                                             options_.socket_path, std::strerror(errno), options_.socket_path));
+      if ((errno != ENOENT && errno != ECONNREFUSED && errno != EAGAIN) || std::chrono::steady_clock::now() > deadline)
+        throw std::runtime_error(
+            fmt::format("BridgeDevice: cannot connect to the driver at '{}': {} (is the driver "
+                        "or `palpate emulator --socket {}` running?)",
+                        options_.socket_path, std::strerror(errno), options_.socket_path));
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
@@ -142,25 +140,28 @@ void BridgeDevice::Configure() {
   driver_name_ = name;
   if (!ack.accepted) throw std::runtime_error(fmt::format("BridgeDevice: the driver refused us: {}", driver_name_));
   if (static_cast<int>(ack.num_joints) != options_.num_joints)
-    throw std::runtime_error(fmt::format("BridgeDevice: the driver has {} joints, we expect {}", ack.num_joints,
-                                         options_.num_joints));
+    throw std::runtime_error(
+        fmt::format("BridgeDevice: the driver has {} joints, we expect {}", ack.num_joints, options_.num_joints));
   frame_period_s_ = ack.frame_period_s > 0 ? ack.frame_period_s : 0.01;
   // Kept before the checks below, so a refused driver's mode stays readable (driver_lockstep()).
   driver_arm_period_s_ = ack.arm_period_s;
   driver_lockstep_ = (ack.flags & bridge::kHelloAckLockstep) != 0;
   if (driver_lockstep_ && !options_.lockstep)
-    throw std::runtime_error(fmt::format("BridgeDevice: the driver '{}' runs its world in lockstep (one arm period "
-                                         "per torque command) but this client runs in real time: run the client in "
-                                         "lockstep too (`palpate deploy --lockstep`)",
-                                         driver_name_));
+    throw std::runtime_error(
+        fmt::format("BridgeDevice: the driver '{}' runs its world in lockstep (one arm period "
+                    "per torque command) but this client runs in real time: run the client in "
+                    "lockstep too (`palpate deploy --lockstep`)",
+                    driver_name_));
   if (!driver_lockstep_ && options_.lockstep)
-    throw std::runtime_error(fmt::format("BridgeDevice: lockstep asked for, but the driver '{}' runs in real time "
-                                         "(its hello_ack has no lockstep flag; `palpate emulator --lockstep` does)",
-                                         driver_name_));
+    throw std::runtime_error(
+        fmt::format("BridgeDevice: lockstep asked for, but the driver '{}' runs in real time "
+                    "(its hello_ack has no lockstep flag; `palpate emulator --lockstep` does)",
+                    driver_name_));
   if (driver_lockstep_ && std::abs(ack.arm_period_s - options_.period_s) > 1e-9)
-    throw std::runtime_error(fmt::format("BridgeDevice: in lockstep the tick period ({} ms) must equal the driver's "
-                                         "arm period ({} ms): the world advances one arm period per tick",
-                                         options_.period_s * 1e3, ack.arm_period_s * 1e3));
+    throw std::runtime_error(
+        fmt::format("BridgeDevice: in lockstep the tick period ({} ms) must equal the driver's "
+                    "arm period ({} ms): the world advances one arm period per tick",
+                    options_.period_s * 1e3, ack.arm_period_s * 1e3));
   set_state(DeviceState::kConfigured);
 }
 

@@ -37,11 +37,11 @@
 namespace palpate {
 
 struct BridgeDeviceOptions {
-  std::string socket_path;        ///< the driver's socket file (ignored with an already-connected fd)
+  std::string socket_path;  ///< the driver's socket file (ignored with an already-connected fd)
   int num_joints = 7;
-  double period_s = 0.002;        ///< the executor's tick period, told to the driver in the hello
-  double connect_timeout_s = 2.0; ///< connect + handshake + first arm state
-  double arm_timeout_s = 0.02;    ///< no arm state for this long: a fault (real time)
+  double period_s = 0.002;         ///< the executor's tick period, told to the driver in the hello
+  double connect_timeout_s = 2.0;  ///< connect + handshake + first arm state
+  double arm_timeout_s = 0.02;     ///< no arm state for this long: a fault (real time)
   /// The world advances one arm period per command (the driver must run in lockstep too; see above).
   bool lockstep = false;
   /// Lockstep: the longest wall time one world period (the driver's step plus the round trip) may take before it

@@ -6,26 +6,40 @@ namespace palpate::bridge {
 
 std::size_t PayloadBytes(std::uint16_t type) {
   switch (static_cast<RecordType>(type)) {
-    case RecordType::kHello: return sizeof(HelloPayload);
-    case RecordType::kHelloAck: return sizeof(HelloAckPayload);
-    case RecordType::kArmState: return sizeof(ArmStatePayload);
-    case RecordType::kBioTacFrame: return sizeof(BioTacFramePayload);
-    case RecordType::kTorqueCommand: return sizeof(TorqueCommandPayload);
-    case RecordType::kStop: return sizeof(StopPayload);
-    case RecordType::kFault: return sizeof(FaultPayload);
+    case RecordType::kHello:
+      return sizeof(HelloPayload);
+    case RecordType::kHelloAck:
+      return sizeof(HelloAckPayload);
+    case RecordType::kArmState:
+      return sizeof(ArmStatePayload);
+    case RecordType::kBioTacFrame:
+      return sizeof(BioTacFramePayload);
+    case RecordType::kTorqueCommand:
+      return sizeof(TorqueCommandPayload);
+    case RecordType::kStop:
+      return sizeof(StopPayload);
+    case RecordType::kFault:
+      return sizeof(FaultPayload);
   }
   return 0;
 }
 
 const char* RecordTypeName(std::uint16_t type) {
   switch (static_cast<RecordType>(type)) {
-    case RecordType::kHello: return "hello";
-    case RecordType::kHelloAck: return "hello_ack";
-    case RecordType::kArmState: return "arm_state";
-    case RecordType::kBioTacFrame: return "biotac_frame";
-    case RecordType::kTorqueCommand: return "torque_command";
-    case RecordType::kStop: return "stop";
-    case RecordType::kFault: return "fault";
+    case RecordType::kHello:
+      return "hello";
+    case RecordType::kHelloAck:
+      return "hello_ack";
+    case RecordType::kArmState:
+      return "arm_state";
+    case RecordType::kBioTacFrame:
+      return "biotac_frame";
+    case RecordType::kTorqueCommand:
+      return "torque_command";
+    case RecordType::kStop:
+      return "stop";
+    case RecordType::kFault:
+      return "fault";
   }
   return "unknown";
 }
@@ -48,13 +62,20 @@ std::size_t EncodeRecord(RecordType type, std::uint32_t sequence, const void* pa
 
 const char* DecodeErrorName(DecodeError e) {
   switch (e) {
-    case DecodeError::kOk: return "ok";
-    case DecodeError::kTooShort: return "record shorter than its header";
-    case DecodeError::kBadMagic: return "bad magic";
-    case DecodeError::kBadVersion: return "unsupported protocol version";
-    case DecodeError::kUnknownType: return "unknown record type";
-    case DecodeError::kBadLength: return "record length does not match its type";
-    case DecodeError::kBadCrc: return "CRC mismatch";
+    case DecodeError::kOk:
+      return "ok";
+    case DecodeError::kTooShort:
+      return "record shorter than its header";
+    case DecodeError::kBadMagic:
+      return "bad magic";
+    case DecodeError::kBadVersion:
+      return "unsupported protocol version";
+    case DecodeError::kUnknownType:
+      return "unknown record type";
+    case DecodeError::kBadLength:
+      return "record length does not match its type";
+    case DecodeError::kBadCrc:
+      return "CRC mismatch";
   }
   return "?";
 }

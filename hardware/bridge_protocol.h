@@ -84,12 +84,12 @@ struct HelloPayload {  // 24 bytes
 };
 /// kHelloAck.flags: the driver's world runs in lockstep with the torque commands (see Lockstep above).
 constexpr std::uint32_t kHelloAckLockstep = 1u;
-struct HelloAckPayload {  // 64 bytes
+struct HelloAckPayload {   // 64 bytes
   std::uint32_t accepted;  // 1: accepted; 0: refused (driver_name then says why)
   std::uint32_t num_joints;
   double frame_period_s;
   double arm_period_s;
-  char driver_name[32];  // NUL-terminated
+  char driver_name[32];    // NUL-terminated
   std::uint32_t flags;     // kHelloAckLockstep, or 0 (real time); other bits are 0
   std::uint32_t reserved;  // 0
 };
@@ -98,11 +98,11 @@ struct ArmStatePayload {  // 128 bytes
   double q[kMaxJoints];   // drive-side joint angles (rad); entries past num_joints are 0
   double qdot[kMaxJoints];
   std::uint32_t num_joints;
-  std::uint32_t fault;    // nonzero: the arm faulted (then a kFault record follows)
+  std::uint32_t fault;  // nonzero: the arm faulted (then a kFault record follows)
 };
-struct BioTacFramePayload {  // 104 bytes
-  double t;                  // sensor timestamp (s)
-  std::uint32_t frame_sequence;  // the BioTac's own frame counter
+struct BioTacFramePayload {                               // 104 bytes
+  double t;                                               // sensor timestamp (s)
+  std::uint32_t frame_sequence;                           // the BioTac's own frame counter
   std::uint16_t electrodes[BioTacFrame::kNumElectrodes];  // E1..E19, 12-bit counts
   std::uint16_t pdc;
   std::uint16_t pac[BioTacFrame::kPacPerFrame];

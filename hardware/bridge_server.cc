@@ -23,14 +23,14 @@ BridgeServer::BridgeServer(const std::string& path, BridgeServerOptions options)
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   if (path.empty() || path.size() >= sizeof(addr.sun_path))
-    throw std::runtime_error(fmt::format("BridgeServer: socket path '{}' must be 1..{} bytes", path,
-                                         sizeof(addr.sun_path) - 1));
+    throw std::runtime_error(
+        fmt::format("BridgeServer: socket path '{}' must be 1..{} bytes", path, sizeof(addr.sun_path) - 1));
   std::strcpy(addr.sun_path, path.c_str());
   struct stat st {};
   if (lstat(path.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode))
-      throw std::runtime_error(fmt::format("BridgeServer: '{}' exists and is not a socket; refusing to replace it",
-                                           path));
+      throw std::runtime_error(
+          fmt::format("BridgeServer: '{}' exists and is not a socket; refusing to replace it", path));
     // A socket file outlives a server that crashed; one that still accepts connections has a live server behind
     // it, which unlinking would cut off from every new client.
     const int probe = socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
@@ -38,9 +38,10 @@ BridgeServer::BridgeServer(const std::string& path, BridgeServerOptions options)
                                      errno == EAGAIN || errno == EINPROGRESS);
     if (probe >= 0) close(probe);
     if (live)
-      throw std::runtime_error(fmt::format("BridgeServer: another driver is serving '{}' (it accepts connections); "
-                                           "refusing to take its socket over: stop it, or use another path",
-                                           path));
+      throw std::runtime_error(
+          fmt::format("BridgeServer: another driver is serving '{}' (it accepts connections); "
+                      "refusing to take its socket over: stop it, or use another path",
+                      path));
     unlink(path.c_str());
   }
   listen_fd_ = socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
@@ -87,8 +88,7 @@ void BridgeServer::Accept(double timeout_s, double hello_timeout_s, bool (*shoul
       throw AcceptInterrupted(fmt::format("BridgeServer: stopped while waiting for a client on '{}'", path_));
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0.0)
-      throw std::runtime_error(fmt::format("BridgeServer: no client connected to '{}' within {} s", path_,
-                                           timeout_s));
+      throw std::runtime_error(fmt::format("BridgeServer: no client connected to '{}' within {} s", path_, timeout_s));
     pollfd p{listen_fd_, POLLIN, 0};
     const int r = poll(&p, 1, static_cast<int>(std::min(left, 0.05) * 1000.0) + 1);
     if (r < 0 && errno != EINTR) throw std::runtime_error(fmt::format("BridgeServer: poll: {}", std::strerror(errno)));
@@ -102,8 +102,8 @@ void BridgeServer::Accept(double timeout_s, double hello_timeout_s, bool (*shoul
     socklen_t len = sizeof(cred);
     if (getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0 || cred.uid != geteuid()) {
       close(fd);
-      throw std::runtime_error(fmt::format("BridgeServer: refused a client of uid {} (we are uid {})", cred.uid,
-                                           geteuid()));
+      throw std::runtime_error(
+          fmt::format("BridgeServer: refused a client of uid {} (we are uid {})", cred.uid, geteuid()));
     }
     client_fd_ = fd;
     try {
@@ -170,8 +170,8 @@ void BridgeServer::Handshake(double timeout_s) {
                 ack.accepted ? options_.driver_name.c_str() : "joint count differs");
   SendRecord(bridge::RecordType::kHelloAck, &ack, sizeof(ack));
   if (!ack.accepted)
-    throw std::runtime_error(fmt::format("BridgeServer: the client expects {} joints, we have {}", hello.num_joints,
-                                         options_.num_joints));
+    throw std::runtime_error(
+        fmt::format("BridgeServer: the client expects {} joints, we have {}", hello.num_joints, options_.num_joints));
 }
 
 bool BridgeServer::SendRecord(bridge::RecordType type, const void* payload, std::size_t bytes) {
@@ -242,7 +242,7 @@ void BridgeServer::Poll(double timeout_s, Command* out) {
     if (e != bridge::DecodeError::kOk || h.sequence != rx_sequence_ + 1) {
       c.kind = Command::Kind::kError;
       c.text = e != bridge::DecodeError::kOk ? std::string("malformed record: ") + bridge::DecodeErrorName(e)
-                                              : "out-of-order record";
+                                             : "out-of-order record";
       break;
     }
     rx_sequence_ = h.sequence;
@@ -254,8 +254,8 @@ void BridgeServer::Poll(double timeout_s, Command* out) {
       if (bad >= 0) {
         // Never applied: the last finite command stays in c.tau, and the driver must hold.
         char text[96];
-        std::snprintf(text, sizeof(text), "torque command %u: tau%d = %g is not finite (refused)", h.sequence,
-                      bad + 1, t.tau[bad]);
+        std::snprintf(text, sizeof(text), "torque command %u: tau%d = %g is not finite (refused)", h.sequence, bad + 1,
+                      t.tau[bad]);
         c.kind = Command::Kind::kError;
         c.text = text;
         break;

@@ -75,7 +75,8 @@ class BridgeServer {
   bool connected() const { return client_fd_ >= 0; }
 
   /// False if the client is gone (the socket closed).
-  bool SendArmState(double t, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qdot);
+  bool SendArmState(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qdot);
   bool SendFrame(const BioTacFrame& frame);
   bool SendFault(const std::string& message);
   /// Sends bytes as they are (tests: malformed records). The next regular record still uses the next sequence.
@@ -86,8 +87,8 @@ class BridgeServer {
 
   struct Command {
     enum class Kind { kNone, kTorque, kStop, kClosed, kError } kind = Kind::kNone;
-    Eigen::VectorXd tau;   ///< kTorque: the latest command
-    std::string text;      ///< kStop: the reason; kError: what was wrong
+    Eigen::VectorXd tau;               ///< kTorque: the latest command
+    std::string text;                  ///< kStop: the reason; kError: what was wrong
     std::int64_t torque_commands = 0;  ///< received so far
     std::int64_t clamped = 0;          ///< of those, limited to BridgeServerOptions.torque_limit
   };

@@ -7,9 +7,9 @@
 #include <limits>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <fmt/format.h>
 
 #include "systems/controllers/exploration_supervisor.h"
 #include "systems/robot/dh_robot_model.h"
@@ -146,8 +146,7 @@ DeployPress AnalyzeDeployTrace(const DeployTrace& trace, double target_force_N) 
     ++touching;
   }
   p.facet_tilt_error_deg = touching > 0 ? tilt / touching : std::numeric_limits<double>::quiet_NaN();
-  p.facet_tilt_error_encoders_deg =
-      touching > 0 ? tilt_encoders / touching : std::numeric_limits<double>::quiet_NaN();
+  p.facet_tilt_error_encoders_deg = touching > 0 ? tilt_encoders / touching : std::numeric_limits<double>::quiet_NaN();
   return p;
 }
 

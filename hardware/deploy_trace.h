@@ -32,13 +32,13 @@ struct DeployPress {
   double contact_time_s = -1.0;                    ///< first row in press or hold; -1: none
   std::string hold_from = "none";                  ///< "hold_phase", "plateau" or "none"
   double window_start_s = 0.0, window_s = 0.0;
-  double normal_force_est_N = 0.0;                 ///< the force_N column's mean over the window
-  bool has_truth = false;                          ///< the emulated world's ground truth is in the trace
+  double normal_force_est_N = 0.0;  ///< the force_N column's mean over the window
+  bool has_truth = false;           ///< the emulated world's ground truth is in the trace
   double normal_force_true_N = 0.0;
   /// The true facet (links' pose) against the true object normal, over the window's rows in contact; NaN if none.
   double facet_tilt_error_deg = 0.0;
-  double facet_tilt_error_encoders_deg = 0.0;      ///< the facet the robot believes (encoders' forward kinematics)
-  bool reached_target = false;                     ///< |normal_force_est_N - target| <= 0.5 N
+  double facet_tilt_error_encoders_deg = 0.0;  ///< the facet the robot believes (encoders' forward kinematics)
+  bool reached_target = false;                 ///< |normal_force_est_N - target| <= 0.5 N
 };
 
 DeployPress AnalyzeDeployTrace(const DeployTrace& trace, double target_force_N);

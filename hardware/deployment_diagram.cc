@@ -1,9 +1,9 @@
 #include "hardware/deployment_diagram.h"
 
+#include <stdexcept>
 #include "hardware/arm_device_source.h"
 #include "hardware/arm_torque_sink.h"
 #include "hardware/tactile_device_source.h"
-#include <stdexcept>
 
 #include "systems/framework/diagram_builder.h"
 #include "systems/sensors/force_estimator_system.h"

@@ -36,7 +36,7 @@ struct ExecutorStats {
   StopReason stop_reason = StopReason::kNone;
   std::string stop_detail;
   double run_wall_s = 0.0;
-  bool sched_fifo = false;   ///< the loop ran with SCHED_FIFO
+  bool sched_fifo = false;  ///< the loop ran with SCHED_FIFO
   bool memory_locked = false;
   std::vector<std::string> notes;  ///< what was refused or rounded, said once each
 

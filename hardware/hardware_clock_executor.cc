@@ -38,9 +38,10 @@ OverrunPolicy ParseOverrunPolicy(const std::string& name) {
 HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevices devices, ExecutorOptions options)
     : diagram_(diagram), devices_(devices), options_(std::move(options)) {
   if (!(options_.period_s >= 1e-4 && options_.period_s <= 1.0))
-    throw std::invalid_argument(fmt::format("HardwareClockExecutor: period_s = {} s; use a period between 0.1 ms and 1 s "
-                                            "(default 2 ms)",
-                                            options_.period_s));
+    throw std::invalid_argument(
+        fmt::format("HardwareClockExecutor: period_s = {} s; use a period between 0.1 ms and 1 s "
+                    "(default 2 ms)",
+                    options_.period_s));
   if (options_.trace_every < 1) throw std::invalid_argument("HardwareClockExecutor: trace_every must be >= 1");
   context_ = diagram.CreateDefaultContext();
   const CompiledModel& m = context_->model();
@@ -58,9 +59,10 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
     auto take = [&](auto* found, auto*& slot, const char* what) {
       if (found == nullptr) return;
       if (slot != nullptr)
-        throw std::invalid_argument(fmt::format("HardwareClockExecutor: the diagram has two {} blocks ('{}' and "
-                                                "another); use one",
-                                                what, s.path));
+        throw std::invalid_argument(
+            fmt::format("HardwareClockExecutor: the diagram has two {} blocks ('{}' and "
+                        "another); use one",
+                        what, s.path));
       slot = found;
     };
     take(dynamic_cast<const ArmDeviceSource*>(s.system), arm_source_, "ArmDeviceSource");
@@ -69,29 +71,34 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
   }
   ArmDevice* arm = devices_.arm;
   if ((arm_source_ != nullptr || torque_sink_ != nullptr) && arm == nullptr)
-    throw std::invalid_argument("HardwareClockExecutor: the diagram has arm device blocks but no ArmDevice was given "
-                                "(ExecutorDevices.arm)");
+    throw std::invalid_argument(
+        "HardwareClockExecutor: the diagram has arm device blocks but no ArmDevice was given "
+        "(ExecutorDevices.arm)");
   if (arm != nullptr && (arm_source_ == nullptr || torque_sink_ == nullptr))
-    throw std::invalid_argument("HardwareClockExecutor: an ArmDevice was given but the diagram lacks an "
-                                "ArmDeviceSource and an ArmTorqueSink (build it with BuildDeploymentDiagram)");
+    throw std::invalid_argument(
+        "HardwareClockExecutor: an ArmDevice was given but the diagram lacks an "
+        "ArmDeviceSource and an ArmTorqueSink (build it with BuildDeploymentDiagram)");
   if (tactile_source_ != nullptr && devices_.tactile == nullptr)
-    throw std::invalid_argument("HardwareClockExecutor: the diagram has a TactileDeviceSource but no TactileDevice was "
-                                "given (ExecutorDevices.tactile)");
+    throw std::invalid_argument(
+        "HardwareClockExecutor: the diagram has a TactileDeviceSource but no TactileDevice was "
+        "given (ExecutorDevices.tactile)");
   const int n = arm ? arm->num_joints() : 0;
   if (arm != nullptr) {
     if (arm_source_->num_joints() != n || torque_sink_->num_joints() != n)
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: the arm device '{}' has {} joints but the "
-                                              "diagram's device blocks have {} and {}",
-                                              arm->name(), n, arm_source_->num_joints(), torque_sink_->num_joints()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: the arm device '{}' has {} joints but the "
+                      "diagram's device blocks have {} and {}",
+                      arm->name(), n, arm_source_->num_joints(), torque_sink_->num_joints()));
     SafetyLimits limits;
     if (options_.safety)
       limits = *options_.safety;
     else if (n == 7)
       limits = SafetyLimits::ForWam(DefaultWamConfig());
     else
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: give ExecutorOptions.safety for the {}-joint "
-                                              "arm '{}' (defaults exist only for the 7-joint WAM)",
-                                              n, arm->name()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: give ExecutorOptions.safety for the {}-joint "
+                      "arm '{}' (defaults exist only for the 7-joint WAM)",
+                      n, arm->name()));
     if (limits.torque_limit.size() != n)
       throw std::invalid_argument(fmt::format("HardwareClockExecutor: SafetyLimits has {} torque limits for {} joints",
                                               limits.torque_limit.size(), n));
@@ -105,14 +112,16 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
     for (int i = 0; i < diagram.num_output_ports(); ++i)
       if (diagram.output_description(i).name == options_.force_output) force_output_ = i;
     if (force_output_ < 0)
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: ExecutorOptions.force_output '{}' is not an "
-                                              "output port of '{}'",
-                                              options_.force_output, diagram.name()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: ExecutorOptions.force_output '{}' is not an "
+                      "output port of '{}'",
+                      options_.force_output, diagram.name()));
     const PortDescription& d = diagram.output_description(force_output_);
     if (d.kind != PortKind::kVector || (d.size != 1 && d.size != 3))
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: force output '{}' is {}; it must be a vector "
-                                              "of size 3 (a force) or 1 (its magnitude)",
-                                              d.name, d.Describe()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: force output '{}' is {}; it must be a vector "
+                      "of size 3 (a force) or 1 (its magnitude)",
+                      d.name, d.Describe()));
   }
 
   if (!options_.saturation_output.empty() && arm != nullptr) {
@@ -133,11 +142,12 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
       throw std::invalid_argument(fmt::format("HardwareClockExecutor: block '{}' has a periodic event with period {}",
                                               m.leaves[e.leaf].path, ev.period));
     const double r = ev.period / T, ro = ev.offset / T;
-    if (std::abs(r - std::round(r)) > 1e-9 * std::max(1.0, r) || std::abs(ro - std::round(ro)) > 1e-9 * std::max(1.0, ro))
-      Note(fmt::format("block '{}': event period {} s / offset {} s is not a multiple of the {} s tick; its "
-                       "occurrences are rounded to the nearest tick{}",
-                       m.leaves[e.leaf].path, ev.period, ev.offset, T,
-                       ev.period < T ? " and it runs at most once per tick" : ""));
+    if (std::abs(r - std::round(r)) > 1e-9 * std::max(1.0, r) ||
+        std::abs(ro - std::round(ro)) > 1e-9 * std::max(1.0, ro))
+      Note(fmt::format(
+          "block '{}': event period {} s / offset {} s is not a multiple of the {} s tick; its "
+          "occurrences are rounded to the nearest tick{}",
+          m.leaves[e.leaf].path, ev.period, ev.offset, T, ev.period < T ? " and it runs at most once per tick" : ""));
   }
   next_j_.assign(periodic_.size(), 0);
   next_tick_.assign(periodic_.size(), 0);
@@ -159,18 +169,21 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
     for (int i = 0; i < diagram.num_output_ports(); ++i)
       if (diagram.output_description(i).name == t.port) port = i;
     if (port < 0)
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: ExecutorOptions.trace_outputs '{}' is not an "
-                                              "output port of '{}'",
-                                              t.port, diagram.name()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: ExecutorOptions.trace_outputs '{}' is not an "
+                      "output port of '{}'",
+                      t.port, diagram.name()));
     const PortDescription& d = diagram.output_description(port);
     if (d.kind != PortKind::kVector)
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: trace output '{}' is {}; only vector outputs "
-                                              "can be traced",
-                                              t.port, d.Describe()));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: trace output '{}' is {}; only vector outputs "
+                      "can be traced",
+                      t.port, d.Describe()));
     if (t.label != nullptr && d.size != 1)
-      throw std::invalid_argument(fmt::format("HardwareClockExecutor: trace output '{}' has a label but {} values; "
-                                              "labels are for size-1 outputs",
-                                              t.port, d.size));
+      throw std::invalid_argument(
+          fmt::format("HardwareClockExecutor: trace output '{}' has a label but {} values; "
+                      "labels are for size-1 outputs",
+                      t.port, d.size));
     trace_ports_.push_back(port);
     trace_port_size_.push_back(d.size);
     for (int i = 0; i < d.size; ++i) {
@@ -192,9 +205,10 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
     }
   }
   if (!options_.trace_csv_path.empty() && static_cast<int>(trace_columns_.size()) > TraceWriter::kMaxColumns)
-    throw std::invalid_argument(fmt::format("HardwareClockExecutor: the trace would have {} columns, at most {} are "
-                                            "supported (trace fewer outputs)",
-                                            trace_columns_.size(), TraceWriter::kMaxColumns));
+    throw std::invalid_argument(
+        fmt::format("HardwareClockExecutor: the trace would have {} columns, at most {} are "
+                    "supported (trace fewer outputs)",
+                    trace_columns_.size(), TraceWriter::kMaxColumns));
   row_.assign(trace_columns_.size(), 0.0);
 
   if (arm != nullptr) arm_name_ = arm->name();
@@ -210,8 +224,7 @@ HardwareClockExecutor::~HardwareClockExecutor() {
   if (started_) {
     try {
       Finish();
-    } catch (...) {
-    }
+    } catch (...) {}
   }
 }
 
@@ -284,9 +297,7 @@ void HardwareClockExecutor::StartImpl(double duration_s, bool activate) {
 
 void HardwareClockExecutor::RequestStop() noexcept { stop_requested_.store(true, std::memory_order_release); }
 
-void HardwareClockExecutor::Trigger(StopReason reason, const char* detail) noexcept {
-  latch_.Trigger(reason, detail);
-}
+void HardwareClockExecutor::Trigger(StopReason reason, const char* detail) noexcept { latch_.Trigger(reason, detail); }
 
 void HardwareClockExecutor::BeginSafeStop(double t) noexcept {
   if (stopping_) return;
@@ -345,7 +356,10 @@ void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
     if (!stopping_) {
       if (const int sig = StopSignals::Received()) {
         char text[64];
-        std::snprintf(text, sizeof(text), "%s received", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal");
+        std::snprintf(text, sizeof(text), "%s received",
+                      sig == SIGINT    ? "SIGINT"
+                      : sig == SIGTERM ? "SIGTERM"
+                                       : "signal");
         Trigger(StopReason::kSignal, text);
       }
       if (stop_requested_.load(std::memory_order_acquire)) Trigger(StopReason::kRequested, "RequestStop()");
@@ -367,8 +381,9 @@ void HardwareClockExecutor::TickBody(std::int64_t k) noexcept {
                 devices_.tactile->fault() ? devices_.tactile->fault() : "tactile device fault");
       else if (safety_->CheckTactileReading(tactile_name_.c_str(), tactile_reading_) != StopReason::kNone)
         Trigger(StopReason::kDeviceFault, safety_->detail());
-      frame_age_ms_ = tactile_reading_.valid ? (static_cast<double>(MonotonicNs()) * 1e-9 - tactile_reading_.received_s) * 1e3
-                                             : -1.0;
+      frame_age_ms_ = tactile_reading_.valid
+                          ? (static_cast<double>(MonotonicNs()) * 1e-9 - tactile_reading_.received_s) * 1e3
+                          : -1.0;
     }
     if (!stopping_ && latch_.triggered()) BeginSafeStop(t);
     if (stopping_ && arm_faulted_) done_ = true;  // a dead arm, or one whose readings cannot be held on
@@ -483,9 +498,7 @@ void HardwareClockExecutor::RealTimeLoop() noexcept {
   // inherit the loop's priority (the emulated world sets its own).
   try {
     ActivateDevices();
-  } catch (const std::exception& e) {
-    activate_error_ = e.what();
-  } catch (...) {
+  } catch (const std::exception& e) { activate_error_ = e.what(); } catch (...) {
     activate_error_ = "unknown exception";
   }
   if (!activate_error_.empty()) {
@@ -580,8 +593,7 @@ void HardwareClockExecutor::WatchdogLoop() noexcept {
     if (now - last_change > timeout) {
       char text[128];
       std::snprintf(text, sizeof(text), "the loop stalled: no tick started for %.1f ms (watchdog timeout %.1f ms)",
-                    std::chrono::duration<double>(now - last_change).count() * 1e3,
-                    options_.watchdog_timeout_s * 1e3);
+                    std::chrono::duration<double>(now - last_change).count() * 1e3, options_.watchdog_timeout_s * 1e3);
       latch_.Trigger(StopReason::kWatchdog, text);
       // The loop may be stuck for good: tell the arm to hold on its own now.
       if (devices_.arm != nullptr) devices_.arm->SafeStop("watchdog");

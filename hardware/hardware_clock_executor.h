@@ -82,8 +82,8 @@ enum class OverrunPolicy { kSkip, kCatchUp, kStop };
 OverrunPolicy ParseOverrunPolicy(const std::string& name);
 
 struct ExecutorDevices {
-  ArmDevice* arm = nullptr;          ///< needs an ArmDeviceSource and an ArmTorqueSink in the diagram
-  TactileDevice* tactile = nullptr;  ///< feeds a TactileDeviceSource if the diagram has one
+  ArmDevice* arm = nullptr;             ///< needs an ArmDeviceSource and an ArmTorqueSink in the diagram
+  TactileDevice* tactile = nullptr;     ///< feeds a TactileDeviceSource if the diagram has one
   RobotModel* gravity_model = nullptr;  ///< optional: gravity compensation of the safe-stop hold (allocation-free)
   TraceSource* trace_source = nullptr;  ///< optional: more trace columns (a device's own timing, ground truth)
 };
@@ -104,15 +104,15 @@ using TickHook = void (*)(void* user, int phase);
 struct ExecutorOptions {
   double period_s = 0.002;
   OverrunPolicy overrun_policy = OverrunPolicy::kSkip;
-  int sched_fifo_priority = 80;       ///< 0: do not try SCHED_FIFO
-  bool lock_memory = true;            ///< try mlockall(MCL_CURRENT | MCL_FUTURE) for the run
-  double watchdog_timeout_s = 0.05;   ///< <= 0: no watchdog
-  double hold_s = 0.1;                ///< safe-stop PD hold before ArmDevice::SafeStop (s)
-  std::string trace_csv_path;         ///< empty: no trace
-  int trace_every = 1;                ///< a trace row every n ticks
+  int sched_fifo_priority = 80;      ///< 0: do not try SCHED_FIFO
+  bool lock_memory = true;           ///< try mlockall(MCL_CURRENT | MCL_FUTURE) for the run
+  double watchdog_timeout_s = 0.05;  ///< <= 0: no watchdog
+  double hold_s = 0.1;               ///< safe-stop PD hold before ArmDevice::SafeStop (s)
+  std::string trace_csv_path;        ///< empty: no trace
+  int trace_every = 1;               ///< a trace row every n ticks
   /// Diagram outputs added to the trace (see TraceOutput). A missing or non-vector port is an error at construction.
   std::vector<TraceOutput> trace_outputs;
-  bool handle_signals = true;         ///< SIGINT/SIGTERM stop Run() cleanly
+  bool handle_signals = true;  ///< SIGINT/SIGTERM stop Run() cleanly
   /// A root output port (vector, size 3: its norm; size 1: its value, N) checked against the force limit. Empty:
   /// no force check.
   std::string force_output;
@@ -124,7 +124,7 @@ struct ExecutorOptions {
   std::optional<SafetyLimits> safety;
   TickHook tick_hook = nullptr;
   void* tick_hook_user = nullptr;
-  bool quiet = false;                 ///< do not print notes to stderr
+  bool quiet = false;  ///< do not print notes to stderr
 };
 
 class HardwareClockExecutor {
@@ -184,9 +184,9 @@ class HardwareClockExecutor {
   const ArmTorqueSink* torque_sink_ = nullptr;
   int force_output_ = -1;
   int saturation_output_ = -1;
-  std::vector<int> trace_ports_;          // output port per TraceOutput
+  std::vector<int> trace_ports_;  // output port per TraceOutput
   std::vector<int> trace_port_size_;
-  std::vector<double> trace_values_;      // their latest values, one per value column
+  std::vector<double> trace_values_;  // their latest values, one per value column
   std::vector<std::string> trace_columns_;
   std::vector<ColumnLabel> trace_labels_;
   int trace_source_columns_ = 0;
@@ -220,9 +220,9 @@ class HardwareClockExecutor {
   TimingHistogram jitter_, compute_, controller_;
   ExecutorStats stats_;
   std::unique_ptr<TraceWriter> trace_;
-  std::vector<Device*> lifecycle_;  // distinct devices, in activation order
+  std::vector<Device*> lifecycle_;       // distinct devices, in activation order
   std::string arm_name_, tactile_name_;  // for fault details, named without allocating in a tick
-  std::string activate_error_;      // Run(): why activation in the real-time thread failed
+  std::string activate_error_;           // Run(): why activation in the real-time thread failed
 };
 
 }  // namespace palpate

@@ -18,12 +18,10 @@ bool WaitPostedUntil(sem_t* sem, double t_s, bool take_all) noexcept {
   ts.tv_sec = static_cast<time_t>(t_s);
   ts.tv_nsec = std::min(999999999L, static_cast<long>((t_s - static_cast<double>(ts.tv_sec)) * 1e9));
   int r;
-  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
-  }
+  while ((r = sem_clockwait(sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {}
   if (r != 0) return false;
   if (take_all)
-    while (sem_trywait(sem) == 0) {
-    }
+    while (sem_trywait(sem) == 0) {}
   return true;
 }
 namespace {
@@ -33,7 +31,8 @@ constexpr std::int64_t kNsPerS = 1000000000;
 std::atomic<int> g_signal{0};
 extern "C" void OnStopSignal(int sig) { g_signal.store(sig); }
 
-struct sigaction g_old_int {}, g_old_term {};
+struct sigaction g_old_int {
+}, g_old_term{};
 int g_depth = 0;  // Install() calls not yet matched by Restore()
 
 }  // namespace
@@ -48,8 +47,7 @@ void SleepUntilNs(std::int64_t t_ns) noexcept {
   timespec ts;
   ts.tv_sec = static_cast<time_t>(t_ns / kNsPerS);
   ts.tv_nsec = static_cast<long>(t_ns % kNsPerS);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
 std::string TrySchedFifo(int priority) {

@@ -32,8 +32,8 @@ ReplayTactileDevice::ReplayTactileDevice(BioTacRecording recording, ReplayOption
 
 void ReplayTactileDevice::Prepare(const BioTacRecording& rec) {
   if (rec.size() < 2)
-    throw std::runtime_error(fmt::format("ReplayTactileDevice: recording '{}' has {} rows; at least 2 are needed",
-                                         source_, rec.size()));
+    throw std::runtime_error(
+        fmt::format("ReplayTactileDevice: recording '{}' has {} rows; at least 2 are needed", source_, rec.size()));
   const double t0 = rec.rows.front().t;
   std::vector<double> gaps;
   for (int i = 0; i < rec.size(); ++i) {

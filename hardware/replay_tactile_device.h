@@ -48,7 +48,7 @@ class ReplayTactileDevice final : public TactileDevice {
   std::vector<double> offsets_;  // row time - first row time (s)
   double frame_period_ = 0.01;
   double start_s_ = 0.0;
-  long next_ = 0;    // index (over all loops) of the next row to deliver
+  long next_ = 0;  // index (over all loops) of the next row to deliver
   long played_ = 0;
 };
 

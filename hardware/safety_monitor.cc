@@ -45,15 +45,17 @@ SafetyMonitor::SafetyMonitor(SafetyLimits limits, double frame_period)
   if ((limits_.torque_limit.array() <= 0.0).any())
     throw std::invalid_argument("SafetyMonitor: every SafetyLimits.torque_limit must be positive (N m)");
   if (limits_.hold_kp.size() != n || limits_.hold_kd.size() != n)
-    throw std::invalid_argument(fmt::format("SafetyMonitor: hold_kp and hold_kd need {} gains (one per joint), got "
-                                            "{} and {}",
-                                            n, limits_.hold_kp.size(), limits_.hold_kd.size()));
+    throw std::invalid_argument(
+        fmt::format("SafetyMonitor: hold_kp and hold_kd need {} gains (one per joint), got "
+                    "{} and {}",
+                    n, limits_.hold_kp.size(), limits_.hold_kd.size()));
   if (!(limits_.torque_over_limit_s >= 0.0))
     throw std::invalid_argument("SafetyMonitor: torque_over_limit_s must be >= 0 (s)");
   if (limits_.q_min.size() != limits_.q_max.size() || (limits_.q_min.size() != 0 && limits_.q_min.size() != n))
-    throw std::invalid_argument(fmt::format("SafetyMonitor: q_min and q_max need {} angles each (one per joint) or "
-                                            "none, got {} and {}",
-                                            n, limits_.q_min.size(), limits_.q_max.size()));
+    throw std::invalid_argument(
+        fmt::format("SafetyMonitor: q_min and q_max need {} angles each (one per joint) or "
+                    "none, got {} and {}",
+                    n, limits_.q_min.size(), limits_.q_max.size()));
   if (limits_.q_min.size() != 0 && !(limits_.q_min.array() < limits_.q_max.array()).all())
     throw std::invalid_argument("SafetyMonitor: every q_min must be below its q_max (rad)");
   if (std::isnan(limits_.qdot_max)) throw std::invalid_argument("SafetyMonitor: qdot_max is NaN");
@@ -97,8 +99,10 @@ StopReason SafetyMonitor::CheckArmReading(const char* device, const ArmReading& 
       return StopReason::kDeviceFault;
     }
     if (limits_.qdot_max > 0.0 && std::abs(qdot) > limits_.qdot_max) {
-      std::snprintf(detail_, sizeof(detail_), "arm device '%s' read qdot%d = %.4g rad/s: faster than any joint moves "
-                    "(%.3g rad/s)", device, i + 1, qdot, limits_.qdot_max);
+      std::snprintf(detail_, sizeof(detail_),
+                    "arm device '%s' read qdot%d = %.4g rad/s: faster than any joint moves "
+                    "(%.3g rad/s)",
+                    device, i + 1, qdot, limits_.qdot_max);
       return StopReason::kDeviceFault;
     }
   }
@@ -137,7 +141,8 @@ StopReason SafetyMonitor::CheckTactileReading(const char* device, const TactileR
   };
   constexpr unsigned kMax = 4095;
   for (int k = 0; k < BioTacFrame::kNumElectrodes; ++k)
-    if (f.electrodes[static_cast<std::size_t>(k)] > kMax) return bad("E", k + 1, f.electrodes[static_cast<std::size_t>(k)]);
+    if (f.electrodes[static_cast<std::size_t>(k)] > kMax)
+      return bad("E", k + 1, f.electrodes[static_cast<std::size_t>(k)]);
   if (f.pdc > kMax) return bad("PDC", 0, f.pdc);
   for (int k = 0; k < BioTacFrame::kPacPerFrame; ++k)
     if (f.pac[static_cast<std::size_t>(k)] > kMax) return bad("PAC", k + 1, f.pac[static_cast<std::size_t>(k)]);

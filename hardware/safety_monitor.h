@@ -39,15 +39,15 @@ struct SafetyLimits {
   /// rad/s: several times the fastest a WAM joint moves (about 3 rad/s); a faster reading is a broken encoder.
   static constexpr double kWamMaxRate = 20.0;
 
-  Eigen::VectorXd torque_limit;          ///< N m per joint, > 0
-  double torque_over_limit_s = 0.05;     ///< how long a command may ask for more than the limit
-  double force_limit_N = 0.0;            ///< <= 0: no force check
-  double stale_frame_periods = 3.0;      ///< frames stale after this many frame periods with no new frame
-  bool require_tactile = true;           ///< false: no stale-frame check (arm-only diagrams)
-  Eigen::VectorXd hold_kp, hold_kd;      ///< N m/rad, N m s/rad: the safe-stop PD hold
+  Eigen::VectorXd torque_limit;       ///< N m per joint, > 0
+  double torque_over_limit_s = 0.05;  ///< how long a command may ask for more than the limit
+  double force_limit_N = 0.0;         ///< <= 0: no force check
+  double stale_frame_periods = 3.0;   ///< frames stale after this many frame periods with no new frame
+  bool require_tactile = true;        ///< false: no stale-frame check (arm-only diagrams)
+  Eigen::VectorXd hold_kp, hold_kd;   ///< N m/rad, N m s/rad: the safe-stop PD hold
   /// The joint angles an arm reading may have (rad, one per joint); empty: any finite angle.
   Eigen::VectorXd q_min, q_max;
-  double qdot_max = 0.0;                 ///< rad/s: the largest joint rate a reading may have; <= 0: any finite
+  double qdot_max = 0.0;  ///< rad/s: the largest joint rate a reading may have; <= 0: any finite
 
   /// The WAM's continuous joint torques as limits and libbarrett's joint PD gains for the hold (WamConfig),
   /// force limit 25 N (2.5 times the paper's 10 N press); readings within the joints' stops widened by

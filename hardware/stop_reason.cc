@@ -6,24 +6,35 @@ namespace palpate {
 
 const char* StopReasonName(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "none";
-    case StopReason::kDurationElapsed: return "duration_elapsed";
-    case StopReason::kRequested: return "requested";
-    case StopReason::kSignal: return "signal";
-    case StopReason::kTorqueLimit: return "torque_limit";
-    case StopReason::kForceLimit: return "force_limit";
-    case StopReason::kStaleSensor: return "stale_sensor";
-    case StopReason::kDeviceFault: return "device_fault";
-    case StopReason::kWatchdog: return "watchdog";
-    case StopReason::kOverrun: return "overrun";
-    case StopReason::kTickException: return "tick_exception";
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kDurationElapsed:
+      return "duration_elapsed";
+    case StopReason::kRequested:
+      return "requested";
+    case StopReason::kSignal:
+      return "signal";
+    case StopReason::kTorqueLimit:
+      return "torque_limit";
+    case StopReason::kForceLimit:
+      return "force_limit";
+    case StopReason::kStaleSensor:
+      return "stale_sensor";
+    case StopReason::kDeviceFault:
+      return "device_fault";
+    case StopReason::kWatchdog:
+      return "watchdog";
+    case StopReason::kOverrun:
+      return "overrun";
+    case StopReason::kTickException:
+      return "tick_exception";
   }
   return "unknown";
 }
 
 bool IsFault(StopReason reason) {
-  return !(reason == StopReason::kNone || reason == StopReason::kDurationElapsed ||
-           reason == StopReason::kRequested || reason == StopReason::kSignal);
+  return !(reason == StopReason::kNone || reason == StopReason::kDurationElapsed || reason == StopReason::kRequested ||
+           reason == StopReason::kSignal);
 }
 
 bool StopLatch::Trigger(StopReason reason, const char* detail) noexcept {

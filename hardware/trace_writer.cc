@@ -15,14 +15,13 @@ TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> colum
                                          path, labels_.size(), columns_.size()));
   labels_.resize(columns_.size(), nullptr);
   if (static_cast<int>(columns_.size()) > kMaxColumns)
-    throw std::runtime_error(fmt::format("TraceWriter '{}': {} columns, at most {} are supported", path,
-                                         columns_.size(), kMaxColumns));
+    throw std::runtime_error(
+        fmt::format("TraceWriter '{}': {} columns, at most {} are supported", path, columns_.size(), kMaxColumns));
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr)
-    throw std::runtime_error(fmt::format("TraceWriter: cannot open '{}' for writing (does the directory exist?)",
-                                         path));
-  for (std::size_t i = 0; i < columns_.size(); ++i)
-    std::fprintf(file_, "%s%s", i ? "," : "", columns_[i].c_str());
+    throw std::runtime_error(
+        fmt::format("TraceWriter: cannot open '{}' for writing (does the directory exist?)", path));
+  for (std::size_t i = 0; i < columns_.size(); ++i) std::fprintf(file_, "%s%s", i ? "," : "", columns_[i].c_str());
   std::fprintf(file_, "\n");
   std::fflush(file_);
   thread_ = std::thread([this] { Loop(); });

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <fmt/format.h>
+#include <Eigen/Cholesky>
 
 #include "plant/wam_simbody_model.h"
 
@@ -81,19 +81,19 @@ ArticulatedBodyDynamics::ArticulatedBodyDynamics(const WamSimbodyModel& model) {
     const Eigen::Isometry3d X_BM = palpate::ToEigen(mobod.getOutboardFrame(state));
     const std::size_t ib = static_cast<std::size_t>(static_cast<int>(b));
     if (matter.isUsingQuaternion(state, b) || mobod.getNumQ(state) != mobod.getNumU(state))
-      throw std::invalid_argument(fmt::format("{}: body {} uses quaternions; only Pin and Weld are supported", where,
-                                              static_cast<int>(b)));
+      throw std::invalid_argument(
+          fmt::format("{}: body {} uses quaternions; only Pin and Weld are supported", where, static_cast<int>(b)));
     if (SimTK::MobilizedBody::Pin::isInstanceOf(mobod)) {
       if (n_ >= kMaxDofs)
         throw std::invalid_argument(
             fmt::format("{}: more than kMaxDofs = {} pin joints (body {})", where, kMaxDofs, static_cast<int>(b)));
       if (mobod.getFirstUIndex(state) != n_ || mobod.getFirstQIndex(state) != n_)
-        throw std::invalid_argument(fmt::format("{}: body {}'s pin has q index {} and u index {}; the recursion "
-                                                "needs joint i at q[i] and u[i]",
-                                                where, static_cast<int>(b), static_cast<int>(mobod.getFirstQIndex(state)),
-                                                static_cast<int>(mobod.getFirstUIndex(state))));
-      if (mobod.getQMotionMethod(state) != SimTK::Motion::Free ||
-          mobod.getUMotionMethod(state) != SimTK::Motion::Free)
+        throw std::invalid_argument(
+            fmt::format("{}: body {}'s pin has q index {} and u index {}; the recursion "
+                        "needs joint i at q[i] and u[i]",
+                        where, static_cast<int>(b), static_cast<int>(mobod.getFirstQIndex(state)),
+                        static_cast<int>(mobod.getFirstUIndex(state))));
+      if (mobod.getQMotionMethod(state) != SimTK::Motion::Free || mobod.getUMotionMethod(state) != SimTK::Motion::Free)
         throw std::invalid_argument(
             fmt::format("{}: body {} has prescribed or locked motion; not supported", where, static_cast<int>(b)));
       Body body;
@@ -115,7 +115,8 @@ ArticulatedBodyDynamics::ArticulatedBodyDynamics(const WamSimbodyModel& model) {
     } else {
       throw std::invalid_argument(fmt::format(
           "{}: body {} has a mobilizer with {} mobilities that is neither Pin nor Weld; the recursion supports only "
-          "those", where, static_cast<int>(b), mobod.getNumU(state)));
+          "those",
+          where, static_cast<int>(b), mobod.getNumU(state)));
     }
     // Mass properties about the body origin, in B, moved into the group frame G.
     const SimTK::MassProperties& mp = mobod.getBodyMassProperties(state);
@@ -135,8 +136,7 @@ ArticulatedBodyDynamics::ArticulatedBodyDynamics(const WamSimbodyModel& model) {
   for (int i = 0; i < n_; ++i) {
     const Accumulated& a = acc[static_cast<std::size_t>(i)];
     Body& body = bodies_[static_cast<std::size_t>(i)];
-    if (!(a.m > 0.0))
-      throw std::invalid_argument(fmt::format("{}: jointed body group {} has no mass", where, i));
+    if (!(a.m > 0.0)) throw std::invalid_argument(fmt::format("{}: jointed body group {} has no mass", where, i));
     body.mass = a.m;
     body.com_B = a.mc / a.m;
     body.I_com_B = ShiftInertia(a.I_o, a.m, body.com_B, -1.0);
@@ -158,14 +158,13 @@ ArticulatedBodyDynamics::ArticulatedBodyDynamics(const WamSimbodyModel& model) {
       gravity_ = ToEigen(gravity.getGravityVector(state));
       for (SimTK::MobilizedBodyIndex b(1); b < nb; ++b) {
         if (gravity.getBodyIsExcluded(state, b))
-          throw std::invalid_argument(fmt::format("{}: gravity excludes body {}; not supported", where,
-                                                  static_cast<int>(b)));
+          throw std::invalid_argument(
+              fmt::format("{}: gravity excludes body {}; not supported", where, static_cast<int>(b)));
       }
       ++num_gravity;
     } else if (!SimTK::Force::Custom::isInstanceOf(force)) {
-      throw std::invalid_argument(
-          fmt::format("{}: force element {} is neither Gravity nor the applied-force Custom force", where,
-                      static_cast<int>(i)));
+      throw std::invalid_argument(fmt::format(
+          "{}: force element {} is neither Gravity nor the applied-force Custom force", where, static_cast<int>(i)));
     }
   }
   if (num_gravity > 1)
@@ -320,8 +319,7 @@ ArticulatedBodyDynamics::Vector6d ArticulatedBodyDynamics::ForceAboutOrigin(int 
   return out;
 }
 
-void ArticulatedBodyDynamics::CalcForwardDynamics(const double* tau, int frame, const Vector6d& F_Fo_W,
-                                                  double* udot) {
+void ArticulatedBodyDynamics::CalcForwardDynamics(const double* tau, int frame, const Vector6d& F_Fo_W, double* udot) {
   for (int i = 0; i < n_; ++i) {
     Work& w = work_[static_cast<std::size_t>(i)];
     const Kinematics& k = kin_[static_cast<std::size_t>(i)];

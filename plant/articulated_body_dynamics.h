@@ -91,14 +91,14 @@ class ArticulatedBodyDynamics {
  private:
   // One rigid group: a jointed body and the bodies welded to it, as one spatial inertia in its body frame.
   struct Body {
-    int parent = -1;                                      // index of the parent group, -1: Ground
-    Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();   // joint frame F in the parent group's frame
+    int parent = -1;                                     // index of the parent group, -1: Ground
+    Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();  // joint frame F in the parent group's frame
     Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d R_MB = Eigen::Matrix3d::Identity();   // body frame in the joint's moving frame M
+    Eigen::Matrix3d R_MB = Eigen::Matrix3d::Identity();  // body frame in the joint's moving frame M
     Eigen::Vector3d p_MB = Eigen::Vector3d::Zero();
     double mass = 0.0;
-    Eigen::Vector3d com_B = Eigen::Vector3d::Zero();      // centre of mass in B
-    Eigen::Matrix3d I_com_B = Eigen::Matrix3d::Zero();    // inertia about the centre of mass, in B
+    Eigen::Vector3d com_B = Eigen::Vector3d::Zero();    // centre of mass in B
+    Eigen::Matrix3d I_com_B = Eigen::Matrix3d::Zero();  // inertia about the centre of mass, in B
   };
   struct Frame {
     std::string name;
@@ -109,11 +109,11 @@ class ArticulatedBodyDynamics {
   struct Kinematics {
     Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
     Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
-    Vector6d S = Vector6d::Zero();   // joint motion subspace about W's origin
-    Vector6d v = Vector6d::Zero();   // body spatial velocity about W's origin
-    Vector6d c = Vector6d::Zero();   // velocity-product acceleration S' u
-    Matrix6d I = Matrix6d::Zero();   // spatial inertia about W's origin
-    Vector6d Iv = Vector6d::Zero();  // I v
+    Vector6d S = Vector6d::Zero();     // joint motion subspace about W's origin
+    Vector6d v = Vector6d::Zero();     // body spatial velocity about W's origin
+    Vector6d c = Vector6d::Zero();     // velocity-product acceleration S' u
+    Matrix6d I = Matrix6d::Zero();     // spatial inertia about W's origin
+    Vector6d Iv = Vector6d::Zero();    // I v
     Vector6d bias = Vector6d::Zero();  // v x* (I v)
   };
   // Workspaces of the recursions.

@@ -34,12 +34,14 @@ BioTacCoreGeometry::BioTacCoreGeometry(const Params& params) : params_(params) {
   RequirePositive("fluid_gap", params.fluid_gap);
   RequirePositive("skin_thickness", params.skin_thickness);
   if (!(params.pad_extension >= 0.0 && params.pad_rim_radius < params.pad_radius)) {
-    throw std::invalid_argument("BioTacCoreGeometry::Params: need 'pad_extension' >= 0 and "
-                                "'pad_rim_radius' < 'pad_radius'");
+    throw std::invalid_argument(
+        "BioTacCoreGeometry::Params: need 'pad_extension' >= 0 and "
+        "'pad_rim_radius' < 'pad_radius'");
   }
   if (!(params.facet_offset < params.core_radius)) {
-    throw std::invalid_argument("BioTacCoreGeometry::Params: 'facet_offset' must be less than 'core_radius' so the "
-                                "facet plane cuts the tip");
+    throw std::invalid_argument(
+        "BioTacCoreGeometry::Params: 'facet_offset' must be less than 'core_radius' so the "
+        "facet plane cuts the tip");
   }
   if (!(params.facet_normal.norm() > 0.5)) {
     throw std::invalid_argument("BioTacCoreGeometry::Params: 'facet_normal' must be a (near) unit vector");
@@ -74,8 +76,8 @@ double BioTacCoreGeometry::ImplicitValue(const Eigen::Vector3d& p) const {
   const double half = 1.5e-3;  // half thickness of the slab: its bottom stays inside the capsule
   const double qx = rho - (P.pad_radius - P.pad_rim_radius);
   const double qy = std::abs(height - 2.0 * k + half) - (half - P.pad_rim_radius);
-  const double pad = std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) -
-                     P.pad_rim_radius;
+  const double pad =
+      std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) - P.pad_rim_radius;
   return SmoothMax(height, SmoothMin(capsule, pad, k), k);
 }
 
@@ -131,7 +133,10 @@ Eigen::Vector3d BioTacCoreGeometry::RayHit(const Eigen::Vector3d& origin, const 
   double lo = params_.core_radius - 1.5e-3, hi = params_.core_radius + 2.0e-3;
   for (int it = 0; it < 14; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (ImplicitValue(origin + mid * dir) > 0.0) hi = mid; else lo = mid;
+    if (ImplicitValue(origin + mid * dir) > 0.0)
+      hi = mid;
+    else
+      lo = mid;
   }
   double r = 0.5 * (lo + hi);
   for (int it = 0; it < 4; ++it) {
@@ -150,15 +155,18 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
                                 std::to_string(opt.num_patches));
   }
   if (!(opt.shaft_coverage >= 0.0 && opt.shaft_coverage <= params_.shaft_length)) {
-    throw std::invalid_argument("SkinMeshOptions: 'shaft_coverage' must lie in [0, shaft_length = " +
-                                std::to_string(params_.shaft_length) + " m], got " +
-                                std::to_string(opt.shaft_coverage));
+    throw std::invalid_argument(
+        "SkinMeshOptions: 'shaft_coverage' must lie in [0, shaft_length = " + std::to_string(params_.shaft_length) +
+        " m], got " + std::to_string(opt.shaft_coverage));
   }
   const double R = params_.core_radius;
   const double L = opt.shaft_coverage;
   // One cell of the capsule parametrization: tip cells are (polar angle phi from +x, azimuth theta), shaft cells
   // (x, theta).
-  struct Cell { bool tip; double u, v, du, dv; };
+  struct Cell {
+    bool tip;
+    double u, v, du, dv;
+  };
   auto layout = [&](double h, std::vector<Cell>* cells) {
     cells->clear();
     const int n_phi = std::max(2, static_cast<int>(std::lround(0.5 * kPi * R / h)));
@@ -234,7 +242,8 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
         const Eigen::Vector3d su_p = surface(c.tip, u + eu, v), su_m = surface(c.tip, u - eu, v);
         const Eigen::Vector3d sv_p = surface(c.tip, u, v + ev), sv_m = surface(c.tip, u, v - ev);
         const Eigen::Vector3d Js = ((su_p - su_m) / (2 * eu)).cross((sv_p - sv_m) / (2 * ev));
-        const Eigen::Vector3d Jo = ((outer(su_p) - outer(su_m)) / (2 * eu)).cross((outer(sv_p) - outer(sv_m)) / (2 * ev));
+        const Eigen::Vector3d Jo =
+            ((outer(su_p) - outer(su_m)) / (2 * eu)).cross((outer(sv_p) - outer(sv_m)) / (2 * ev));
         area += Js.norm();
         // Where the offset folds (a concave blend tighter than the layer) the Jacobian turns over: that part of
         // the outer skin is hidden under its neighbours and gets no area.
@@ -250,7 +259,10 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
     mesh->area[i] = area * c.du * c.dv / (kSub * kSub);
     mesh->outer_area[i] = outer_area * c.du * c.dv / (kSub * kSub);
     auto wq = mesh->quadrature_weight.segment(i * kSub * kSub, kSub * kSub);
-    if (outer_area > 0.0) wq /= outer_area; else wq.setConstant(1.0 / (kSub * kSub));
+    if (outer_area > 0.0)
+      wq /= outer_area;
+    else
+      wq.setConstant(1.0 / (kSub * kSub));
   }
   return mesh;
 }

@@ -46,7 +46,7 @@ class BioTacCoreGeometry {
     double core_radius = 5.08e-3;
     double shaft_length = 20.0e-3;
     Eigen::Vector3d facet_normal = Eigen::Vector3d(0.5, 0.0, -0.866);  ///< normalized in the constructor
-    double facet_offset = 4.399e-3;                                     ///< d of the plane n.p = d
+    double facet_offset = 4.399e-3;                                    ///< d of the plane n.p = d
     double pad_start = 0.3e-3;       ///< start of the pad's stadium segment, distal (+y_P) of d n
     double pad_extension = 0.5e-3;   ///< its length
     double pad_radius = 2.9e-3;      ///< stadium radius of the pad, rim included

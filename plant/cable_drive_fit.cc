@@ -28,8 +28,9 @@ double CalcLockedDriveFacetDeflection(const WamConfig& config, const Eigen::Ref<
   DhRobotModel model(config);
   const int facet = model.FrameIndex("facet");
   if (facet < 0) {
-    throw std::invalid_argument("CalcLockedDriveFacetDeflection (plant/cable_drive_fit.cc): the config has no "
-                                "facet frame (include_hand is false)");
+    throw std::invalid_argument(
+        "CalcLockedDriveFacetDeflection (plant/cable_drive_fit.cc): the config has no "
+        "facet frame (include_hand is false)");
   }
   const Eigen::VectorXd k = Eigen::Map<const Eigen::VectorXd>(config.cable_stiffness.data(), 7);
   model.SetState(q0, Eigen::VectorXd::Zero(7));

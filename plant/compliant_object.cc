@@ -7,9 +7,7 @@
 
 namespace palpate {
 
-double WinklerStiffness(double E, double nu, double h) {
-  return E / ((1.0 - nu * nu) * h);
-}
+double WinklerStiffness(double E, double nu, double h) { return E / ((1.0 - nu * nu) * h); }
 
 namespace {
 
@@ -33,8 +31,7 @@ CompliantObject::CompliantObject(const char* what, Material material, const Eige
                                 "' needs -1 < poisson_ratio < 0.5, got " + std::to_string(material_.poisson_ratio));
   }
   if (!(material_.friction_dynamic >= 0.0)) {
-    throw std::invalid_argument(std::string(what) + ": material '" + material_.name +
-                                "' needs friction_dynamic >= 0");
+    throw std::invalid_argument(std::string(what) + ": material '" + material_.name + "' needs friction_dynamic >= 0");
   }
   RequirePositive(what, "contact_thickness", h_eff);
   k_ = WinklerStiffness(material_.youngs_modulus, material_.poisson_ratio, h_eff_);
@@ -94,8 +91,8 @@ ObjectContactPoint CompliantCylinder::CalcContactPoint(const Eigen::Vector3d& p_
 }
 
 SlabWithBuriedLump::SlabWithBuriedLump(Material material, double lump_radius, double lump_depth,
-                                       const Eigen::Vector2d& lump_xy, const Eigen::Isometry3d& X_WO,
-                                       double thickness, double contact_thickness)
+                                       const Eigen::Vector2d& lump_xy, const Eigen::Isometry3d& X_WO, double thickness,
+                                       double contact_thickness)
     : CompliantSlab(std::move(material), X_WO, thickness, contact_thickness),
       lump_radius_(lump_radius),
       lump_depth_(lump_depth),

@@ -36,9 +36,9 @@ double WinklerStiffness(double youngs_modulus, double poisson_ratio, double thic
 
 /// What an object reports for one query point Q (given in O).
 struct ObjectContactPoint {
-  double depth = 0.0;                              ///< penetration of Q below the surface along normal_O (m); <0 outside
+  double depth = 0.0;  ///< penetration of Q below the surface along normal_O (m); <0 outside
   Eigen::Vector3d normal_O = Eigen::Vector3d::UnitZ();  ///< outward unit surface normal at the foot of Q, frame O
-  double stiffness = 0.0;                          ///< local foundation stiffness k (Pa/m)
+  double stiffness = 0.0;                               ///< local foundation stiffness k (Pa/m)
 };
 
 /// An elastic object at a fixed pose X_WO, made of one material. Queries are const, allocation-free, thread-safe.
@@ -78,8 +78,7 @@ class CompliantObject {
 class CompliantSlab : public CompliantObject {
  public:
   explicit CompliantSlab(Material material, const Eigen::Isometry3d& X_WO = Eigen::Isometry3d::Identity(),
-                         double thickness = kDefaultSlabThickness,
-                         double contact_thickness = kDefaultContactThickness);
+                         double thickness = kDefaultSlabThickness, double contact_thickness = kDefaultContactThickness);
   double thickness() const { return thickness_; }
   const char* shape_name() const override { return "slab"; }
   ObjectContactPoint CalcContactPoint(const Eigen::Vector3d& p_OQ) const override;
@@ -132,8 +131,7 @@ class SlabWithBuriedLump : public CompliantSlab {
   SlabWithBuriedLump(Material material, double lump_radius, double lump_depth,
                      const Eigen::Vector2d& lump_xy = Eigen::Vector2d::Zero(),
                      const Eigen::Isometry3d& X_WO = Eigen::Isometry3d::Identity(),
-                     double thickness = kDefaultSlabThickness,
-                     double contact_thickness = kDefaultContactThickness);
+                     double thickness = kDefaultSlabThickness, double contact_thickness = kDefaultContactThickness);
   double lump_radius() const { return lump_radius_; }
   double lump_depth() const { return lump_depth_; }
   const char* shape_name() const override { return "slab with buried lump"; }

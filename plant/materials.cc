@@ -49,8 +49,8 @@ const Material& MaterialByName(std::string_view name) {
   }
   std::string known;
   for (const Material& m : PaperMaterials()) known += (known.empty() ? "" : ", ") + m.name;
-  throw std::invalid_argument("MaterialByName: unknown material '" + std::string(name) + "'; known materials: " +
-                              known + " (or give a modulus with MaterialFromModulus)");
+  throw std::invalid_argument("MaterialByName: unknown material '" + std::string(name) +
+                              "'; known materials: " + known + " (or give a modulus with MaterialFromModulus)");
 }
 
 Material MaterialFromModulus(double E_MPa, std::string name) {

@@ -12,11 +12,11 @@ namespace palpate {
 /// Mechanical and thermal properties of an object material (SI units).
 struct Material {
   std::string name;
-  double youngs_modulus = 0.0;    ///< E (Pa)
-  double poisson_ratio = 0.49;    ///< nu; the foundation is E / ((1 - nu^2) h_eff) (see CompliantObject)
-  double friction_static = 1.0;   ///< against the BioTac's silicone skin
-  double friction_dynamic = 0.8;  ///< the sliding limit of the skin friction model
-  double loss_factor = 0.1;       ///< tan(delta), the ratio of loss to storage modulus
+  double youngs_modulus = 0.0;        ///< E (Pa)
+  double poisson_ratio = 0.49;        ///< nu; the foundation is E / ((1 - nu^2) h_eff) (see CompliantObject)
+  double friction_static = 1.0;       ///< against the BioTac's silicone skin
+  double friction_dynamic = 0.8;      ///< the sliding limit of the skin friction model
+  double loss_factor = 0.1;           ///< tan(delta), the ratio of loss to storage modulus
   double thermal_conductivity = 0.2;  ///< k (W / m K)
   double density = 1100.0;            ///< rho (kg / m^3)
   double specific_heat = 1800.0;      ///< c (J / kg K)

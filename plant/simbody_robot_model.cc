@@ -75,8 +75,7 @@ void SimbodyRobotModel::CalcFrameJacobian(int frame, Eigen::Ref<Eigen::MatrixXd>
 
 void SimbodyRobotModel::CalcFrameBiasAcceleration(int frame, Eigen::Ref<Eigen::VectorXd> Jdot_v) const {
   const auto& f = impl_->frame(frame);
-  const SimTK::SpatialVec a =
-      impl_->model.matter().calcBiasForFrameJacobian(impl_->model.state(), f.body, f.X_BF.p());
+  const SimTK::SpatialVec a = impl_->model.matter().calcBiasForFrameJacobian(impl_->model.state(), f.body, f.X_BF.p());
   for (int k = 0; k < 3; ++k) {
     Jdot_v[k] = a[0][k];
     Jdot_v[k + 3] = a[1][k];

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -25,10 +25,20 @@ SkinContactWorkspace::SkinContactWorkspace(int num_points, int num_patches)
       active_prev(num_points, 0),
       patch(num_points, 0),
       point(num_points, 0),
-      delta(num_points), cosine(num_points), k(num_points), a_force(num_points), a_vol(num_points),
-      tau(num_points), tau_start(num_points), s(num_points), ds(num_points), rres(num_points), ck(num_points),
+      delta(num_points),
+      cosine(num_points),
+      k(num_points),
+      a_force(num_points),
+      a_vol(num_points),
+      tau(num_points),
+      tau_start(num_points),
+      s(num_points),
+      ds(num_points),
+      rres(num_points),
+      ck(num_points),
       g(num_points),
-      q_W(3, num_points), nu_W(3, num_points),
+      q_W(3, num_points),
+      nu_W(3, num_points),
       patch_area(Eigen::VectorXd::Zero(num_patches)),
       point_depth(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))),
       point_cosine(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))) {}
@@ -45,9 +55,9 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
     : mesh_(std::move(mesh)), options_(options) {
   Require(mesh_ != nullptr && mesh_->num_patches() > 0, "the skin mesh is null or has no patches");
   const int n = mesh_->num_patches();
-  Require(mesh_->position.cols() == n && mesh_->normal.cols() == n,
-          "mesh.position and mesh.normal must have one column per patch (mesh.area.size() = " + std::to_string(n) +
-              ")");
+  Require(
+      mesh_->position.cols() == n && mesh_->normal.cols() == n,
+      "mesh.position and mesh.normal must have one column per patch (mesh.area.size() = " + std::to_string(n) + ")");
   Require(mesh_->outer_area.size() == 0 || mesh_->outer_area.size() == n,
           "mesh.outer_area must be empty or have one entry per patch");
   Require(mesh_->fluid_gap > 0.0 && mesh_->skin_thickness >= 0.0,
@@ -73,9 +83,9 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
   outer_B_ = mesh_->position + H * mesh_->normal;
   outer_area_ = mesh_->outer_area.size() == n ? mesh_->outer_area : mesh_->area;
   const int nq_mesh = mesh_->quadrature_points;
-  Require(nq_mesh == 0 || (mesh_->quadrature_offset.cols() == n * nq_mesh &&
-                           mesh_->quadrature_normal.cols() == n * nq_mesh &&
-                           mesh_->quadrature_weight.size() == n * nq_mesh),
+  Require(nq_mesh == 0 ||
+              (mesh_->quadrature_offset.cols() == n * nq_mesh && mesh_->quadrature_normal.cols() == n * nq_mesh &&
+               mesh_->quadrature_weight.size() == n * nq_mesh),
           "mesh.quadrature_offset / quadrature_normal / quadrature_weight must have num_patches * "
           "quadrature_points entries");
   if (nq_mesh > 0) {
@@ -107,8 +117,7 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
   std::map<std::array<long, 3>, std::vector<int>> bins;  // ordered: the same clusters on every build
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d u = (outer_B_.col(i) - lo) / cell;
-    bins[{std::lround(std::floor(u.x())), std::lround(std::floor(u.y())), std::lround(std::floor(u.z()))}]
-        .push_back(i);
+    bins[{std::lround(std::floor(u.x())), std::lround(std::floor(u.y())), std::lround(std::floor(u.z()))}].push_back(i);
   }
   auto bound = [&](const int* begin, const int* end) {
     Cluster c{Eigen::Vector3d::Zero(), 0.0, 0, 0};
@@ -158,8 +167,8 @@ double SkinContact::SkinCompression(double tau, double* ds_dtau) const {
   return g0 * psi * q + tau0 * psi / ka;
 }
 
-int SkinContact::SolvePatch(double P, double delta, double c, double k, double guess, double* tau_out,
-                            double* s_out, double* ds_out) const {
+int SkinContact::SolvePatch(double P, double delta, double c, double k, double guess, double* tau_out, double* s_out,
+                            double* ds_out) const {
   // Residual r(tau) = c (tau + P) / k + s(tau) - c delta, increasing; the root lies in [0, k delta - P] when that
   // is positive, else the patch presses less than P: the skin stays put (s = 0) and tau = k delta - P.
   const double hi0 = k * delta - P;
@@ -178,7 +187,10 @@ int SkinContact::SolvePatch(double P, double delta, double c, double k, double g
     s = SkinCompression(tau, &ds);
     const double r = c * (tau + P) / k + s - c * delta;
     if (std::abs(r) <= tol_r) break;
-    if (r > 0.0) hi = tau; else lo = tau;
+    if (r > 0.0)
+      hi = tau;
+    else
+      lo = tau;
     double next = tau - r / (c / k + ds);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - tau) <= 1e-12 * (std::abs(tau) + 1.0)) {
@@ -203,9 +215,10 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
-inline void SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
-                            const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
-                            int* m) const {
+inline void
+SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
+                       const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
+                       int* m) const {
   const int j = (*m)++;
   ws->patch[j] = patch;
   ws->point[j] = col;
@@ -234,7 +247,8 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
                                                      SkinContactWorkspace* ws, SkinState* skin,
                                                      SkinContactResult* result) const {
   const int n = mesh_->num_patches();
-  if (ws->tau_prev.size() != n * nq_ || ws->patch_area.size() != n || skin->compression.size() != n || skin->contact_pressure.size() != n) {
+  if (ws->tau_prev.size() != n * nq_ || ws->patch_area.size() != n || skin->compression.size() != n ||
+      skin->contact_pressure.size() != n) {
     throw std::invalid_argument(
         "SkinContact::Evaluate: workspace or SkinState not sized for this mesh (use MakeWorkspace() and "
         "SkinState::Resize(contact.shared_mesh()) once, before the first step)");
@@ -356,7 +370,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
           const double dpsi = x * (x + 2.0 * eps) * inv * inv;
           const double y2 = psi * psi, y4 = y2 * y2;
           const double q = 1.0 / std::sqrt(std::sqrt(std::sqrt(1.0 + y4 * y4)));  // (1 + psi^8)^(-1/8)
-          const double q2 = q * q, q4 = q2 * q2, q9 = q4 * q4 * q;                  // = q / (1 + psi^8)
+          const double q2 = q * q, q4 = q2 * q2, q9 = q4 * q4 * q;                // = q / (1 + psi^8)
           ws->s[j] = g0 * psi * q + tau0_ka * psi;
           ws->ds[j] = (g0 * q9 + tau0_ka) * dpsi * inv_tau0;
         }
@@ -428,7 +442,10 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
     }
     const double F = C * P - V;
     if (std::abs(F) <= 1e-9 * (V + C * P) + 1e-24) break;
-    if (F < 0.0) P_lo = P; else P_hi = P;
+    if (F < 0.0)
+      P_lo = P;
+    else
+      P_hi = P;
     double next = P - F / dF;
     if (!(next > P_lo && next < P_hi)) next = std::isfinite(P_hi) ? 0.5 * (P_lo + P_hi) : std::max(V / C, 2.0 * P);
     if (std::abs(next - P) <= 1e-8 * P + 1e-6) {
@@ -541,8 +558,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   result->mean_indentation = area > 0.0 ? w_area / area : 0.0;
   result->contact_area = area;
   result->fluid_pressure = P;
-  result->fluid_pressure_rate =
-      options_.fluid_coupling && !options_.rigid_skin && dP_den > 0.0 ? dP_num / dP_den : 0.0;
+  result->fluid_pressure_rate = options_.fluid_coupling && !options_.rigid_skin && dP_den > 0.0 ? dP_num / dP_den : 0.0;
   result->displaced_volume = V;
   result->num_contact_patches = m;
   result->outer_iterations = outer;
@@ -559,8 +575,8 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
 }
 
 Eigen::Vector3d SkinContact::ShearRateW(const Eigen::Vector3d& xi_W, double N, const Eigen::Vector3d& nu,
-                                        const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB,
-                                        const Vector6d& V_WB, double mu, bool* sticking) const {
+                                        const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB, const Vector6d& V_WB,
+                                        double mu, bool* sticking) const {
   const double tr = options_.slip_relaxation_time;
   if (!(N > 0.0)) {
     *sticking = false;

@@ -78,9 +78,9 @@ struct SkinContactOptions {
   double slip_relaxation_time = 5e-3;  ///< s: how fast an over-stretched shear relaxes when N drops or contact ends
   double contact_force_scale = 0.01;   ///< N: the stick velocity term fades in as N / (N + this)
   // Geometry and solver.
-  double min_cosine = 0.02;  ///< patches facing the object more obliquely than this carry no load
+  double min_cosine = 0.02;       ///< patches facing the object more obliquely than this carry no load
   double merge_tolerance = 2e-6;  ///< m: a patch loaded this uniformly is solved as one column, not per point
-  bool joint_newton = true;  ///< solve columns and P together first (false: the nested solve only, for testing)
+  bool joint_newton = true;       ///< solve columns and P together first (false: the nested solve only, for testing)
   int max_outer_iterations = 60;
   int max_inner_iterations = 80;
 };
@@ -93,20 +93,20 @@ struct SkinContactResult {
   Eigen::Vector3d tangential_force_W = Eigen::Vector3d::Zero();  ///< friction force on the BioTac (N), W
   Eigen::Vector3d contact_point_W = Eigen::Vector3d::Zero();     ///< force-weighted centre of the patches (m)
   Eigen::Vector3d contact_normal_W = Eigen::Vector3d::UnitZ();   ///< force-weighted object normal
-  double friction_coefficient = 0.0;                            ///< mu used (the object's dynamic friction)
+  double friction_coefficient = 0.0;                             ///< mu used (the object's dynamic friction)
   Eigen::Vector3d shear_rate_B = Eigen::Vector3d::Zero();        ///< d(shear state)/dt, frame B (m/s)
-  double max_indentation = 0.0;     ///< largest object indentation w (m)
-  double mean_indentation = 0.0;    ///< projected-area-weighted mean w over the contact (m)
-  double contact_area = 0.0;        ///< projected area of loaded patches (m^2)
-  double fluid_pressure = 0.0;      ///< P (Pa)
+  double max_indentation = 0.0;                                  ///< largest object indentation w (m)
+  double mean_indentation = 0.0;  ///< projected-area-weighted mean w over the contact (m)
+  double contact_area = 0.0;      ///< projected area of loaded patches (m^2)
+  double fluid_pressure = 0.0;    ///< P (Pa)
   /// dP/dt (Pa/s) at the twist V_WB, from the solved equilibrium's sensitivity to the columns' penetrations (exact for
   /// motion along the contact normal; the rate of the columns' obliquity under rotation is neglected). A sensor can
   /// interpolate P between evaluations with it (BioTacSensor's pressure knots).
   double fluid_pressure_rate = 0.0;
-  double displaced_volume = 0.0;    ///< V (m^3)
+  double displaced_volume = 0.0;  ///< V (m^3)
   int num_contact_patches = 0;
-  int outer_iterations = 0;         ///< Newton iterations on P
-  int inner_iterations = 0;         ///< total patch iterations
+  int outer_iterations = 0;  ///< Newton iterations on P
+  int inner_iterations = 0;  ///< total patch iterations
   bool converged = true;
 };
 
@@ -128,7 +128,7 @@ class SkinContactWorkspace {
   std::vector<int> patch, point;
   Eigen::VectorXd delta, cosine, k, a_force, a_vol, tau, tau_start, s, ds, rres, ck, g;  // g = 1 / (ck + ds)
   Eigen::Matrix3Xd q_W, nu_W;
-  Eigen::VectorXd patch_area;  // scratch per patch
+  Eigen::VectorXd patch_area;                 // scratch per patch
   Eigen::VectorXd point_depth, point_cosine;  // scratch per quadrature point of one patch
 };
 
@@ -176,18 +176,18 @@ class SkinContact {
                  const Eigen::Vector3d& q_W, SkinContactWorkspace* ws, int* m) const;
   // Shear rate in W relative to the core, and the stick flag.
   Eigen::Vector3d ShearRateW(const Eigen::Vector3d& xi_W, double N, const Eigen::Vector3d& nu,
-                             const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB, const Vector6d& V_WB,
-                             double mu, bool* sticking) const;
+                             const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB, const Vector6d& V_WB, double mu,
+                             bool* sticking) const;
 
   std::shared_ptr<const SkinMesh> mesh_;
   SkinContactOptions options_;
   Eigen::Matrix3Xd outer_B_;  // undeformed outer skin points
   Eigen::VectorXd outer_area_;
-  int nq_ = 1;                           // quadrature points per patch (1: the patch centre)
+  int nq_ = 1;                            // quadrature points per patch (1: the patch centre)
   Eigen::Matrix3Xd q_offset_, q_normal_;  // the mesh's quadrature, or the patch centres
   Eigen::VectorXd q_weight_;
-  Eigen::VectorXd reach_;     // farthest quadrature point of each patch from its centre
-  std::vector<int> centre_;   // the quadrature column at each patch's centre
+  Eigen::VectorXd reach_;    // farthest quadrature point of each patch from its centre
+  std::vector<int> centre_;  // the quadrature column at each patch's centre
   // Patches grouped by where they sit on the skin, for a bounding test before the per-patch work: cluster c holds
   // the patches order_[begin, end), all within radius (counting each patch's reach) of centre_B. One query at the
   // centre rules out the whole cluster (CompliantObject's depth changes no faster than the query point moves), and

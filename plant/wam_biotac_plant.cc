@@ -17,17 +17,25 @@ struct WamBioTacPlant::Evaluation {
   Evaluation() = default;
   Evaluation(const WamConfig& arm, const WamMultibodyOptions& options, const SkinContact& dynamics,
              const SkinContact& fine)
-      : arm_config(arm), multibody_options(options), multibody(std::make_shared<WamMultibody>(arm, options)),
-        workspace(dynamics.MakeWorkspace()), fine_workspace(fine.MakeWorkspace()) {
+      : arm_config(arm),
+        multibody_options(options),
+        multibody(std::make_shared<WamMultibody>(arm, options)),
+        workspace(dynamics.MakeWorkspace()),
+        fine_workspace(fine.MakeWorkspace()) {
     skin.Resize(dynamics.shared_mesh());
     fine_skin.Resize(fine.shared_mesh());
   }
   Evaluation(const Evaluation& other)
-      : arm_config(other.arm_config), multibody_options(other.multibody_options),
+      : arm_config(other.arm_config),
+        multibody_options(other.multibody_options),
         multibody(other.multibody ? std::make_shared<WamMultibody>(other.arm_config, other.multibody_options)
                                   : nullptr),
-        workspace(other.workspace), fine_workspace(other.fine_workspace), skin(other.skin),
-        fine_skin(other.fine_skin), result(other.result), fine_result(other.fine_result) {}
+        workspace(other.workspace),
+        fine_workspace(other.fine_workspace),
+        skin(other.skin),
+        fine_skin(other.fine_skin),
+        result(other.result),
+        fine_result(other.fine_result) {}
   Evaluation& operator=(const Evaluation& other) {
     if (this != &other) {
       Evaluation copy(other);
@@ -58,9 +66,9 @@ WamBioTacPlant::WamBioTacPlant(WamBioTacPlantConfig config) : config_(std::move(
   if (q0.size() != 7)
     throw std::invalid_argument(fmt::format("WamBioTacPlant: q0 has {} entries, the WAM has 7 joints", q0.size()));
   if (config_.dynamics_patches < 0)
-    throw std::invalid_argument(fmt::format(
-        "WamBioTacPlant: dynamics_patches = {} must be >= 0 (0: the mechanics use the sensor's mesh)",
-        config_.dynamics_patches));
+    throw std::invalid_argument(
+        fmt::format("WamBioTacPlant: dynamics_patches = {} must be >= 0 (0: the mechanics use the sensor's mesh)",
+                    config_.dynamics_patches));
   BioTacCoreGeometry core;
   mesh_ = core.MakeSkinMesh(config_.mesh);
   contact_ = std::make_shared<SkinContact>(mesh_, config_.contact);
@@ -93,29 +101,26 @@ WamBioTacPlant::WamBioTacPlant(WamBioTacPlantConfig config) : config_(std::move(
       "biotac_pose", Eigen::Isometry3d::Identity(),
       [this](const LeafContext& c, Eigen::Isometry3d* X) { *X = Evaluate(c).X_WB; }, Dependencies::None());
   velocity_ = DeclareVectorOutputPort(
-      "biotac_velocity", 6, [this](const LeafContext& c, VectorRef y) { y = Evaluate(c).V_WB; },
-      Dependencies::None());
+      "biotac_velocity", 6, [this](const LeafContext& c, VectorRef y) { y = Evaluate(c).V_WB; }, Dependencies::None());
   SkinState skin_model;
   skin_model.Resize(mesh_);
   skin_ = DeclareAbstractOutputPort<SkinState>(
       "skin_state", skin_model, [this](const LeafContext& c, SkinState* s) { *s = EvaluateSkin(c); },
       Dependencies::None());
-  wrench_ = DeclareVectorOutputPort(
-      "contact_wrench_B", 6,
-      [this](const LeafContext& c, VectorRef y) {
-        const Evaluation& e = Evaluate(c);
-        const Eigen::Matrix3d R_BW = e.X_WB.linear().transpose();
-        y.head<3>() = R_BW * e.result.F_B_W.head<3>();
-        y.tail<3>() = R_BW * e.result.F_B_W.tail<3>();
-      },
-      Dependencies::None(), {"tx", "ty", "tz", "fx", "fy", "fz"});
-  indentation_ = DeclareVectorOutputPort(
-      "object_indentation", 2,
-      [this](const LeafContext& c, VectorRef y) {
-        const Evaluation& e = Evaluate(c);
-        y << e.result.max_indentation, e.result.mean_indentation;
-      },
-      Dependencies::None(), {"max", "mean"});
+  wrench_ = DeclareVectorOutputPort("contact_wrench_B", 6,
+                                    [this](const LeafContext& c, VectorRef y) {
+                                      const Evaluation& e = Evaluate(c);
+                                      const Eigen::Matrix3d R_BW = e.X_WB.linear().transpose();
+                                      y.head<3>() = R_BW * e.result.F_B_W.head<3>();
+                                      y.tail<3>() = R_BW * e.result.F_B_W.tail<3>();
+                                    },
+                                    Dependencies::None(), {"tx", "ty", "tz", "fx", "fy", "fz"});
+  indentation_ = DeclareVectorOutputPort("object_indentation", 2,
+                                         [this](const LeafContext& c, VectorRef y) {
+                                           const Evaluation& e = Evaluate(c);
+                                           y << e.result.max_indentation, e.result.mean_indentation;
+                                         },
+                                         Dependencies::None(), {"max", "mean"});
   contact_out_ = DeclareAbstractOutputPort<SkinContactResult>(
       "contact", SkinContactResult{}, [this](const LeafContext& c, SkinContactResult* r) { *r = Evaluate(c).result; },
       Dependencies::None());
@@ -174,8 +179,7 @@ void WamBioTacPlant::DoCalcTimeDerivatives(const LeafContext& context, VectorRef
 }
 
 Eigen::VectorXd WamBioTacPlant::SetRestState(Context* context, const Eigen::VectorXd& q) const {
-  Evaluation& e =
-      context->mutable_cache_value(context->leaf_index(*this), scratch_).get_mutable<Evaluation>();
+  Evaluation& e = context->mutable_cache_value(context->leaf_index(*this), scratch_).get_mutable<Evaluation>();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(kNumStates);
   Eigen::VectorXd hold(7);
   e.multibody->MakeRestState(q, x.data(), hold);

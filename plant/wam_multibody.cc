@@ -15,9 +15,7 @@ WamDynamics ParseWamDynamics(const std::string& text, const std::string& what) {
   return ParseChoice(text, what, {"simbody", "fast"}) == "fast" ? WamDynamics::kFast : WamDynamics::kSimbody;
 }
 
-const char* WamDynamicsName(WamDynamics dynamics) {
-  return dynamics == WamDynamics::kFast ? "fast" : "simbody";
-}
+const char* WamDynamicsName(WamDynamics dynamics) { return dynamics == WamDynamics::kFast ? "fast" : "simbody"; }
 
 struct WamMultibody::Impl {
   explicit Impl(const WamConfig& c) : model(c), fast(model) {
@@ -101,8 +99,8 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
     return;
   }
   for (int j = 0; j < kNumJoints; ++j) f.mobility[j] = impl_->link_force[j];
-  f.biotac = SimTK::SpatialVec(SimTK::Vec3(F_Bo_W[0], F_Bo_W[1], F_Bo_W[2]),
-                               SimTK::Vec3(F_Bo_W[3], F_Bo_W[4], F_Bo_W[5]));
+  f.biotac =
+      SimTK::SpatialVec(SimTK::Vec3(F_Bo_W[0], F_Bo_W[1], F_Bo_W[2]), SimTK::Vec3(F_Bo_W[3], F_Bo_W[4], F_Bo_W[5]));
   SetSimbodyState(x);
   // The applied forces changed whether or not the state did: Dynamics and Acceleration are realized anew.
   impl_->model.state().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);

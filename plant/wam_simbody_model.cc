@@ -59,14 +59,13 @@ SimTK::MassProperties ToSimTK(const RigidBodyParameters& b) {
 }
 
 WamSimbodyModel::WamSimbodyModel(const WamConfig& c)
-    : matter_(system_), forces_(system_), applied_(std::make_shared<WamAppliedForces>()),
-      gravity_(0, 0, -c.gravity) {
+    : matter_(system_), forces_(system_), applied_(std::make_shared<WamAppliedForces>()), gravity_(0, 0, -c.gravity) {
   SimTK::MobilizedBody parent = matter_.Ground();
   frames_.push_back({"base", SimTK::GroundIndex, SimTK::Transform()});
   for (int i = 0; i < 7; ++i) {
     if (!(c.links[i].mass > 0.0)) {
-      throw std::invalid_argument("WamSimbodyModel (plant/wam_simbody_model.cc): WamConfig.links[" +
-                                  std::to_string(i) + "].mass must be > 0 for a Simbody pin body");
+      throw std::invalid_argument("WamSimbodyModel (plant/wam_simbody_model.cc): WamConfig.links[" + std::to_string(i) +
+                                  "].mass must be > 0 for a Simbody pin body");
     }
     SimTK::Body::Rigid body(ToSimTK(c.links[i]));
     SimTK::MobilizedBody::Pin pin(parent, SimTK::Transform(), body, ~DhFixedPart(c.dh[i]));

@@ -21,7 +21,7 @@ namespace palpate {
 /// The forces the owner of a WamSimbodyModel applies: joint (mobility) forces and a spatial force on the BioTac
 /// body at its origin, in Ground.
 struct WamAppliedForces {
-  SimTK::Vector mobility;            ///< one per joint (N m)
+  SimTK::Vector mobility;                                    ///< one per joint (N m)
   SimTK::SpatialVec biotac{SimTK::Vec3(0), SimTK::Vec3(0)};  ///< [torque; force] at B's origin, in Ground
 };
 

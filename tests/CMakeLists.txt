@@ -31,6 +31,26 @@ add_test(NAME examples.custom_diagram
   COMMAND custom_diagram ${CMAKE_CURRENT_BINARY_DIR}/custom_diagram.csv)
 set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
 
+# The sources match .clang-format. clang-format 14 (Debian 12's, which dev.sh installs) defines the layout; another
+# version formats some constructs differently, so the check is registered only with 14. In CI its absence is an error.
+find_program(PALPATE_CLANG_FORMAT NAMES clang-format-14 clang-format)
+set(palpate_clang_format_ok FALSE)
+if(PALPATE_CLANG_FORMAT)
+  execute_process(COMMAND "${PALPATE_CLANG_FORMAT}" --version OUTPUT_VARIABLE palpate_cf_version)
+  if(palpate_cf_version MATCHES "version 14\\.")
+    set(palpate_clang_format_ok TRUE)
+  endif()
+endif()
+if(palpate_clang_format_ok)
+  add_test(NAME lint.clang_format
+    COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${PALPATE_CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckFormat.cmake)
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "CI: clang-format 14 is needed for the format check (found: '${PALPATE_CLANG_FORMAT}')")
+else()
+  message(STATUS "palpate: no clang-format 14, the format check (lint.clang_format) is not registered")
+endif()
+
 if(PALPATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -27,11 +27,12 @@ const std::vector<std::string> kMaterials = {"aluminum", "neoprene_50a", "polyur
 }  // namespace
 
 void PrintPressLine(const PressSummary& s) {
-  fmt::print("  {:<18} {:>6} F_est {:5.2f} N  F_true {:5.2f} N  lateral {:+5.2f} N  tilt err {:4.2f} deg  "
-             "indent {:5.2f} mm  PDC +{:4.0f}  E17 -{:4.0f}  E7-10 -{:4.0f}  index {:6.3f}  {:4.1f}x realtime  {}\n",
-             s.material, s.reached_target ? "ok" : "MISSED", s.hold.normal_force_est_N, s.hold.normal_force_true_N,
-             s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm, s.pdc_rise_counts,
-             s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index, s.sim.realtime_factor, s.stop_reason);
+  fmt::print(
+      "  {:<18} {:>6} F_est {:5.2f} N  F_true {:5.2f} N  lateral {:+5.2f} N  tilt err {:4.2f} deg  "
+      "indent {:5.2f} mm  PDC +{:4.0f}  E17 -{:4.0f}  E7-10 -{:4.0f}  index {:6.3f}  {:4.1f}x realtime  {}\n",
+      s.material, s.reached_target ? "ok" : "MISSED", s.hold.normal_force_est_N, s.hold.normal_force_true_N,
+      s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm, s.pdc_rise_counts,
+      s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index, s.sim.realtime_factor, s.stop_reason);
   std::fflush(stdout);
 }
 
@@ -52,11 +53,11 @@ int RunExperiment(const ExperimentOptions& options) {
     try {
       ValidateScenario(s);
     } catch (const std::invalid_argument& e) {
-      throw CommandLineError(fmt::format("experiment, material {}, --tilt-deg {},{} --offset-mm {},{} "
-                                              "--integrator {}: {}",
-                                              materials[i], options.tilt_deg[0], options.tilt_deg[1],
-                                              options.offset_mm[0], options.offset_mm[1], options.integrator,
-                                              e.what()));
+      throw CommandLineError(
+          fmt::format("experiment, material {}, --tilt-deg {},{} --offset-mm {},{} "
+                      "--integrator {}: {}",
+                      materials[i], options.tilt_deg[0], options.tilt_deg[1], options.offset_mm[0],
+                      options.offset_mm[1], options.integrator, e.what()));
     }
   }
   std::filesystem::create_directories(options.out);
@@ -74,9 +75,7 @@ int RunExperiment(const ExperimentOptions& options) {
       const Scenario& s = scenarios[i];
       try {
         summaries[i] = RunPress(s, (std::filesystem::path(options.out) / s.material).string()).summary;
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-      }
+      } catch (const std::exception& e) { errors[i] = e.what(); }
       std::lock_guard<std::mutex> lock(print);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ++done;
@@ -101,9 +100,7 @@ int RunExperiment(const ExperimentOptions& options) {
     if (!errors[i].empty()) continue;
     try {
       WriteViewPage((std::filesystem::path(options.out) / scenarios[i].material).string());
-    } catch (const std::exception& e) {
-      fmt::print("no viewer page for {}: {}\n", materials[i], e.what());
-    }
+    } catch (const std::exception& e) { fmt::print("no viewer page for {}: {}\n", materials[i], e.what()); }
   }
   for (const auto& e : errors)
     if (!e.empty()) return 1;

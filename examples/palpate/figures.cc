@@ -46,23 +46,23 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
       md << fmt::format("| {} | failed: {} |\n", s.material.empty() ? "?" : s.material, errors[i]);
       continue;
     }
-    csv << fmt::format("{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.1f},"
-                       "{:.1f},{:.1f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{}\n",
-                       s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1],
-                       s.reached_target, s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
-                       s.hold.lateral_force_true_N, s.hold.axial_tangential_true_N, s.hold.facet_tilt_error_deg,
-                       s.indentation_encoder_mm, s.indentation_encoder_at_5N_mm, s.object_indentation_true_mm,
-                       s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index,
-                       s.align.paused_s, s.align.servo_turn_press_deg, s.align.servo_turn_hold_deg,
-                       s.sim.realtime_factor, s.sim.integrator);
-    md << fmt::format("| {} | {:.3g} | {:.0f}, {:.0f} | {} | {:.2f} | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:.2f} | "
-                      "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.3f} | {:.2f} | {:.1f} / {:.1f} | {:.1f}x |\n",
-                      s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.reached_target ? "yes" : "NO",
-                      s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N,
-                      s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm,
-                      s.indentation_encoder_at_5N_mm, s.pdc_rise_counts, s.e17_drop_counts, s.e7_10_drop_counts,
-                      s.compliance_index, s.align.paused_s, s.align.servo_turn_press_deg,
-                      s.align.servo_turn_hold_deg, s.sim.realtime_factor);
+    csv << fmt::format(
+        "{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.1f},"
+        "{:.1f},{:.1f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{}\n",
+        s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1], s.reached_target,
+        s.time_to_target_s, s.hold.normal_force_est_N, s.hold.normal_force_true_N, s.hold.lateral_force_true_N,
+        s.hold.axial_tangential_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm,
+        s.indentation_encoder_at_5N_mm, s.object_indentation_true_mm, s.pdc_rise_counts, s.e17_drop_counts,
+        s.e7_10_drop_counts, s.compliance_index, s.align.paused_s, s.align.servo_turn_press_deg,
+        s.align.servo_turn_hold_deg, s.sim.realtime_factor, s.sim.integrator);
+    md << fmt::format(
+        "| {} | {:.3g} | {:.0f}, {:.0f} | {} | {:.2f} | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:.2f} | "
+        "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.3f} | {:.2f} | {:.1f} / {:.1f} | {:.1f}x |\n",
+        s.material, s.modulus_MPa, s.tilt_deg[0], s.tilt_deg[1], s.reached_target ? "yes" : "NO", s.time_to_target_s,
+        s.hold.normal_force_est_N, s.hold.normal_force_true_N, s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg,
+        s.indentation_encoder_mm, s.indentation_encoder_at_5N_mm, s.pdc_rise_counts, s.e17_drop_counts,
+        s.e7_10_drop_counts, s.compliance_index, s.align.paused_s, s.align.servo_turn_press_deg,
+        s.align.servo_turn_hold_deg, s.sim.realtime_factor);
     ran.push_back(&s);
   }
   auto yes = [](bool b) { return b ? "yes" : "no"; };
@@ -71,9 +71,12 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
   md << "\n## The paper's findings, from hard (aluminium) to soft (30 00)\n\n";
   md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(slower));
   md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(deeper));
-  md << fmt::format("- PDC saturates higher on the soft ones: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.pdc_rise_counts; })));
-  md << fmt::format("- E17 drops more on the soft ones: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.e17_drop_counts; })));
-  md << fmt::format("- the compliance index orders all five: {}\n", yes(Grows(ran, [](const PressSummary& s) { return s.compliance_index; })));
+  md << fmt::format("- PDC saturates higher on the soft ones: {}\n",
+                    yes(Grows(ran, [](const PressSummary& s) { return s.pdc_rise_counts; })));
+  md << fmt::format("- E17 drops more on the soft ones: {}\n",
+                    yes(Grows(ran, [](const PressSummary& s) { return s.e17_drop_counts; })));
+  md << fmt::format("- the compliance index orders all five: {}\n",
+                    yes(Grows(ran, [](const PressSummary& s) { return s.compliance_index; })));
   md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
         "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
         "rubbers themselves indent about 0.4 (neoprene) to 4.5 mm (30 00) at 10 N.\n";
@@ -110,9 +113,7 @@ std::string RunGnuplot(const std::string& dir, const std::string& script) {
   try {
     const SubprocessResult r = RunSubprocess({"gnuplot", script}, {"", dir});
     return DescribeFailure("gnuplot", r);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
+  } catch (const std::exception& e) { return e.what(); }
 }
 
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {
@@ -133,18 +134,19 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
   gp << "set terminal pngcairo size 1400,900 font ',10' noenhanced\n";
   // One line per material; y2 (optional): a second, dashed line per material in the same colour, titled
   // "<material> <y2_title>".
-  auto multi = [&](const std::string& file, const std::string& title, const std::string& y,
-                   const std::string& ylabel, const std::string& x = "t_s", const std::string& xlabel = "time (s)",
-                   const std::string& y2 = "", const std::string& y2_title = "") {
-    gp << fmt::format("set output {}\nset xlabel {}\nset ylabel {}\nset title {}\nplot ", q(file), q(xlabel),
-                      q(ylabel), q(title));
+  auto multi = [&](const std::string& file, const std::string& title, const std::string& y, const std::string& ylabel,
+                   const std::string& x = "t_s", const std::string& xlabel = "time (s)", const std::string& y2 = "",
+                   const std::string& y2_title = "") {
+    gp << fmt::format("set output {}\nset xlabel {}\nset ylabel {}\nset title {}\nplot ", q(file), q(xlabel), q(ylabel),
+                      q(title));
     bool first = true;
     int colour = 0;
     for (const auto& m : materials) {
       if (!fs::exists(fs::path(dir) / m / "trace.csv")) continue;
       ++colour;
-      gp << (first ? "" : ", ") << fmt::format("{} using (column({})):({}) with lines lw 2 lc {} title {}",
-                                               trace_of(m), q(x), y, colour, q(m));
+      gp << (first ? "" : ", ")
+         << fmt::format("{} using (column({})):({}) with lines lw 2 lc {} title {}", trace_of(m), q(x), y, colour,
+                        q(m));
       if (!y2.empty())
         gp << fmt::format(", {} using (column({})):({}) with lines lw 1 dt 2 lc {} title {}", trace_of(m), q(x), y2,
                           colour, q(m + " " + y2_title));
@@ -153,23 +155,26 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
     gp << "\n";
   };
   const std::string ex = trace_of(example);
-  gp << fmt::format("set output 'fig05_electrodes_and_orientation.png'\nset multiplot layout 3,2 title "
-                    "{}\n",
-                    q("Figure 5: electrode pairs and orientation corrections (" + example + ")"));
-  gp << fmt::format("set xlabel 'time (s)'\nset ylabel 'counts'\nplot {0} using 't_s':'E8' w l title 'E8', {0} "
-                    "using 't_s':'E9' w l title 'E9'\n",
-                    ex);
+  gp << fmt::format(
+      "set output 'fig05_electrodes_and_orientation.png'\nset multiplot layout 3,2 title "
+      "{}\n",
+      q("Figure 5: electrode pairs and orientation corrections (" + example + ")"));
+  gp << fmt::format(
+      "set xlabel 'time (s)'\nset ylabel 'counts'\nplot {0} using 't_s':'E8' w l title 'E8', {0} "
+      "using 't_s':'E9' w l title 'E9'\n",
+      ex);
   gp << fmt::format("plot {0} using 't_s':'E7' w l title 'E7', {0} using 't_s':'E10' w l title 'E10'\n", ex);
   gp << fmt::format("plot {0} using 't_s':'E8_minus_E9' w l title 'E8 - E9'\n", ex);
   gp << fmt::format("plot {0} using 't_s':'E7_minus_E10' w l title 'E7 - E10'\n", ex);
   gp << fmt::format("set ylabel 'deg'\nplot {0} using 't_s':'roll_gamma_deg' w l title 'roll correction'\n", ex);
   gp << fmt::format("plot {0} using 't_s':'pitch_beta_deg' w l title 'pitch correction'\nunset multiplot\n", ex);
-  gp << fmt::format("set output 'fig06_forces.png'\nset title {}\n"
-                    "set ylabel 'N'\nplot {} using 't_s':'F_lateral_true' w l lw 2 title 'lateral (x_P), true', "
-                    "'' using 't_s':'F_axial_true' w l lw 2 title 'axial (x_B), true', "
-                    "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
-                    "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
-                    q("Figure 6: forces during the press (" + example + ")"), ex);
+  gp << fmt::format(
+      "set output 'fig06_forces.png'\nset title {}\n"
+      "set ylabel 'N'\nplot {} using 't_s':'F_lateral_true' w l lw 2 title 'lateral (x_P), true', "
+      "'' using 't_s':'F_axial_true' w l lw 2 title 'axial (x_B), true', "
+      "'' using 't_s':'F_normal_true' w l lw 2 title 'normal (z_P), true', "
+      "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
+      q("Figure 6: forces during the press (" + example + ")"), ex);
   // With the press's F_des dashed: its flat steps are the pauses to align the facet (results.md).
   multi("fig07_normal_force.png", "Figure 7: normal force from the BioTac, five materials", "column('F_est_Pz')",
         "estimated normal force (N)", "t_s", "time (s)", "column('F_des_Pz')", "F_des");

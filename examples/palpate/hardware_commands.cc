@@ -141,8 +141,8 @@ nlohmann::json MergeDriverTruth(const std::string& path, double period_s, Deploy
   const std::vector<double>* drv = trace->get("drv_t_s");
   if (truth.rows == 0 || key == nullptr || drv == nullptr) {
     j["merged"] = false;
-    j["why"] = truth.rows == 0 ? "no truth rows (the driver wrote none, or not within 5 s of our stop)"
-                               : "no drv_t_s column";
+    j["why"] =
+        truth.rows == 0 ? "no truth rows (the driver wrote none, or not within 5 s of our stop)" : "no drv_t_s column";
     return j;
   }
   const std::vector<double>& keys = *key;
@@ -255,13 +255,15 @@ int Deploy(const DeployOptions& o) {
                      (!press.has_truth || press.facet_tilt_error_deg < 2.0);
   j["executor"] = stats.ToJson();
   if (bridge) {
-    j["bridge"] = {{"driver_name", bridge->driver_name()},
-                   {"driver_lockstep", bridge->driver_lockstep()},
-                   {"driver_arm_period_ms", bridge->driver_arm_period() * 1e3},
-                   {"records_received", bridge->records_received()},
-                   {"arm_timeout_ms", (o.lockstep ? BridgeDeviceOptions{}.lockstep_arm_timeout_s : BridgeDeviceOptions{}.arm_timeout_s) * 1e3},
-                   {"lockstep_waits", bridge->lockstep_waits()},
-                   {"lockstep_max_wait_ms", bridge->lockstep_max_wait_s() * 1e3}};
+    j["bridge"] = {
+        {"driver_name", bridge->driver_name()},
+        {"driver_lockstep", bridge->driver_lockstep()},
+        {"driver_arm_period_ms", bridge->driver_arm_period() * 1e3},
+        {"records_received", bridge->records_received()},
+        {"arm_timeout_ms",
+         (o.lockstep ? BridgeDeviceOptions{}.lockstep_arm_timeout_s : BridgeDeviceOptions{}.arm_timeout_s) * 1e3},
+        {"lockstep_waits", bridge->lockstep_waits()},
+        {"lockstep_max_wait_ms", bridge->lockstep_max_wait_s() * 1e3}};
   }
   if (emulated) {
     const EmulationStats e = emulated->stats();
@@ -289,12 +291,13 @@ int Deploy(const DeployOptions& o) {
   if (emulated && !o.lockstep)
     lag = fmt::format("; emulation lag max {:.1f} ms, {} late steps", emulated->stats().max_lag_ms,
                       emulated->stats().late_steps);
-  fmt::print("  stop: {}{}; ticks {}; final phase {}; hold ({} from t = {:.2f} s) {:.2f} N estimated{}{}; {}\n"
-             "  wrote {}/trace.csv and summary.json\n",
-             j["executor"].value("stop_reason", std::string("?")),
-             IsFault(stats.stop_reason) ? " (" + stats.stop_detail + ")" : std::string(), stats.ticks,
-             press.final_phase, press.hold_from, press.window_start_s, press.normal_force_est_N, truth, lag,
-             press.reached_target ? "REACHED the target" : "MISSED the target", o.out);
+  fmt::print(
+      "  stop: {}{}; ticks {}; final phase {}; hold ({} from t = {:.2f} s) {:.2f} N estimated{}{}; {}\n"
+      "  wrote {}/trace.csv and summary.json\n",
+      j["executor"].value("stop_reason", std::string("?")),
+      IsFault(stats.stop_reason) ? " (" + stats.stop_detail + ")" : std::string(), stats.ticks, press.final_phase,
+      press.hold_from, press.window_start_s, press.normal_force_est_N, truth, lag,
+      press.reached_target ? "REACHED the target" : "MISSED the target", o.out);
   // A safe stop (a fault, the watchdog, a limit, a signal) is not a normal end: scripts see it in the exit code,
   // after the trace and the summary are on disk.
   return IsFault(stats.stop_reason) || stats.stop_reason == StopReason::kSignal ? kSafeStopExitCode : 0;
@@ -328,18 +331,17 @@ int Emulator(const EmulatorOptions& o) {
                o.socket);
     return 128 + sig;
   }
-  const EmulatorSessionResult r =
-      ServeEmulator(server, *device, o.max_s, o.truth_csv, []() -> const char* {
-        const int sig = CommandSignals::received();
-        return sig == 0 ? nullptr : sig == SIGINT ? "SIGINT received" : "SIGTERM received";
-      });
+  const EmulatorSessionResult r = ServeEmulator(server, *device, o.max_s, o.truth_csv, []() -> const char* {
+    const int sig = CommandSignals::received();
+    return sig == 0 ? nullptr : sig == SIGINT ? "SIGINT received" : "SIGTERM received";
+  });
   const EmulationStats e = device->stats();
-  fmt::print("palpate emulator: {} ({} arm states, {} frames, {} torque commands; world {:.3f} s in {} steps, step "
-             "p50/p99/max {:.0f}/{:.0f}/{:.0f} us{}){}\n",
-             r.end, r.arm_states_sent, r.frames_sent, r.torque_commands, e.sim_time_s, e.steps, e.step_compute.p50_us,
-             e.step_compute.p99_us, e.step_compute.max_us,
-             o.lockstep ? "" : fmt::format(", lag max {:.1f} ms", e.max_lag_ms),
-             o.truth_csv.empty() ? "" : fmt::format("; {} truth rows in {}", r.truth_rows, o.truth_csv));
+  fmt::print(
+      "palpate emulator: {} ({} arm states, {} frames, {} torque commands; world {:.3f} s in {} steps, step "
+      "p50/p99/max {:.0f}/{:.0f}/{:.0f} us{}){}\n",
+      r.end, r.arm_states_sent, r.frames_sent, r.torque_commands, e.sim_time_s, e.steps, e.step_compute.p50_us,
+      e.step_compute.p99_us, e.step_compute.max_us, o.lockstep ? "" : fmt::format(", lag max {:.1f} ms", e.max_lag_ms),
+      o.truth_csv.empty() ? "" : fmt::format("; {} truth rows in {}", r.truth_rows, o.truth_csv));
   if (r.refused_clients > 0)
     fmt::print("palpate emulator: {} other client(s) connected during the session and were told it was busy\n",
                r.refused_clients);
@@ -357,9 +359,10 @@ int Emulator(const EmulatorOptions& o) {
 void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   static DeployOptions deploy;
   auto* d = app.add_subcommand("deploy", "run the exploration controller on the hardware-clock executor");
-  d->footer("Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog, SIGINT or SIGTERM; "
-            "executor.stop_reason in summary.json says which; the trace and summary are written first), 1 on an error "
-            "before the run, 2 for a wrong command line.");
+  d->footer(
+      "Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog, SIGINT or SIGTERM; "
+      "executor.stop_reason in summary.json says which; the trace and summary are written first), 1 on an error "
+      "before the run, 2 for a wrong command line.");
   d->add_option("--device", deploy.device, "emulated | bridge:PATH (a driver's Unix-domain socket)");
   d->add_option("--duration", deploy.duration, fmt::format("seconds to run, in (0, {}] (default 12)", kMaxDeployS))
       ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxDeployS)));
@@ -374,8 +377,9 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
                 "bridge: the driver's ground-truth CSV (`palpate emulator --truth-csv`), merged into the analysis "
                 "(true force, facet tilt error)");
   const ValueRange lag_range{-std::numeric_limits<double>::infinity(), 1000.0};
-  const char* lag_help = "real time: the emulated world faults (device_fault) when it falls this far behind the wall "
-                         "clock (ms, at most 1000); <= 0: no limit (the lag is still reported)";
+  const char* lag_help =
+      "real time: the emulated world faults (device_fault) when it falls this far behind the wall "
+      "clock (ms, at most 1000); <= 0: no limit (the lag is still reported)";
   d->add_option("--max-lag-ms", deploy.max_lag_ms, std::string("emulated, ") + lag_help)->check(NumberIn(lag_range));
   AddWorldOptions(d, &deploy.world);
   registry->Add(d, [] { return Deploy(deploy); });
@@ -385,9 +389,10 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   e->add_option("--socket", emulator.socket,
                 "socket path to create (0600; refused while another driver serves it; removed at the end)")
       ->required();
-  e->footer("Exit code: 0 after a session that ended normally, 1 if it failed (a malformed record or a non-finite "
-            "torque command from the client, an emulation fault) or could not start, 2 for a wrong command line, "
-            "130 / 143 after SIGINT / SIGTERM.");
+  e->footer(
+      "Exit code: 0 after a session that ended normally, 1 if it failed (a malformed record or a non-finite "
+      "torque command from the client, an emulation fault) or could not start, 2 for a wrong command line, "
+      "130 / 143 after SIGINT / SIGTERM.");
   e->add_option("--max-s", emulator.max_s,
                 fmt::format("end the session after this many seconds, in (0, {}] (default 120)", kMaxEmulatorS))
       ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxEmulatorS)));

@@ -22,8 +22,8 @@
 #include <iostream>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "diagrams/exploration_diagram.h"
 #include "diagrams/press.h"
@@ -55,8 +55,7 @@ void ExitCleanlyOnSignals() {
       &thread, nullptr,
       [](void*) -> void* {
         int sig = 0;
-        while (sigwait(&set, &sig) != 0) {
-        }
+        while (sigwait(&set, &sig) != 0) {}
         std::fflush(nullptr);
         std::fprintf(stderr, "palpate: %s received: stopped; output written so far is kept\n",
                      sig == SIGINT ? "SIGINT" : "SIGTERM");
@@ -78,11 +77,16 @@ struct FieldOption {
 
 struct PressOptions {
   std::string scenario_file;
-  std::vector<FieldOption> fields = {{"--material", "material"},     {"--modulus", "modulus_MPa"},
-                                     {"--object", "object"},         {"--tilt-deg", "tilt_deg"},
-                                     {"--offset-mm", "offset_mm"},   {"--target-force", "target_force_N"},
-                                     {"--integrator", "integrator"}, {"--rtol", "rtol"},
-                                     {"--seed", "seed"},           {"--plant", "plant"}};
+  std::vector<FieldOption> fields = {{"--material", "material"},
+                                     {"--modulus", "modulus_MPa"},
+                                     {"--object", "object"},
+                                     {"--tilt-deg", "tilt_deg"},
+                                     {"--offset-mm", "offset_mm"},
+                                     {"--target-force", "target_force_N"},
+                                     {"--integrator", "integrator"},
+                                     {"--rtol", "rtol"},
+                                     {"--seed", "seed"},
+                                     {"--plant", "plant"}};
   std::string out;
 };
 
@@ -99,9 +103,7 @@ void AddPressOptions(CLI::App* cmd, PressOptions* o, bool with_out = true) {
 void SetFromOption(Scenario& s, const char* field, const char* option, const std::string& text) {
   try {
     SetScenarioField(s, field, text, option);
-  } catch (const ParseError& e) {
-    throw CommandLineError(e.what());
-  }
+  } catch (const ParseError& e) { throw CommandLineError(e.what()); }
 }
 
 Scenario MakeScenario(const PressOptions& o) {
@@ -155,18 +157,17 @@ void ParseExperimentArguments(const ExperimentArguments& a, ExperimentOptions* o
     for (const std::string& m : SplitList(a.materials)) {
       SetFromOption(s, "material", "--materials", m);
       if (std::find(o->materials.begin(), o->materials.end(), m) != o->materials.end())
-        throw CommandLineError(fmt::format("--materials: '{}' is listed twice (each material is pressed once, into "
-                                           "its own folder)",
-                                           m));
+        throw CommandLineError(
+            fmt::format("--materials: '{}' is listed twice (each material is pressed once, into "
+                        "its own folder)",
+                        m));
       o->materials.push_back(m);
     }
   }
   if (a.jobs_given->count() > 0) {
     try {
       o->jobs = static_cast<int>(ParseInteger(a.jobs, "--jobs", 1, 1024));
-    } catch (const ParseError& e) {
-      throw CommandLineError(e.what());
-    }
+    } catch (const ParseError& e) { throw CommandLineError(e.what()); }
   }
 }
 
@@ -181,16 +182,17 @@ int main(int argc, char** argv) {
   AddPressOptions(press_cmd, &press);
 
   ExperimentOptions experiment;
-  auto* exp_cmd = app.add_subcommand("experiment", "the paper's experiment: five materials from one unknown pose, "
-                                                   "figures 5-11, a results table");
+  auto* exp_cmd = app.add_subcommand("experiment",
+                                     "the paper's experiment: five materials from one unknown pose, "
+                                     "figures 5-11, a results table");
   exp_cmd->add_option("--out", experiment.out, "output directory")->required();
   ExperimentArguments exp_args;
-  exp_args.integrator_given = exp_cmd->add_option("--integrator", exp_args.integrator,
-                                                  "every press's: " + ScenarioFieldHelp("integrator"));
-  exp_args.materials_given = exp_cmd->add_option(
-      "--materials", exp_args.materials,
-      fmt::format("comma-separated subset of the five materials, each once: {}; default all five",
-                  fmt::join(KnownMaterialNames(), ", ")));
+  exp_args.integrator_given =
+      exp_cmd->add_option("--integrator", exp_args.integrator, "every press's: " + ScenarioFieldHelp("integrator"));
+  exp_args.materials_given =
+      exp_cmd->add_option("--materials", exp_args.materials,
+                          fmt::format("comma-separated subset of the five materials, each once: {}; default all five",
+                                      fmt::join(KnownMaterialNames(), ", ")));
   exp_args.jobs_given =
       exp_cmd->add_option("--jobs", exp_args.jobs, "presses run in parallel, in [1, 1024]; default one per core");
   exp_args.tilt_given = exp_cmd->add_option(
@@ -206,8 +208,9 @@ int main(int argc, char** argv) {
   auto* graph_cmd = app.add_subcommand("graph", "print the exploration diagram as Graphviz DOT");
   AddPressOptions(graph_cmd, &graph, false);
 
-  auto* fields_cmd = app.add_subcommand("scenario-fields", "print the scenario's field table (Markdown, as in "
-                                                           "docs/scenario.md): name, default, unit, allowed values");
+  auto* fields_cmd = app.add_subcommand("scenario-fields",
+                                        "print the scenario's field table (Markdown, as in "
+                                        "docs/scenario.md): name, default, unit, allowed values");
 
   CommandRegistry extra;
   RegisterRecordingCommands(app, &extra);

@@ -88,8 +88,8 @@ int Classify(const ClassifyOptions& o) {
       for (int i = 0; i < t->size(); ++i) t->material[i] = ObjectShape(t->object[i]);
   }
   if (train.size() < 2) {
-    throw std::runtime_error(fmt::format("{}: {} usable rows (status ok); training needs at least 2", train.source,
-                                         train.size()));
+    throw std::runtime_error(
+        fmt::format("{}: {} usable rows (status ok); training needs at least 2", train.source, train.size()));
   }
   // Every measured feature; the table reader never hands over a ground-truth column, and Train refuses any.
   const ComplianceClassifier model =
@@ -120,19 +120,22 @@ int Classify(const ClassifyOptions& o) {
 void RegisterPerceptionCommands(CLI::App& app, CommandRegistry* registry) {
   static ClassifyOptions classify;
   auto* cmd = app.add_subcommand(
-      "classify", "train the compliance classifier on TRAIN/results.csv, test on TEST/results.csv; report accuracy, "
-                  "confusion matrix and index-modulus rank correlation as JSON and PNG");
+      "classify",
+      "train the compliance classifier on TRAIN/results.csv, test on TEST/results.csv; report accuracy, "
+      "confusion matrix and index-modulus rank correlation as JSON and PNG");
   cmd->add_option("--train", classify.train, "sweep directory with results.csv to train on")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--test", classify.test, "sweep directory with results.csv to test on")
       ->required()
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", classify.out, "where classify.json, classify.png and classifier.json go (default: the "
-                                         "test directory)");
+  cmd->add_option("--out", classify.out,
+                  "where classify.json, classify.png and classifier.json go (default: the "
+                  "test directory)");
   // Read whole and strictly: "nan", "inf", "-1" and "0.3x" are refused (exit 2), never used.
-  cmd->add_option("--ridge", classify.model.ridge, "ridge term of the log-modulus regression (standardized units, "
-                                                   "per row), a number >= 0 (default 0.3)")
+  cmd->add_option("--ridge", classify.model.ridge,
+                  "ridge term of the log-modulus regression (standardized units, "
+                  "per row), a number >= 0 (default 0.3)")
       ->check(CLI::Validator(
           [](std::string& text) {
             try {

@@ -74,7 +74,7 @@ int Features(const FeaturesOptions& o) {
   j["compliance_index"] = std::isfinite(pf.compliance_index) ? nlohmann::json(pf.compliance_index) : nlohmann::json();
   j["compliance_index_form"] = pf.index_form == static_cast<int>(ComplianceIndexForm::kRecording) ? "recording"
                                : pf.index_form == static_cast<int>(ComplianceIndexForm::kFull)    ? "full"
-                                                                                                   : "none";
+                                                                                                  : "none";
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -83,8 +83,9 @@ int Features(const FeaturesOptions& o) {
 
 void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry) {
   static CalibrateOptions calibrate;
-  auto* cal = app.add_subcommand("calibrate", "fit the force estimator's Sx, Sy, Sz on a recording with Fx_ref.. "
-                                              "columns; report RMS errors; write the calibration JSON");
+  auto* cal = app.add_subcommand("calibrate",
+                                 "fit the force estimator's Sx, Sy, Sz on a recording with Fx_ref.. "
+                                 "columns; report RMS errors; write the calibration JSON");
   cal->add_option("--recording", calibrate.recording, "recording CSV (.csv or .csv.gz) with reference forces")
       ->required()
       ->check(CLI::ExistingFile);
@@ -98,8 +99,9 @@ void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry) {
   registry->Add(cal, [] { return Calibrate(calibrate); });
 
   static FeaturesOptions features;
-  auto* feat = app.add_subcommand("features", "print the tare, contact onset, PDC, E7-E10 and E17 features of a "
-                                              "recording, its press features and compliance index, as JSON");
+  auto* feat = app.add_subcommand("features",
+                                  "print the tare, contact onset, PDC, E7-E10 and E17 features of a "
+                                  "recording, its press features and compliance index, as JSON");
   feat->add_option("--recording", features.recording, "recording CSV (.csv or .csv.gz)")
       ->required()
       ->check(CLI::ExistingFile);

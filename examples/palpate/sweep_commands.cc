@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 
 #include "diagrams/sweep.h"
+#include "examples/palpate/commands.h"
 #include "plant/materials.h"
 #include "systems/common/text_parse.h"
-#include "examples/palpate/commands.h"
 
 namespace palpate {
 namespace {
@@ -62,9 +62,7 @@ std::vector<std::string> ParseNames(const std::vector<std::string>& occurrences,
       Scenario s = base;
       try {
         SetScenarioField(s, field, item, option);
-      } catch (const ParseError& e) {
-        throw CommandLineError(e.what());
-      }
+      } catch (const ParseError& e) { throw CommandLineError(e.what()); }
       AddOnce(&out, item, option, item);
     }
   return out;
@@ -78,9 +76,7 @@ std::vector<double> ParseModuli(const std::vector<std::string>& occurrences) {
       try {
         // A modulus of the sweep is a rubber's: > 0 (0 would mean the named material).
         v = ParseDouble(item, "--moduli (Young's moduli in MPa, e.g. 0.41,1.7)", ValueRange{0.0, 1e6, true, true});
-      } catch (const ParseError& e) {
-        throw CommandLineError(e.what());
-      }
+      } catch (const ParseError& e) { throw CommandLineError(e.what()); }
       AddOnce(&out, v, "--moduli", item);
     }
   return out;
@@ -171,9 +167,7 @@ int Sweep(const SweepCommandOptions& o) {
       if (o.target_force_given->count() > 0) SetScenarioField(s, "target_force_N", o.target_force, "--target-force");
       if (o.rtol_given->count() > 0) SetScenarioField(s, "rtol", o.rtol, "--rtol");
       if (o.integrator_given->count() > 0) SetScenarioField(s, "integrator", o.integrator, "--integrator");
-    } catch (const ParseError& e) {
-      throw CommandLineError(e.what());
-    }
+    } catch (const ParseError& e) { throw CommandLineError(e.what()); }
     if (o.target_force_given->count() > 0) spec.target_force_N = s.target_force_N;
     if (o.rtol_given->count() > 0) spec.rtol = s.rtol;
     if (o.integrator_given->count() > 0) spec.integrator = s.integrator;
@@ -186,17 +180,17 @@ int Sweep(const SweepCommandOptions& o) {
   const std::string summary = SummaryTable(table);
   std::ofstream(std::filesystem::path(o.out) / "summary.txt") << summary;
   fmt::print("{}", summary);
-  fmt::print("palpate sweep: {} runs: {} run now ({} failed), {} already done ({} rows rebuilt) in {:.1f} s; wrote "
-             "{}/results.csv{}\n",
-             r.total, r.ran, r.failed, r.skipped, r.rebuilt, r.wall_s, o.out,
-             r.failed ? fmt::format(" and failures.csv (run the same command again to retry them)") : "");
+  fmt::print(
+      "palpate sweep: {} runs: {} run now ({} failed), {} already done ({} rows rebuilt) in {:.1f} s; wrote "
+      "{}/results.csv{}\n",
+      r.total, r.ran, r.failed, r.skipped, r.rebuilt, r.wall_s, o.out,
+      r.failed ? fmt::format(" and failures.csv (run the same command again to retry them)") : "");
   return r.failed ? 1 : 0;
 }
 
 int Merge(const MergeOptions& o) {
   const int n = MergeSweepResults(o.shards, o.out);
-  fmt::print("palpate sweep-merge: {} rows from {} shard directories into {}/results.csv\n", n, o.shards.size(),
-             o.out);
+  fmt::print("palpate sweep-merge: {} rows from {} shard directories into {}/results.csv\n", n, o.shards.size(), o.out);
   return 0;
 }
 
@@ -205,8 +199,9 @@ int Merge(const MergeOptions& o) {
 void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
   static SweepCommandOptions sweep;
   auto* s = app.add_subcommand(
-      "sweep", "run presses over the product of materials, moduli, tilts, offsets, objects and repeats in parallel; "
-               "DIR/results.csv gets one row per press; resumable (runs in DIR are skipped) and shardable");
+      "sweep",
+      "run presses over the product of materials, moduli, tilts, offsets, objects and repeats in parallel; "
+      "DIR/results.csv gets one row per press; resumable (runs in DIR are skipped) and shardable");
   s->add_option("--scenario", sweep.scenario_file, "base scenario YAML (diagrams/scenarios/*.yaml) for the rest")
       ->check(CLI::ExistingFile);
   s->add_option("--materials", sweep.materials,
@@ -225,8 +220,8 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
                 "objects, comma-separated, each once: " + ObjectSyntaxHelp() + ", e.g. slab,sphere:20");
   s->add_option("--repeats", sweep.repeats, "presses per combination, each with its own seed (default 1)");
   s->add_option("--jobs", sweep.jobs, "presses run in parallel (default: one per core)");
-  sweep.target_force_given = s->add_option("--target-force", sweep.target_force,
-                                           "every press's: " + ScenarioFieldHelp("target_force_N"));
+  sweep.target_force_given =
+      s->add_option("--target-force", sweep.target_force, "every press's: " + ScenarioFieldHelp("target_force_N"));
   sweep.integrator_given =
       s->add_option("--integrator", sweep.integrator, "every press's: " + ScenarioFieldHelp("integrator"));
   sweep.rtol_given = s->add_option("--rtol", sweep.rtol, "every press's: " + ScenarioFieldHelp("rtol"));
@@ -235,8 +230,9 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
   registry->Add(s, [] { return Sweep(sweep); });
 
   static MergeOptions merge;
-  auto* m = app.add_subcommand("sweep-merge", "merge the directories of a sharded sweep into one results.csv, "
-                                              "ordered by run index");
+  auto* m = app.add_subcommand("sweep-merge",
+                               "merge the directories of a sharded sweep into one results.csv, "
+                               "ordered by run index");
   m->add_option("--out", merge.out, "output directory of the merged results.csv")->required();
   m->add_option("shards", merge.shards, "the shards' --out directories")->required()->check(CLI::ExistingDirectory);
   registry->Add(m, [] { return Merge(merge); });

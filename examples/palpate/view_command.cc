@@ -50,10 +50,24 @@ std::string ReadText(const fs::path& path, const char* what) {
 // included) is skipped.
 bool Wanted(const std::string& name) {
   static const std::set<std::string> names = [] {
-    std::set<std::string> n = {"t_s", "PDC", "phase", "stop_reason", "F_normal_true", "F_lateral_true", "Fx_ref",
-                               "Fy_ref", "Fz_ref", "F_est_Px", "F_est_Py", "F_est_Pz", "F_des_Pz", "force_N",
+    std::set<std::string> n = {"t_s",
+                               "PDC",
+                               "phase",
+                               "stop_reason",
+                               "F_normal_true",
+                               "F_lateral_true",
+                               "Fx_ref",
+                               "Fy_ref",
+                               "Fz_ref",
+                               "F_est_Px",
+                               "F_est_Py",
+                               "F_est_Pz",
+                               "F_des_Pz",
+                               "force_N",
                                "true_normal_force_N",
-                               "indentation_encoder_mm", "object_indentation_max_mm", "tilt_error_deg"};
+                               "indentation_encoder_mm",
+                               "object_indentation_max_mm",
+                               "tilt_error_deg"};
     for (int i = 1; i <= 19; ++i) n.insert(fmt::format("E{}", i));
     for (int i = 1; i <= 7; ++i) n.insert(fmt::format("q{}", i));
     return n;
@@ -115,8 +129,8 @@ Trace ReadTrace(const fs::path& path) {
   const std::vector<double>& time = *t.get("t_s");
   for (std::size_t i = 1; i < time.size(); ++i)
     if (!(time[i] > time[i - 1]))
-      throw std::runtime_error(fmt::format("palpate view: {}:{}: t_s {} does not increase (previous {})",
-                                           path.string(), i + 2, time[i], time[i - 1]));
+      throw std::runtime_error(fmt::format("palpate view: {}:{}: t_s {} does not increase (previous {})", path.string(),
+                                           i + 2, time[i], time[i - 1]));
   if (t.rows == 0) throw std::runtime_error(fmt::format("palpate view: {}: no rows", path.string()));
   return t;
 }
@@ -146,13 +160,15 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
   d["folder"] = fs::absolute(o.dir).lexically_normal().string();
   d["trace_rows"] = trace.rows;
   d["max_rate_hz"] = o.max_rate_hz;
-  if (summary) d["summary"] = *summary;
-  else missing.push_back("summary.json (no material, pose or results)");
+  if (summary)
+    d["summary"] = *summary;
+  else
+    missing.push_back("summary.json (no material, pose or results)");
   nlohmann::json& s = d["series"];
   PutSeries(&s, "t", trace.get("t_s"), keep, 1e4);
   // The true normal force: a simulated press's F_normal_true, an emulated deploy's true_normal_force_N.
-  const std::vector<double>* f_true = trace.get("F_normal_true") ? trace.get("F_normal_true")
-                                                                  : trace.get("true_normal_force_N");
+  const std::vector<double>* f_true =
+      trace.get("F_normal_true") ? trace.get("F_normal_true") : trace.get("true_normal_force_N");
   PutSeries(&s, "F_true", f_true, keep, 1e5);
   PutSeries(&s, "F_est", trace.get("F_est_Pz") ? trace.get("F_est_Pz") : trace.get("force_N"), keep, 1e5);
   PutSeries(&s, "F_des", trace.get("F_des_Pz"), keep, 1e5);
@@ -203,13 +219,13 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
       }
     const Eigen::Isometry3d X_BP = BioTacGeometry::X_BP();
     const Eigen::Quaterniond q(X_BP.linear());
-    d["biotac"] = {{"electrode_position_B_m", pos},
-                   {"electrode_normal_B", nrm},
-                   {"X_BP", {X_BP.translation().x(), X_BP.translation().y(), X_BP.translation().z(), q.w(), q.x(),
-                             q.y(), q.z()}},
-                   {"core_radius_m", config.biotac.core_radius},
-                   {"skin_thickness_m", config.biotac.skin_thickness},
-                   {"length_m", config.biotac.length}};
+    d["biotac"] = {
+        {"electrode_position_B_m", pos},
+        {"electrode_normal_B", nrm},
+        {"X_BP", {X_BP.translation().x(), X_BP.translation().y(), X_BP.translation().z(), q.w(), q.x(), q.y(), q.z()}},
+        {"core_radius_m", config.biotac.core_radius},
+        {"skin_thickness_m", config.biotac.skin_thickness},
+        {"length_m", config.biotac.length}};
     d["finger"] = {{"inner_length_m", config.finger.A2}, {"distal_length_m", config.finger.A3}};
   }
   // Forces in the facet frame P: true (the trace's force in B turned into P) and estimated.
@@ -266,8 +282,10 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
         if (bodies.names[b] == "biotac" && frame_of[k] >= 0) {
           const nlohmann::json& p = (*frames)["frames"][frame_of[k]]["X_WB"];
           Xb.translation() = Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-          Xb.linear() = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(), p[5].get<double>(),
-                                           p[6].get<double>()).normalized().toRotationMatrix();
+          Xb.linear() =
+              Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(), p[5].get<double>(), p[6].get<double>())
+                  .normalized()
+                  .toRotationMatrix();
         }
         const Eigen::Quaterniond r(Xb.linear());
         for (double v : {Xb.translation().x(), Xb.translation().y(), Xb.translation().z()}) poses.push_back(R(v, 1e6));
@@ -292,8 +310,9 @@ nlohmann::json MakePageData(const ViewOptions& o, const Trace& trace, const nloh
     }
     d["patches"] = std::move(patches);
     d["series"]["F_model"] = std::move(f_model);
-    notes.push_back("Skin pressures and the object's indentation are the plant's skin contact solved again at each "
-                    "frame's true pose, at rest (no damping, no shear); F_model is its normal force.");
+    notes.push_back(
+        "Skin pressures and the object's indentation are the plant's skin contact solved again at each "
+        "frame's true pose, at rest (no damping, no shear); F_model is its normal force.");
   } else {
     missing.push_back("the object and its deformation");
     missing.push_back("the skin patches' pressures");
@@ -317,8 +336,8 @@ std::string MakePage(const fs::path& assets, const nlohmann::json& data) {
   auto replace = [&](const std::string& key, const std::string& with) {
     const std::size_t p = page.find(key);
     if (p == std::string::npos)
-      throw std::runtime_error(fmt::format("palpate view: the page template {} has no {}",
-                                           (assets / "index.html").string(), key));
+      throw std::runtime_error(
+          fmt::format("palpate view: the page template {} has no {}", (assets / "index.html").string(), key));
     page.replace(p, key.size(), with);
   };
   replace("/*PALPATE_STYLE*/", css);
@@ -331,19 +350,20 @@ int RunView(const ViewOptions& o) {
   const fs::path dir(o.dir);
   const fs::path trace_path = dir / "trace.csv";
   if (!fs::exists(trace_path))
-    throw std::runtime_error(fmt::format("palpate view: {} has no trace.csv (a press or deploy folder has one)",
-                                         dir.string()));
+    throw std::runtime_error(
+        fmt::format("palpate view: {} has no trace.csv (a press or deploy folder has one)", dir.string()));
   const fs::path assets = ViewerDir();
   if (assets.empty() || !fs::exists(assets / "viewer.bundle.js"))
-    throw std::runtime_error(fmt::format("palpate view: the viewer's assets are not at '{}' (built by the viewer "
-                                         "target once `npm ci` has run in viewer/: ./dev.sh build; or set "
-                                         "PALPATE_VIEWER_DIR)",
-                                         assets.string()));
+    throw std::runtime_error(
+        fmt::format("palpate view: the viewer's assets are not at '{}' (built by the viewer "
+                    "target once `npm ci` has run in viewer/: ./dev.sh build; or set "
+                    "PALPATE_VIEWER_DIR)",
+                    assets.string()));
   const Trace trace = ReadTrace(trace_path);
   nlohmann::json summary, frames;
   bool has_summary = false, has_frames = false;
-  for (auto [name, json, flag] : {std::tuple{"summary.json", &summary, &has_summary},
-                                  std::tuple{"view.json", &frames, &has_frames}}) {
+  for (auto [name, json, flag] :
+       {std::tuple{"summary.json", &summary, &has_summary}, std::tuple{"view.json", &frames, &has_frames}}) {
     const fs::path p = dir / name;
     if (!fs::exists(p)) continue;
     try {
@@ -377,8 +397,9 @@ int RunView(const ViewOptions& o) {
 
 void RegisterViewCommand(CLI::App& app, CommandRegistry* registry) {
   static ViewOptions o;
-  auto* v = app.add_subcommand("view", "one self-contained HTML page (3D, plots, timeline) of a press or deploy "
-                                       "folder; opens offline");
+  auto* v = app.add_subcommand("view",
+                               "one self-contained HTML page (3D, plots, timeline) of a press or deploy "
+                               "folder; opens offline");
   v->add_option("dir", o.dir, "the folder: trace.csv, and summary.json, view.json where present")
       ->required()
       ->check(CLI::ExistingDirectory);

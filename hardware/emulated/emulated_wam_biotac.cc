@@ -6,8 +6,8 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 #include <chrono>
@@ -47,7 +47,7 @@ class EmulatedWamBioTac::World {
     b.ExportOutput(plant->encoders(), "encoders");
     b.ExportOutput(sensor.frame(), "frame");
     b.ExportOutput(plant->contact_wrench_B(), "contact_wrench_B");
-    b.ExportOutput(plant->contact(), "contact");  // ground truth for the trace: normal force and object normal
+    b.ExportOutput(plant->contact(), "contact");          // ground truth for the trace: normal force and object normal
     b.ExportOutput(plant->biotac_pose(), "biotac_pose");  // ... and the true facet (the links' pose)
     diagram = b.Build("emulated_world");
     simulator = std::make_unique<Simulator>(*diagram, c.simulator);
@@ -71,8 +71,9 @@ class EmulatedWamBioTac::World {
 
 EmulatedWamBioTac::EmulatedWamBioTac(EmulatedWamBioTacConfig config) : config_(std::move(config)) {
   if (!config_.plant || !config_.plant->object)
-    throw std::invalid_argument("EmulatedWamBioTac: the config needs a plant config with an object to press "
-                                "(EmulatedWamBioTacConfig.plant->object)");
+    throw std::invalid_argument(
+        "EmulatedWamBioTac: the config needs a plant config with an object to press "
+        "(EmulatedWamBioTacConfig.plant->object)");
   if (!(config_.arm_period_s > 0.0)) throw std::invalid_argument("EmulatedWamBioTac: arm_period_s must be positive");
   sem_init(&command_posted_, 0, 0);
   sem_init(&published_, 0, 0);
@@ -125,10 +126,8 @@ void EmulatedWamBioTac::Activate() {
     set_state(DeviceState::kActive);
     return;
   }
-  while (sem_trywait(&command_posted_) == 0) {
-  }
-  while (sem_trywait(&published_) == 0) {
-  }
+  while (sem_trywait(&command_posted_) == 0) {}
+  while (sem_trywait(&published_) == 0) {}
   thread_ = std::thread([this] { Loop(); });
   if (config_.sched_fifo_priority > 0) {
     sched_param p{};
@@ -225,8 +224,7 @@ void SleepUntilS(double t) noexcept {
   timespec ts;
   ts.tv_sec = static_cast<time_t>(t);
   ts.tv_nsec = std::min(999999999L, static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9));
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
 }  // namespace
@@ -377,8 +375,8 @@ EmulationStats EmulatedWamBioTac::stats() const {
 }
 
 std::vector<std::string> EmulatedWamBioTac::trace_columns() const {
-  return {"emu_t_s",         "emu_lag_ms",      "emu_step_us",     "true_normal_force_N", "true_normal_W_x",
-          "true_normal_W_y", "true_normal_W_z", "true_facet_z_W_x", "true_facet_z_W_y",   "true_facet_z_W_z"};
+  return {"emu_t_s",         "emu_lag_ms",      "emu_step_us",      "true_normal_force_N", "true_normal_W_x",
+          "true_normal_W_y", "true_normal_W_z", "true_facet_z_W_x", "true_facet_z_W_y",    "true_facet_z_W_z"};
 }
 
 void EmulatedWamBioTac::FillTraceRow(double* out) const noexcept {

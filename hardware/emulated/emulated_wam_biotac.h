@@ -84,14 +84,14 @@ struct EmulatedWamBioTacConfig {
 struct EmulationStats {
   bool lockstep = false;
   long steps = 0;
-  long late_steps = 0;          ///< steps that started more than one arm period after their due wall time
-  long commanded_steps = 0;     ///< sync_to_commands: steps a command started (the others held the last one)
-  long clamped_commands = 0;    ///< torque commands limited to the joints' continuous torques (WriteTorque)
-  double max_lag_ms = 0.0;      ///< largest lag of a published state behind the wall clock
-  double max_lag_at_s = 0.0;    ///< the world time where it occurred
+  long late_steps = 0;        ///< steps that started more than one arm period after their due wall time
+  long commanded_steps = 0;   ///< sync_to_commands: steps a command started (the others held the last one)
+  long clamped_commands = 0;  ///< torque commands limited to the joints' continuous torques (WriteTorque)
+  double max_lag_ms = 0.0;    ///< largest lag of a published state behind the wall clock
+  double max_lag_at_s = 0.0;  ///< the world time where it occurred
   double final_lag_ms = 0.0;
-  double sim_time_s = 0.0;      ///< world time simulated since Activate()
-  TimingSummary step_compute;   ///< wall time of one arm period of the world (us)
+  double sim_time_s = 0.0;     ///< world time simulated since Activate()
+  TimingSummary step_compute;  ///< wall time of one arm period of the world (us)
 };
 
 /// Also a TraceSource: the executor's trace gets the world's time, its lag, the step time and the ground-truth
@@ -155,7 +155,7 @@ class EmulatedWamBioTac final : public ArmDevice, public TactileDevice, public T
   };
   struct Truth {
     double t = 0, lag_ms = 0, step_us = 0, normal_force = 0;
-    double n_W[3] = {0, 0, 1};    // the object's normal under the contact
+    double n_W[3] = {0, 0, 1};     // the object's normal under the contact
     double z_P_W[3] = {0, 0, -1};  // the true facet normal (the links' pose, not the encoders')
   };
   class World;
@@ -182,8 +182,8 @@ class EmulatedWamBioTac final : public ArmDevice, public TactileDevice, public T
   SeqLock<Command> command_;
   SeqLock<Wrench> wrench_;
   SeqLock<Truth> truth_;
-  Truth pending_;                             // Step's ground truth, published by Measure
-  TimingHistogram step_hist_;                 // written by the stepping thread only
+  Truth pending_;              // Step's ground truth, published by Measure
+  TimingHistogram step_hist_;  // written by the stepping thread only
   double max_lag_s_ = 0.0, max_lag_at_ = 0.0, last_lag_s_ = 0.0, last_step_s_ = 0.0;
   StopLatch fault_;
   std::atomic<double> sim_time_{0.0};

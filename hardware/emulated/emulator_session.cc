@@ -61,8 +61,11 @@ class TruthWriter {
 bool Apply(const BridgeServer::Command& c, EmulatedWamBioTac& device, EmulatorSessionResult* r) {
   r->torque_commands = c.torque_commands;
   switch (c.kind) {
-    case BridgeServer::Command::Kind::kNone: return true;
-    case BridgeServer::Command::Kind::kTorque: device.WriteTorque(c.tau); return true;
+    case BridgeServer::Command::Kind::kNone:
+      return true;
+    case BridgeServer::Command::Kind::kTorque:
+      device.WriteTorque(c.tau);
+      return true;
     case BridgeServer::Command::Kind::kStop:
       device.SafeStop(c.text.c_str());
       r->end = "stop: " + c.text;
@@ -175,8 +178,7 @@ EmulatorSessionResult ServeEmulator(BridgeServer& server, EmulatedWamBioTac& dev
     // where the world keeps real time; the world's own lag limit faults it where it does not). A wake-up may be for
     // a state published before the command; ReadArm tells.
     const double give_up = MonotonicS() + 1.5 * T;
-    while (device.ReadArm(&next) && next.t == sent_t && device.WaitPublished(give_up)) {
-    }
+    while (device.ReadArm(&next) && next.t == sent_t && device.WaitPublished(give_up)) {}
   }
   device.Deactivate();
   r.refused_clients = static_cast<long>(server.refused_clients());

@@ -29,11 +29,11 @@ class OdeSystem {
 
 struct IntegratorSettings {
   double rtol = 1e-6;
-  double atol = 1e-8;                 ///< scalar absolute tolerance, used when atol_per_state is empty
-  std::vector<double> atol_per_state; ///< optional, one per state
-  double max_step = 0.0;              ///< 0: no limit
-  double initial_step = 0.0;          ///< 0: the integrator estimates it
-  double fixed_step = 1e-3;           ///< step of the fixed-step methods
+  double atol = 1e-8;                  ///< scalar absolute tolerance, used when atol_per_state is empty
+  std::vector<double> atol_per_state;  ///< optional, one per state
+  double max_step = 0.0;               ///< 0: no limit
+  double initial_step = 0.0;           ///< 0: the integrator estimates it
+  double fixed_step = 1e-3;            ///< step of the fixed-step methods
   long max_steps_per_advance = 100000;
 };
 

@@ -44,8 +44,8 @@ class Simulator::DiagramOde final : public OdeSystem {
     }
     for (int i = 0; i < n; ++i) {
       if (!std::isfinite(xdot[i]) || !std::isfinite(x[i])) {
-        error_ = fmt::format("at t = {:.9g} s, {}", t, DescribeState(i, std::isfinite(x[i]) ? xdot[i] : x[i],
-                                                                         std::isfinite(x[i])));
+        error_ = fmt::format("at t = {:.9g} s, {}", t,
+                             DescribeState(i, std::isfinite(x[i]) ? xdot[i] : x[i], std::isfinite(x[i])));
         return false;
       }
     }
@@ -86,8 +86,8 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context, Sim
     : system_(system), context_(std::move(context)), options_(std::move(options)) {
   if (!context_) throw std::invalid_argument("Simulator: null context");
   if (&context_->system() != &system)
-    throw std::invalid_argument(fmt::format("Simulator: the context belongs to '{}', not to '{}'",
-                                            context_->system().name(), system.name()));
+    throw std::invalid_argument(
+        fmt::format("Simulator: the context belongs to '{}', not to '{}'", context_->system().name(), system.name()));
   integrator_ = MakeIntegrator(options_.integrator);
   ode_ = std::make_unique<DiagramOde>(context_.get());
   const CompiledModel& m = context_->model();
@@ -109,11 +109,10 @@ double EventTime(const EventDeclaration& e, std::int64_t k) { return e.offset + 
 
 void Simulator::Handle(EventStatus s) {
   if (s.failed())
-    throw std::runtime_error(fmt::format("simulation of '{}' stopped at t = {:.9g} s: {}{}", system_.name(),
-                                         context_->time(),
-                                         s.system() ? fmt::format("system '{}' failed: ", s.system()->PathName())
-                                                    : std::string("the monitor failed: "),
-                                         s.message()));
+    throw std::runtime_error(fmt::format(
+        "simulation of '{}' stopped at t = {:.9g} s: {}{}", system_.name(), context_->time(),
+        s.system() ? fmt::format("system '{}' failed: ", s.system()->PathName()) : std::string("the monitor failed: "),
+        s.message()));
   status_.KeepMoreSevere(std::move(s));
 }
 
@@ -206,8 +205,8 @@ SimulatorStatus Simulator::AdvanceTo(double t_final) {
   Context& c = *context_;
   if (!initialized_) Initialize();
   if (t_final < c.time())
-    throw std::invalid_argument(fmt::format("Simulator::AdvanceTo({}) is before the current time {}", t_final,
-                                            c.time()));
+    throw std::invalid_argument(
+        fmt::format("Simulator::AdvanceTo({}) is before the current time {}", t_final, c.time()));
   const double wall0 = WallSeconds();
   const CompiledModel& m = c.model();
   const bool continuous = c.continuous_state().size() > 0;

@@ -54,7 +54,7 @@ struct SimulatorOptions {
   std::vector<double> atol_per_state;
   double max_step = 0.0;
   double initial_step = 0.0;
-  double fixed_step = 1e-3;  ///< for "euler" and "rk4"
+  double fixed_step = 1e-3;    ///< for "euler" and "rk4"
   double realtime_rate = 0.0;  ///< 0: as fast as possible
 };
 
@@ -64,11 +64,11 @@ struct SimulatorStats {
   std::int64_t jacobian_evals = 0;
   std::int64_t rejected_steps = 0;
   std::int64_t integrator_restarts = 0;
-  std::int64_t discrete_updates = 0;    ///< periodic discrete-update events run
+  std::int64_t discrete_updates = 0;  ///< periodic discrete-update events run
   std::int64_t periodic_publishes = 0;
   std::int64_t per_step_events = 0;
   std::int64_t witness_events = 0;
-  std::int64_t advance_calls = 0;      ///< calls into the integrator
+  std::int64_t advance_calls = 0;  ///< calls into the integrator
   double wall_s = 0.0;
 };
 

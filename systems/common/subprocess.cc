@@ -58,8 +58,7 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
   posix_spawn_file_actions_adddup2(&actions, in[1], STDIN_FILENO);
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, out[1], STDERR_FILENO);
-  if (!options.working_dir.empty())
-    posix_spawn_file_actions_addchdir_np(&actions, options.working_dir.c_str());
+  if (!options.working_dir.empty()) posix_spawn_file_actions_addchdir_np(&actions, options.working_dir.c_str());
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t none, defaults;
@@ -82,8 +81,8 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
   posix_spawnattr_destroy(&attr);
   if (spawned != 0) {
     if (!options.working_dir.empty() && spawned == ENOENT && access(options.working_dir.c_str(), X_OK) != 0)
-      throw std::runtime_error(fmt::format("cannot run {}: its working folder '{}' does not exist", program,
-                                           options.working_dir));
+      throw std::runtime_error(
+          fmt::format("cannot run {}: its working folder '{}' does not exist", program, options.working_dir));
     throw StartError(program, "posix_spawnp", spawned);
   }
   Fds::Close(fds.fd[1]);
@@ -114,8 +113,8 @@ SubprocessResult RunSubprocess(const std::vector<std::string>& argv, const Subpr
     }
     if (ready == 0) continue;
     if (n == 2 && (p[1].revents & (POLLOUT | POLLERR | POLLHUP))) {
-      const ssize_t w = send(fds.fd[0], options.input.data() + sent, options.input.size() - sent,
-                             MSG_NOSIGNAL | MSG_DONTWAIT);
+      const ssize_t w =
+          send(fds.fd[0], options.input.data() + sent, options.input.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (w > 0) sent += static_cast<std::size_t>(w);
       // Done, or the child stopped reading (it exited, or closed its input): what it made of it is in its status.
       if (sent == options.input.size() || (w < 0 && errno != EAGAIN && errno != EINTR)) Fds::Close(fds.fd[0]);
@@ -149,8 +148,8 @@ std::string DescribeFailure(const std::string& program, const SubprocessResult& 
   const std::string said = output.empty() ? std::string() : ": " + output;
   if (result.timed_out) return fmt::format("{} did not finish in time (killed){}", program, said);
   if (result.term_signal != 0)
-    return fmt::format("{} was killed by signal {} ({}){}", program, result.term_signal,
-                       strsignal(result.term_signal), said);
+    return fmt::format("{} was killed by signal {} ({}){}", program, result.term_signal, strsignal(result.term_signal),
+                       said);
   return fmt::format("{} exited with status {}{}", program, result.exit_code, said);
 }
 

@@ -17,9 +17,9 @@ struct SubprocessOptions {
 };
 
 struct SubprocessResult {
-  int exit_code = -1;   ///< the child's exit status; -1 if a signal ended it
-  int term_signal = 0;  ///< the signal that ended it, or 0
-  std::string output;   ///< standard output and standard error, interleaved as written
+  int exit_code = -1;      ///< the child's exit status; -1 if a signal ended it
+  int term_signal = 0;     ///< the signal that ended it, or 0
+  std::string output;      ///< standard output and standard error, interleaved as written
   bool timed_out = false;  ///< killed after SubprocessOptions::timeout_s
 
   bool ok() const { return exit_code == 0; }

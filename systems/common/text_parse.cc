@@ -108,14 +108,15 @@ std::vector<double> ParseDoubleList(std::string_view text, char sep, std::size_t
   std::size_t start = 0;
   while (true) {
     const std::size_t end = text.find(sep, start);
-    const std::string_view part = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    const std::string_view part =
+        text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
     out.push_back(ParseDouble(part, fmt::format("{} (value {} of {})", what, out.size() + 1, Quoted(text)), range));
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
   if (count != 0 && out.size() != count) {
-    throw ParseError(fmt::format("{}: {} has {} values, expected {} separated by '{}'", what, Quoted(text), out.size(),
-                                 count, sep));
+    throw ParseError(
+        fmt::format("{}: {} has {} values, expected {} separated by '{}'", what, Quoted(text), out.size(), count, sep));
   }
   return out;
 }

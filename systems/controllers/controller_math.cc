@@ -29,14 +29,16 @@ RobotModelAccess::RobotModelAccess(std::shared_ptr<const RobotModel> model, cons
     : model_(std::move(model)) {
   if (!model_) throw std::invalid_argument(who + ": the RobotModel is null; pass the arm's model (DhRobotModel)");
   if (model_->num_joints() != kArmJoints)
-    throw std::invalid_argument(fmt::format("{}: the RobotModel has {} joints; the controllers are written for the "
-                                            "{}-joint WAM",
-                                            who, model_->num_joints(), kArmJoints));
+    throw std::invalid_argument(
+        fmt::format("{}: the RobotModel has {} joints; the controllers are written for the "
+                    "{}-joint WAM",
+                    who, model_->num_joints(), kArmJoints));
   frame_ = model_->FrameIndex(frame_name);
   if (frame_ < 0)
-    throw std::invalid_argument(fmt::format("{}: the RobotModel has no frame \"{}\" (config field frame_name); "
-                                            "use one of its named frames, e.g. \"facet\"",
-                                            who, frame_name));
+    throw std::invalid_argument(
+        fmt::format("{}: the RobotModel has no frame \"{}\" (config field frame_name); "
+                    "use one of its named frames, e.g. \"facet\"",
+                    who, frame_name));
   mutable_ = const_cast<RobotModel*>(model_.get());  // see the class comment: SetState refreshes a workspace
 }
 

@@ -15,9 +15,7 @@ namespace {
 // r = (rest - E) / rest the drop as a fraction of the electrode's resting count (rest: E7..E10).
 double PairImbalance(const BioTacFrame& frame, const Eigen::Ref<const Eigen::Vector4d>& rest, double min_drop) {
   const auto r = [&](int e) { return std::max(0.0, (rest[e - 7] - frame.E(e)) / rest[e - 7]); };
-  const auto pair = [&](int a, int b) {
-    return std::abs(r(a) - r(b)) / std::max(0.5 * (r(a) + r(b)), min_drop);
-  };
+  const auto pair = [&](int a, int b) { return std::abs(r(a) - r(b)) / std::max(0.5 * (r(a) + r(b)), min_drop); };
   return std::max(pair(8, 9), pair(7, 10));
 }
 
@@ -46,13 +44,20 @@ Eigen::Vector4d Wxyz(const Eigen::Quaterniond& q) {
 
 const char* PhaseName(ExplorationPhase phase) {
   switch (phase) {
-    case Phase::kReach: return "reach";
-    case Phase::kApproach: return "approach";
-    case Phase::kPress: return "press";
-    case Phase::kHold: return "hold";
-    case Phase::kRetract: return "retract";
-    case Phase::kDone: return "done";
-    case Phase::kStopped: return "stopped";
+    case Phase::kReach:
+      return "reach";
+    case Phase::kApproach:
+      return "approach";
+    case Phase::kPress:
+      return "press";
+    case Phase::kHold:
+      return "hold";
+    case Phase::kRetract:
+      return "retract";
+    case Phase::kDone:
+      return "done";
+    case Phase::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -71,11 +76,16 @@ const char* PhaseName(double phase_signal) {
 
 const char* StopReasonName(SupervisorStopReason reason) {
   switch (reason) {
-    case SupervisorStopReason::kNone: return "none";
-    case SupervisorStopReason::kForceOverLimit: return "force_over_limit";
-    case SupervisorStopReason::kLostContact: return "lost_contact";
-    case SupervisorStopReason::kEstimatorSaturated: return "estimator_saturated";
-    case SupervisorStopReason::kNoContact: return "no_contact";
+    case SupervisorStopReason::kNone:
+      return "none";
+    case SupervisorStopReason::kForceOverLimit:
+      return "force_over_limit";
+    case SupervisorStopReason::kLostContact:
+      return "lost_contact";
+    case SupervisorStopReason::kEstimatorSaturated:
+      return "estimator_saturated";
+    case SupervisorStopReason::kNoContact:
+      return "no_contact";
   }
   return "unknown";
 }
@@ -105,11 +115,11 @@ ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& 
         k.contact_force_N, k.lost_contact_force_N));
   if (!(k.align_imbalance >= 0) || !(k.align_min_force_N >= 0) || !(k.align_min_drop > 0) ||
       !(k.align_max_wait_s >= 0) || !(k.tangential_admittance >= 0) || !(k.tangential_max_speed >= 0))
-    throw std::invalid_argument(fmt::format(
-        "ExplorationSupervisorConfig: align_imbalance ({}), align_min_force_N ({}), align_max_wait_s ({}), "
-        "tangential_admittance ({}), tangential_max_speed ({}) must be >= 0 and align_min_drop ({}) > 0",
-        k.align_imbalance, k.align_min_force_N, k.align_max_wait_s, k.tangential_admittance, k.tangential_max_speed,
-        k.align_min_drop));
+    throw std::invalid_argument(
+        fmt::format("ExplorationSupervisorConfig: align_imbalance ({}), align_min_force_N ({}), align_max_wait_s ({}), "
+                    "tangential_admittance ({}), tangential_max_speed ({}) must be >= 0 and align_min_drop ({}) > 0",
+                    k.align_imbalance, k.align_min_force_N, k.align_max_wait_s, k.tangential_admittance,
+                    k.tangential_max_speed, k.align_min_drop));
   dt_ = 1.0 / k.rate_hz;
   in_enc_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_f_ = DeclareVectorInputPort("force", 3);
@@ -130,12 +140,10 @@ ExplorationSupervisor::ExplorationSupervisor(const ExplorationSupervisorConfig& 
   out_.force_d = out("force_d", 3, [](const SupervisorState& s, VectorRef y) { y = s.force_d; });
   out_.force_enable = out("force_enable", 1, [](const SupervisorState& s, VectorRef y) { y[0] = s.force_enable; });
   out_.servo_enable = out("servo_enable", 1, [](const SupervisorState& s, VectorRef y) { y[0] = s.servo_enable; });
-  out_.compliant_axis =
-      out("compliant_axis", 3, [](const SupervisorState& s, VectorRef y) { y = s.compliant_axis; });
+  out_.compliant_axis = out("compliant_axis", 3, [](const SupervisorState& s, VectorRef y) { y = s.compliant_axis; });
   out_.phase = out("phase", 1, [](const SupervisorState& s, VectorRef y) { y[0] = static_cast<double>(s.phase); });
-  out_.stop_reason = out("stop_reason", 1, [](const SupervisorState& s, VectorRef y) {
-    y[0] = static_cast<double>(s.stop_reason);
-  });
+  out_.stop_reason =
+      out("stop_reason", 1, [](const SupervisorState& s, VectorRef y) { y[0] = static_cast<double>(s.stop_reason); });
 }
 
 const ExplorationSupervisor::SupervisorState& ExplorationSupervisor::state(const Context& root) const {

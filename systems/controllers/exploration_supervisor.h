@@ -56,24 +56,24 @@ struct ExplorationSupervisorConfig {
   /// loop pressed the facet's edge to 35-43 N (the edge reads low) before the servo, at 5 deg/s, had turned the
   /// facet, and the press was lost (diagrams/scenarios/no_align_wait.yaml). 0 disables the wait.
   double align_imbalance = 0.25;
-  double align_min_force_N = 1.0;       ///< ... once F_des has reached this (drops at the first touch are noise)
-  double align_min_drop = 0.02;         ///< ... with mean(r_a, r_b) floored here (2% of rest)
-  double align_max_wait_s = 3.0;        ///< total wait per press, after which the ramp goes on regardless
+  double align_min_force_N = 1.0;  ///< ... once F_des has reached this (drops at the first touch are noise)
+  double align_min_drop = 0.02;    ///< ... with mean(r_a, r_b) floored here (2% of rest)
+  double align_max_wait_s = 3.0;   ///< total wait per press, after which the ramp goes on regardless
   /// Press and hold: the tangential setpoint (the contact point p_c) moves against the estimated tangential force,
   /// v = -tangential_admittance F_t (m/s per N), at most tangential_max_speed: the paper's force controller
   /// "gradually decreased the tangential force to close to zero". The cable stretch under the press (invisible to
   /// the encoders) slides the fingertip along its long axis; with the setpoint held the skin's drag grew to ~0.55 N
   /// per newton of normal force and unloaded the electrodes. 0 holds the setpoint.
   double tangential_admittance = 0.01;
-  double tangential_max_speed = 0.02;   ///< m/s
+  double tangential_max_speed = 0.02;  ///< m/s
   double hold_duration_s = 3.0;
-  double retract_distance = 0.05;       ///< m along -z_P after unloading
-  double retract_duration_s = 1.5;      ///< minimum-jerk
-  double max_force_N = 25.0;            ///< |F| above this -> stop (kForceOverLimit)
-  double lost_contact_force_N = 0.2;    ///< F_P.z below this (and PDC back below contact_pdc_counts) in press/hold
-  double lost_contact_time_s = 0.1;     ///< ... for this long -> stop (kLostContact)
-  int electrode_min_count = 0;          ///< an electrode at or below this is saturated (12-bit ADC rails)
-  int electrode_max_count = 4095;       ///< ... or at or above this
+  double retract_distance = 0.05;     ///< m along -z_P after unloading
+  double retract_duration_s = 1.5;    ///< minimum-jerk
+  double max_force_N = 25.0;          ///< |F| above this -> stop (kForceOverLimit)
+  double lost_contact_force_N = 0.2;  ///< F_P.z below this (and PDC back below contact_pdc_counts) in press/hold
+  double lost_contact_time_s = 0.1;   ///< ... for this long -> stop (kLostContact)
+  int electrode_min_count = 0;        ///< an electrode at or below this is saturated (12-bit ADC rails)
+  int electrode_max_count = 4095;     ///< ... or at or above this
 };
 
 /// The phase logic around the controllers (docs/architecture.md, "Data flow").
@@ -114,12 +114,12 @@ class ExplorationSupervisor final : public LeafSystem {
     /// tangential force), the pose at the unload's end or at a fault.
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
     Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity();
-    double force_des_N = 0.0;        ///< F_des along z_P
-    double pdc_rest = 0.0;           ///< PDC at the approach start (-1: latch it from the first real frame)
-    double lost_contact_s = 0.0;     ///< how long the contact has looked lost
-    bool unloaded = false;           ///< retract: the unload has ended, the retreat runs
+    double force_des_N = 0.0;     ///< F_des along z_P
+    double pdc_rest = 0.0;        ///< PDC at the approach start (-1: latch it from the first real frame)
+    double lost_contact_s = 0.0;  ///< how long the contact has looked lost
+    bool unloaded = false;        ///< retract: the unload has ended, the retreat runs
     Eigen::Vector4d electrode_rest = Eigen::Vector4d::Zero();  ///< E7..E10 at the approach start
-    double align_waited_s = 0.0;     ///< the press's wait for the facet to align so far
+    double align_waited_s = 0.0;                               ///< the press's wait for the facet to align so far
     // The outputs.
     Eigen::Vector3d position_d = Eigen::Vector3d::Zero(), velocity_d = Eigen::Vector3d::Zero();
     /// w x y z; a zero quaternion until the first tick: "no pose yet" for the servo and the OSC.

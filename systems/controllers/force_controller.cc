@@ -48,8 +48,7 @@ void ForceController::Update(const LeafContext& c, State& next) const {
   const int idx = static_cast<int>(index_(xn));
   auto sample = window_buffer_(xn).segment<3>(3 * idx);
   Eigen::Vector3d I = integral_(xn) - sample;
-  const Eigen::Vector3d I_new =
-      (I + e * dt_).cwiseMax(-config_.integral_limit).cwiseMin(config_.integral_limit);
+  const Eigen::Vector3d I_new = (I + e * dt_).cwiseMax(-config_.integral_limit).cwiseMin(config_.integral_limit);
   sample = I_new - I;
   integral_(xn) = I_new;
   index_(xn) = (idx + 1) % window_;

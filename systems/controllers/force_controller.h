@@ -12,10 +12,10 @@ namespace palpate {
 
 struct ForceControllerConfig {
   double rate_hz = 500.0;
-  std::string frame_name = "facet";   ///< the frame P in which force and desired force are given
+  std::string frame_name = "facet";                       ///< the frame P in which force and desired force are given
   Eigen::Vector3d K_F = Eigen::Vector3d::Constant(1.0);   ///< proportional gain (the paper's implicit 1)
   Eigen::Vector3d K_I = Eigen::Vector3d::Constant(10.0);  ///< integral gain (1/s)
-  double window_s = 0.5;              ///< Delta t of equation 5's windowed integral
+  double window_s = 0.5;                                  ///< Delta t of equation 5's windowed integral
   Eigen::Vector3d integral_limit = Eigen::Vector3d::Constant(2.0);  ///< anti-windup clamp of the integral (N s)
   /// Adds F_des itself to the commanded force (feedforward). Equation 5 has none; with a windowed integral the
   /// static error of a pure PI is F_des / (1 + K_F + K_I Delta t), so without feedforward 10 N could not settle

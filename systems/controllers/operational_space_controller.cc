@@ -4,9 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
 
 namespace palpate {
 
@@ -88,8 +88,7 @@ void OperationalSpaceController::Update(const LeafContext& c, State& next) const
   }
   const Eigen::LDLT<Matrix6d> ldlt(A + lambda2 * Matrix6d::Identity());
 
-  const Vector7d q_post = first ? (config_.q_post.allFinite() ? config_.q_post : q)
-                                : Vector7d(x_.q_post(x));
+  const Vector7d q_post = first ? (config_.q_post.allFinite() ? config_.q_post : q) : Vector7d(x_.q_post(x));
   const Vector7d z = config_.K_post.cwiseProduct(q_post - q);
   // (I - J+ J) z: exact null-space projection where lambda = 0 (away from singularities).
   const Vector7d z_null = z - J.transpose() * ldlt.solve(J * z);

@@ -12,10 +12,10 @@ namespace palpate {
 
 struct OperationalSpaceControllerConfig {
   double rate_hz = 500.0;
-  std::string frame_name = "facet";  ///< the control frame (x = its pose)
+  std::string frame_name = "facet";                       ///< the control frame (x = its pose)
   Eigen::Vector3d K_x = Eigen::Vector3d::Constant(20.0);  ///< position gain of equation 4 (1/s)
   Eigen::Vector3d K_o = Eigen::Vector3d::Constant(20.0);  ///< orientation gain of equation 1 (1/s)
-  Vector7d K_post = Vector7d::Constant(2.0);               ///< null-space posture gain (1/s)
+  Vector7d K_post = Vector7d::Constant(2.0);              ///< null-space posture gain (1/s)
   /// Default posture q_post; NaN (the default): the joint angles of the first tick.
   Vector7d q_post = Vector7d::Constant(std::numeric_limits<double>::quiet_NaN());
   /// Joint PD of equation 3 (libbarrett's defaults, wam7_control_libbarrett.csv).
@@ -25,9 +25,9 @@ struct OperationalSpaceControllerConfig {
   /// the smallest singular value s_min of J falls below s_0 (Nakamura-Hanafusa / Chiaverini), 0 otherwise.
   double damping_max = 0.05;
   double singular_threshold = 0.03;
-  double qddot_cutoff_hz = 25.0;        ///< low-pass on the differentiated qdot_d
-  double max_joint_speed = 2.0;         ///< |qdot_d| clamp (rad/s)
-  double max_tracking_error = 0.15;     ///< |q_d - q| clamp (rad): q_d cannot run away from a blocked arm
+  double qddot_cutoff_hz = 25.0;     ///< low-pass on the differentiated qdot_d
+  double max_joint_speed = 2.0;      ///< |qdot_d| clamp (rad/s)
+  double max_tracking_error = 0.15;  ///< |q_d - q| clamp (rad): q_d cannot run away from a blocked arm
 };
 
 /// The seed paper's velocity-based operational-space controller with inverse dynamics (equations 3-4, after
@@ -55,8 +55,7 @@ struct OperationalSpaceControllerConfig {
 /// The tick is allocation-free (fixed-size Eigen: 6 x 7 Jacobian, 6 x 6 LDLT and eigen-solver).
 class OperationalSpaceController final : public LeafSystem {
  public:
-  OperationalSpaceController(const OperationalSpaceControllerConfig& config,
-                             std::shared_ptr<const RobotModel> model);
+  OperationalSpaceController(const OperationalSpaceControllerConfig& config, std::shared_ptr<const RobotModel> model);
   const OperationalSpaceControllerConfig& config() const { return config_; }
 
   const VectorInputPort& encoders_port() const { return in_enc_; }

@@ -45,9 +45,9 @@ OrientationServo::OrientationServo(const OrientationServoConfig& config, std::sh
   omega_r_out_ = DeclareVectorOutputPort(
       "omega_r", 3, [this](const LeafContext& c, VectorRef y) { y = omega_r_(c.discrete_state()); },
       Dependencies::StateOnly());
-  angles_out_ = DeclareVectorOutputPort(
-      "angles", 2, [this](const LeafContext& c, VectorRef y) { y = angles_(c.discrete_state()); },
-      Dependencies::StateOnly(), {"beta", "gamma"});
+  angles_out_ = DeclareVectorOutputPort("angles", 2,
+                                        [this](const LeafContext& c, VectorRef y) { y = angles_(c.discrete_state()); },
+                                        Dependencies::StateOnly(), {"beta", "gamma"});
 }
 
 double OrientationServo::Step(double e_deeper_side, double e_other_side, double step) const {
@@ -59,8 +59,7 @@ double OrientationServo::Step(double e_deeper_side, double e_other_side, double 
   return std::clamp(config_.proportional_gain * beyond, -step, step);
 }
 
-double OrientationServo::PairDifference(double dE_a, double rest_a, double dE_b, double rest_b,
-                                        double balance) const {
+double OrientationServo::PairDifference(double dE_a, double rest_a, double dE_b, double rest_b, double balance) const {
   // Without resting counts (no frame seen while off) the changes are the raw counts: compare them as Table 1 does.
   if (!(rest_a > 1.0) || !(rest_b > 1.0)) return dE_a - dE_b;
   if (!config_.normalize_by_rest) return dE_a - balance * dE_b;

@@ -12,13 +12,13 @@
 namespace palpate {
 
 struct OrientationServoConfig {
-  double rate_hz = 500.0;               ///< update rate (the WAM's 500 Hz loop)
-  std::string frame_name = "facet";     ///< the RobotModel frame whose orientation is servoed (P)
+  double rate_hz = 500.0;            ///< update rate (the WAM's 500 Hz loop)
+  std::string frame_name = "facet";  ///< the RobotModel frame whose orientation is servoed (P)
   enum class Mode { kStep, kProportional };
   /// kStep: Table 1 exactly, a fixed step per tick while the pair differs by more than the deadband.
   /// kProportional (optional variant): step = gain x (difference beyond the deadband), clamped to the step size.
   Mode mode = Mode::kStep;
-  double deadband_counts = 4.0;         ///< |dE8 - dE9| (|dE7 - dE10|) at or below this: no step
+  double deadband_counts = 4.0;  ///< |dE8 - dE9| (|dE7 - dE10|) at or below this: no step
   /// Frames averaged for each electrode's resting count while the servo is off (a running mean over the last
   /// this many frames). Table 1 compares the pairs' changes from rest, dE = E - E_rest: resting counts differ by
   /// hundreds between electrodes of one sensor (shared/data/biotac/README.md), so raw counts would turn the
@@ -38,10 +38,10 @@ struct OrientationServoConfig {
   /// contact (servo_null_study_test.cc measures it); on a real sensor, balance the pairs on a flat plate.
   double pitch_balance = 1.0;
   double roll_balance = 0.95;
-  double pitch_step = 0.01 * M_PI / 180.0;  ///< Delta beta per tick (rad): 5 deg/s at 500 Hz
-  double roll_step = 0.01 * M_PI / 180.0;   ///< Delta gamma per tick (rad)
+  double pitch_step = 0.01 * M_PI / 180.0;          ///< Delta beta per tick (rad): 5 deg/s at 500 Hz
+  double roll_step = 0.01 * M_PI / 180.0;           ///< Delta gamma per tick (rad)
   double proportional_gain = 0.002 * M_PI / 180.0;  ///< rad per count per tick (kProportional)
-  double max_angle = 30.0 * M_PI / 180.0;   ///< |beta|, |gamma| are clamped here (the facet cannot turn further)
+  double max_angle = 30.0 * M_PI / 180.0;  ///< |beta|, |gamma| are clamped here (the facet cannot turn further)
   Eigen::Vector3d K_o = Eigen::Vector3d::Constant(20.0);  ///< equation 1's orientation gain (1/s)
 };
 
@@ -97,14 +97,14 @@ class OrientationServo final : public LeafSystem {
   AbstractInputPort<BioTacFrame> in_frame_;
   VectorOutputPort orientation_d_out_, omega_r_out_, angles_out_;
   // Discrete state.
-  DiscreteStateSlot<2> angles_;            ///< beta, gamma
+  DiscreteStateSlot<2> angles_;  ///< beta, gamma
   DiscreteStateSlot<1> enabled_;
-  DiscreteStateSlot<4> ref_;               ///< R_WP0 latched when enabled: w x y z
-  DiscreteStateSlot<4> q_d_;               ///< w x y z
+  DiscreteStateSlot<4> ref_;  ///< R_WP0 latched when enabled: w x y z
+  DiscreteStateSlot<4> q_d_;  ///< w x y z
   DiscreteStateSlot<3> omega_r_;
-  DiscreteStateSlot<4> rest_;              ///< E7..E10 at rest
-  DiscreteStateSlot<1> rest_frames_;       ///< frames in the running mean of rest_
-  DiscreteStateSlot<1> last_sequence_;     ///< the last frame's sequence number
+  DiscreteStateSlot<4> rest_;           ///< E7..E10 at rest
+  DiscreteStateSlot<1> rest_frames_;    ///< frames in the running mean of rest_
+  DiscreteStateSlot<1> last_sequence_;  ///< the last frame's sequence number
 };
 
 }  // namespace palpate

@@ -236,8 +236,8 @@ std::shared_ptr<const CompiledModel> CompiledModel::Compile(const System& root) 
       if (reaches[w]) reaches[o] = 1;
   }
   for (LeafSlot& s : m->leaves) {
-    bool restarts = !s.system->witnesses().empty() ||
-                    (s.xc_size > 0 && s.system->derivative_dependencies().discrete_state);
+    bool restarts =
+        !s.system->witnesses().empty() || (s.xc_size > 0 && s.system->derivative_dependencies().discrete_state);
     for (int p = 0; p < s.system->num_output_ports() && !restarts; ++p)
       if (s.system->output_dependencies(p).discrete_state && reaches[s.output_offset + p]) restarts = true;
     s.update_restarts_integrator = restarts;

@@ -62,7 +62,7 @@ struct CompiledModel {
   std::vector<InputSource> input_source;
 
   // The root's ports.
-  std::vector<int> root_output_source;  ///< global output of each root output port
+  std::vector<int> root_output_source;                       ///< global output of each root output port
   std::vector<std::unique_ptr<AbstractValue>> fixed_values;  ///< builder-fixed inputs (vectors as Value<VectorXd>)
 
   // Event tables.

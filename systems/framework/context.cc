@@ -81,9 +81,10 @@ const AbstractValue& LeafContext::EvalCacheValue(int index) const { return root_
 Eigen::Map<Eigen::VectorXd> State::continuous() {
   const LeafSlot& s = root_->model_->leaves[leaf_];
   if (!unrestricted_)
-    throw std::logic_error(fmt::format("system '{}': a discrete update may not change the continuous state (use a "
-                                       "witness handler or an initialization update)",
-                                       s.path));
+    throw std::logic_error(
+        fmt::format("system '{}': a discrete update may not change the continuous state (use a "
+                    "witness handler or an initialization update)",
+                    s.path));
   return Eigen::Map<Eigen::VectorXd>(root_->xc_next_.data() + s.xc_offset, s.xc_size);
 }
 
@@ -116,8 +117,7 @@ Context::Context(std::shared_ptr<const CompiledModel> model) : model_(std::move(
     for (const auto& p : sys.parameter_defaults_) params_.push_back(p);
     for (const auto& c : sys.cache_models_) caches_.push_back(c->Clone());
     for (int p = 0; p < sys.num_output_ports(); ++p)
-      abstract_outputs_.push_back(sys.abstract_output_models_[p] ? sys.abstract_output_models_[p]->Clone()
-                                                                 : nullptr);
+      abstract_outputs_.push_back(sys.abstract_output_models_[p] ? sys.abstract_output_models_[p]->Clone() : nullptr);
   }
   xc_view_ = xc_.data();
   xc_next_ = xc_;
@@ -168,8 +168,8 @@ int Context::leaf_index(const System& leaf) const {
 }
 
 void Context::ThrowNotALeaf(const System& s) const {
-  throw std::invalid_argument(fmt::format("system '{}' is not a block of '{}' (this context's system)",
-                                          s.PathName(), model_->root->name()));
+  throw std::invalid_argument(
+      fmt::format("system '{}' is not a block of '{}' (this context's system)", s.PathName(), model_->root->name()));
 }
 
 Eigen::Map<Eigen::VectorXd> Context::get_mutable_continuous_state(const System& leaf) {
@@ -207,8 +207,7 @@ void Context::SetNumericParameter(const System& leaf, int index, const Eigen::Ve
   Eigen::VectorXd& p = params_[s.param_offset + index];
   if (p.size() != value.size())
     throw std::invalid_argument(fmt::format("numeric parameter '{}' of '{}' has size {}, got {}",
-                                            s.system->numeric_parameter_name(index), s.path, p.size(),
-                                            value.size()));
+                                            s.system->numeric_parameter_name(index), s.path, p.size(), value.size()));
   p = value;
   ++stamp_;
 }
@@ -223,8 +222,8 @@ void Context::FixInputPort(int index, const Eigen::VectorXd& value) {
   const System& root = *model_->root;
   const PortDescription& d = root.input_description(index);
   if (d.kind != PortKind::kVector || d.size != value.size())
-    throw std::invalid_argument(fmt::format("cannot fix input port '{}' of '{}' ({}) with a vector of size {}",
-                                            d.name, root.name(), d.Describe(), value.size()));
+    throw std::invalid_argument(fmt::format("cannot fix input port '{}' of '{}' ({}) with a vector of size {}", d.name,
+                                            root.name(), d.Describe(), value.size()));
   if (root_inputs_[index])
     root_inputs_[index]->get_mutable<Eigen::VectorXd>() = value;
   else
@@ -236,8 +235,8 @@ void Context::FixInputPortAbstract(int index, const AbstractValue& value) {
   const System& root = *model_->root;
   const PortDescription& d = root.input_description(index);
   if (d.kind != PortKind::kAbstract || d.type != value.type())
-    throw std::invalid_argument(fmt::format("cannot fix input port '{}' of '{}' ({}) with a value of type {}",
-                                            d.name, root.name(), d.Describe(), value.type_name()));
+    throw std::invalid_argument(fmt::format("cannot fix input port '{}' of '{}' ({}) with a value of type {}", d.name,
+                                            root.name(), d.Describe(), value.type_name()));
   if (root_inputs_[index])
     root_inputs_[index]->SetFrom(value);
   else
@@ -339,8 +338,8 @@ const void* Context::InputSourceData(int leaf, int port, bool abstract) const {
     const EvalFrame& f = eval_stack_[static_cast<std::size_t>(eval_depth_ - 1)];
     if (f.leaf == leaf) {
       const LeafSystem& sys = *m.leaves[leaf].system;
-      const Dependencies& deps = f.output >= 0 ? sys.output_deps_[static_cast<std::size_t>(m.output_port[f.output])]
-                                               : sys.derivative_deps_;
+      const Dependencies& deps =
+          f.output >= 0 ? sys.output_deps_[static_cast<std::size_t>(m.output_port[f.output])] : sys.derivative_deps_;
       if (!deps.all_inputs) CheckInputRead(leaf, port);
     }
   }
@@ -354,9 +353,10 @@ const void* Context::InputSourceData(int leaf, int port, bool abstract) const {
     case InputSource::Kind::kRootInput: {
       const AbstractValue* v = root_inputs_[src.index].get();
       if (v == nullptr)
-        throw std::logic_error(fmt::format("input port '{}' of '{}' has no value: connect it or fix it with "
-                                           "Context::FixInputPort({}, ...)",
-                                           m.root->input_description(src.index).name, m.root->name(), src.index));
+        throw std::logic_error(
+            fmt::format("input port '{}' of '{}' has no value: connect it or fix it with "
+                        "Context::FixInputPort({}, ...)",
+                        m.root->input_description(src.index).name, m.root->name(), src.index));
       if (abstract) return v;
       return v->get<Eigen::VectorXd>().data();
     }

@@ -27,8 +27,7 @@ void DiagramBuilder::AddOwned(std::unique_ptr<System> system, std::string name) 
   if (name.empty()) name = system->name();
   if (name.empty()) throw std::invalid_argument("DiagramBuilder::AddSystem: every system needs a name");
   if (system->parent() != nullptr)
-    throw std::logic_error(fmt::format("system '{}' already belongs to diagram '{}'", name,
-                                       system->parent()->name()));
+    throw std::logic_error(fmt::format("system '{}' already belongs to diagram '{}'", name, system->parent()->name()));
   for (const auto& s : diagram_->subsystems_)
     if (s->name() == name)
       throw std::logic_error(fmt::format("duplicate system name '{}': names must be unique within a diagram", name));
@@ -40,8 +39,8 @@ void DiagramBuilder::CheckOwned(const System* system, const char* what) const {
   if (!diagram_) throw std::logic_error("DiagramBuilder: Build() was already called; make a new builder");
   for (const auto& s : diagram_->subsystems_)
     if (s.get() == system) return;
-  throw std::logic_error(fmt::format("{}: system '{}' was not added to this builder", what,
-                                     system ? system->name() : "(null)"));
+  throw std::logic_error(
+      fmt::format("{}: system '{}' was not added to this builder", what, system ? system->name() : "(null)"));
 }
 
 bool DiagramBuilder::IsConnectedOrExported(const InputPort& inner) const {
@@ -57,8 +56,8 @@ bool DiagramBuilder::IsConnectedOrExported(const InputPort& inner) const {
 
 void DiagramBuilder::CheckInputFree(const InputPort& inner) const {
   if (IsConnectedOrExported(inner))
-    throw std::logic_error(fmt::format("input {} is already connected, exported or fixed; an input has one source",
-                                       inner.FullName()));
+    throw std::logic_error(
+        fmt::format("input {} is already connected, exported or fixed; an input has one source", inner.FullName()));
 }
 
 void DiagramBuilder::Connect(const OutputPort& from, const InputPort& to) {
@@ -122,8 +121,8 @@ void DiagramBuilder::FixInput(const InputPort& inner, const Eigen::VectorXd& val
   CheckOwned(inner.system, "FixInput");
   const PortDescription& d = inner.description();
   if (d.kind != PortKind::kVector || d.size != value.size())
-    throw std::logic_error(fmt::format("cannot fix input {} ({}) with a vector of size {}", inner.FullName(),
-                                       d.Describe(), value.size()));
+    throw std::logic_error(
+        fmt::format("cannot fix input {} ({}) with a vector of size {}", inner.FullName(), d.Describe(), value.size()));
   CheckInputFree(inner);
   diagram_->fixed_inputs_.push_back({inner, std::make_shared<Value<Eigen::VectorXd>>(value)});
 }
@@ -140,8 +139,7 @@ void DiagramBuilder::FixInputAbstract(const InputPort& inner, const AbstractValu
 
 std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
   if (!diagram_) throw std::logic_error("DiagramBuilder: Build() was already called; make a new builder");
-  if (diagram_->subsystems_.empty())
-    throw std::logic_error(fmt::format("diagram '{}' has no systems", name));
+  if (diagram_->subsystems_.empty()) throw std::logic_error(fmt::format("diagram '{}' has no systems", name));
   diagram_->name_ = std::move(name);
   // Every input must have a source.
   std::string unconnected;

@@ -10,8 +10,8 @@ namespace palpate {
 LeafSystem::LeafSystem() = default;
 LeafSystem::~LeafSystem() = default;
 
-VectorInputPort LeafSystem::DeclareVectorInputPort(std::string name, int size,
-                                                   std::vector<std::string> component_names, std::string quantity) {
+VectorInputPort LeafSystem::DeclareVectorInputPort(std::string name, int size, std::vector<std::string> component_names,
+                                                   std::string quantity) {
   const int index =
       AddInputPort(VectorPort("input", std::move(name), size, std::move(component_names), std::move(quantity)));
   return VectorInputPort(this, index, size);
@@ -49,9 +49,8 @@ VectorOutputPort LeafSystem::DeclareVectorOutputPort(std::string name, int size,
                                                      Dependencies deps, std::vector<std::string> component_names,
                                                      std::string quantity) {
   if (!calc) throw std::logic_error(fmt::format("output port '{}' of '{}': no calc function", name, this->name()));
-  const int index = AddOutput(VectorPort("output", std::move(name), size, std::move(component_names),
-                                         std::move(quantity)),
-                              std::move(deps));
+  const int index = AddOutput(
+      VectorPort("output", std::move(name), size, std::move(component_names), std::move(quantity)), std::move(deps));
   vector_calcs_[index] = std::move(calc);
   return VectorOutputPort(this, index, size);
 }
@@ -59,9 +58,10 @@ VectorOutputPort LeafSystem::DeclareVectorOutputPort(std::string name, int size,
 void LeafSystem::CheckDependencies(const Dependencies& deps, const std::string& what) const {
   for (int port : deps.inputs)
     if (port < 0 || port >= num_input_ports())
-      throw std::logic_error(fmt::format("{} of '{}' depends on input port {}, but the system has {} input ports "
-                                         "(declare inputs before the outputs that read them)",
-                                         what, name(), port, num_input_ports()));
+      throw std::logic_error(
+          fmt::format("{} of '{}' depends on input port {}, but the system has {} input ports "
+                      "(declare inputs before the outputs that read them)",
+                      what, name(), port, num_input_ports()));
 }
 
 Eigen::Map<const Eigen::VectorXd> LeafSystem::EvalVectorInput(const LeafContext& context, int port) const {
@@ -114,9 +114,10 @@ int LeafSystem::DeclareNumericParameter(std::string name, const Eigen::VectorXd&
 namespace {
 void CheckPeriod(const LeafSystem& s, double period, double offset) {
   if (!(period > 0.0) || !std::isfinite(period) || !(offset >= 0.0) || !std::isfinite(offset))
-    throw std::logic_error(fmt::format("system '{}': a periodic event needs period > 0 and offset >= 0 (got period "
-                                       "{}, offset {})",
-                                       s.name(), period, offset));
+    throw std::logic_error(
+        fmt::format("system '{}': a periodic event needs period > 0 and offset >= 0 (got period "
+                    "{}, offset {})",
+                    s.name(), period, offset));
 }
 }  // namespace
 
@@ -132,9 +133,10 @@ void LeafSystem::CalcTimeDerivatives(const LeafContext& context, VectorRef xdot)
 
 void LeafSystem::DoCalcTimeDerivatives(const LeafContext& context, VectorRef xdot) const {
   if (num_continuous_states() > 0)
-    throw std::logic_error(fmt::format("system '{}' declares {} continuous states but does not override "
-                                       "DoCalcTimeDerivatives",
-                                       PathName(), num_continuous_states()));
+    throw std::logic_error(
+        fmt::format("system '{}' declares {} continuous states but does not override "
+                    "DoCalcTimeDerivatives",
+                    PathName(), num_continuous_states()));
 }
 
 }  // namespace palpate

@@ -158,8 +158,7 @@ class LeafSystem : public System {
   }
   template <typename F>
   void DeclarePerStepDiscreteUpdate(F update) {
-    events_.push_back(
-        {EventTrigger::kPerStep, EventAction::kDiscreteUpdate, 0, 0, WrapUpdate(std::move(update)), {}});
+    events_.push_back({EventTrigger::kPerStep, EventAction::kDiscreteUpdate, 0, 0, WrapUpdate(std::move(update)), {}});
   }
   template <typename F>
   void DeclarePerStepPublish(F publish) {

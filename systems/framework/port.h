@@ -15,11 +15,11 @@ enum class PortKind { kVector, kAbstract };
 struct PortDescription {
   std::string name;
   PortKind kind = PortKind::kVector;
-  int size = 0;                               ///< vector ports: the number of elements
-  std::vector<std::string> component_names;   ///< vector ports, optional: one name per element
-  std::string quantity;                       ///< optional physical meaning ("joint_torque"); must match if both set
+  int size = 0;                              ///< vector ports: the number of elements
+  std::vector<std::string> component_names;  ///< vector ports, optional: one name per element
+  std::string quantity;                      ///< optional physical meaning ("joint_torque"); must match if both set
   std::type_index type = std::type_index(typeid(void));  ///< abstract ports: the carried type
-  std::string type_name;                      ///< abstract ports: readable type name
+  std::string type_name;                                 ///< abstract ports: readable type name
 
   /// "vector<7> joint_torque" or "abstract<palpate::BioTacFrame>", for messages.
   std::string Describe() const;

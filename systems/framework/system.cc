@@ -15,8 +15,8 @@ System::~System() = default;
 
 void System::set_name(std::string name) {
   if (parent_ != nullptr)
-    throw std::logic_error(fmt::format("cannot rename system '{}' to '{}': it is already part of diagram '{}'",
-                                       name_, name, parent_->name()));
+    throw std::logic_error(fmt::format("cannot rename system '{}' to '{}': it is already part of diagram '{}'", name_,
+                                       name, parent_->name()));
   name_ = std::move(name);
 }
 
@@ -45,14 +45,14 @@ void System::ThrowNoSuchPort(const char* direction, const std::string& port_name
   std::string known;
   const auto& list = std::string(direction) == "input" ? inputs_ : outputs_;
   for (const auto& p : list) known += (known.empty() ? "" : ", ") + p.name;
-  throw std::out_of_range(fmt::format("system '{}' has no {} port '{}'; its {} ports are: {}", PathName(),
-                                      direction, port_name, direction, known.empty() ? "(none)" : known));
+  throw std::out_of_range(fmt::format("system '{}' has no {} port '{}'; its {} ports are: {}", PathName(), direction,
+                                      port_name, direction, known.empty() ? "(none)" : known));
 }
 
 InputPort System::input(int index) const {
   if (index < 0 || index >= num_input_ports())
-    throw std::out_of_range(fmt::format("system '{}' has no input port {} (it has {})", PathName(), index,
-                                        num_input_ports()));
+    throw std::out_of_range(
+        fmt::format("system '{}' has no input port {} (it has {})", PathName(), index, num_input_ports()));
   return InputPort{this, index};
 }
 
@@ -64,8 +64,8 @@ InputPort System::input(const std::string& name) const {
 
 OutputPort System::output(int index) const {
   if (index < 0 || index >= num_output_ports())
-    throw std::out_of_range(fmt::format("system '{}' has no output port {} (it has {})", PathName(), index,
-                                        num_output_ports()));
+    throw std::out_of_range(
+        fmt::format("system '{}' has no output port {} (it has {})", PathName(), index, num_output_ports()));
   return OutputPort{this, index};
 }
 
@@ -106,11 +106,16 @@ void EmitNode(const System& s, std::ostringstream& os, const std::string& indent
 std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -146,11 +151,9 @@ void EmitDiagram(const Diagram& d, std::ostringstream& os, const std::string& in
   const std::string in = indent + "  ";
   os << in << "label=\"" << Escape(d.name()) << "\";\n";
   for (int i = 0; i < d.num_input_ports(); ++i)
-    os << in << DotId(&d) << "_u" << i << " [shape=cds, label=\"" << Escape(d.input_description(i).name)
-       << "\"];\n";
+    os << in << DotId(&d) << "_u" << i << " [shape=cds, label=\"" << Escape(d.input_description(i).name) << "\"];\n";
   for (int i = 0; i < d.num_output_ports(); ++i)
-    os << in << DotId(&d) << "_y" << i << " [shape=cds, label=\"" << Escape(d.output_description(i).name)
-       << "\"];\n";
+    os << in << DotId(&d) << "_y" << i << " [shape=cds, label=\"" << Escape(d.output_description(i).name) << "\"];\n";
   for (int i = 0; i < d.num_subsystems(); ++i) EmitNode(d.subsystem(i), os, in);
   for (const auto& c : d.connections()) os << in << OutputEndpoint(c.from) << " -> " << InputEndpoint(c.to) << ";\n";
   for (int i = 0; i < static_cast<int>(d.exported_inputs().size()); ++i)

@@ -8,8 +8,8 @@
 #include <set>
 #include <stdexcept>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "systems/perception/press_features.h"
 
@@ -46,8 +46,8 @@ ComplianceClassifier ComplianceClassifier::Train(const std::vector<std::string>&
   const int n = static_cast<int>(rows.size()), m = static_cast<int>(columns.size());
   if (n < 2) throw std::invalid_argument(fmt::format("ComplianceClassifier: {} training rows; need at least 2", n));
   if (static_cast<int>(labels.size()) != n || static_cast<int>(modulus_MPa.size()) != n) {
-    throw std::invalid_argument(fmt::format("ComplianceClassifier: {} rows but {} labels and {} moduli", n,
-                                            labels.size(), modulus_MPa.size()));
+    throw std::invalid_argument(
+        fmt::format("ComplianceClassifier: {} rows but {} labels and {} moduli", n, labels.size(), modulus_MPa.size()));
   }
   for (int i = 0; i < n; ++i) {
     if (static_cast<int>(rows[i].size()) != m) {
@@ -61,21 +61,24 @@ ComplianceClassifier ComplianceClassifier::Train(const std::vector<std::string>&
     }
     for (int j = 0; j < m; ++j)
       if (std::isinf(rows[i][j]))
-        throw std::invalid_argument(fmt::format("ComplianceClassifier: row {} ({}): feature '{}' is {} (a feature is "
-                                                "a finite number, or NaN where it is missing)",
-                                                i, labels[i], columns[j], rows[i][j]));
+        throw std::invalid_argument(
+            fmt::format("ComplianceClassifier: row {} ({}): feature '{}' is {} (a feature is "
+                        "a finite number, or NaN where it is missing)",
+                        i, labels[i], columns[j], rows[i][j]));
   }
   if (!(options.ridge >= 0) || !std::isfinite(options.ridge))
-    throw std::invalid_argument(fmt::format("ComplianceClassifier: ridge {} must be a finite number >= 0", options.ridge));
+    throw std::invalid_argument(
+        fmt::format("ComplianceClassifier: ridge {} must be a finite number >= 0", options.ridge));
   // Some feature must have been measured: with every value missing the model would predict the mean modulus and
   // the first class for every press.
   bool any = false;
   for (int i = 0; i < n && !any; ++i)
     for (int j = 0; j < m && !any; ++j) any = std::isfinite(rows[i][j]);
   if (!any)
-    throw std::invalid_argument(fmt::format("ComplianceClassifier: every feature of the {} training rows is missing "
-                                            "(empty or nan): nothing to train on",
-                                            n));
+    throw std::invalid_argument(
+        fmt::format("ComplianceClassifier: every feature of the {} training rows is missing "
+                    "(empty or nan): nothing to train on",
+                    n));
   ComplianceClassifier c;
   c.columns_ = columns;
   const std::set<std::string> distinct(labels.begin(), labels.end());
@@ -258,9 +261,7 @@ ComplianceClassifier ComplianceClassifier::Load(const std::string& path) {
   }
   try {
     return FromJson(j);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
-  }
+  } catch (const std::runtime_error& e) { throw std::runtime_error(fmt::format("{}: {}", path, e.what())); }
 }
 
 }  // namespace palpate

@@ -22,10 +22,10 @@ struct ComplianceClassifierOptions {
 
 /// What the model says about one press.
 struct CompliancePrediction {
-  std::string material;         ///< nearest centroid
-  double distance = 0;          ///< to it (weighted, standardized units)
-  double log_modulus = 0;       ///< ln(E / 1 MPa), regression
-  double modulus_MPa = 0;       ///< exp(log_modulus)
+  std::string material;    ///< nearest centroid
+  double distance = 0;     ///< to it (weighted, standardized units)
+  double log_modulus = 0;  ///< ln(E / 1 MPa), regression
+  double modulus_MPa = 0;  ///< exp(log_modulus)
 };
 
 /// Nearest centroids on standardized features (each feature scaled by its pooled within-class standard deviation,
@@ -64,9 +64,9 @@ class ComplianceClassifier {
 
  private:
   std::vector<std::string> columns_;
-  std::vector<double> mean_, scale_;          ///< overall mean and deviation (regression, imputation)
-  std::vector<double> within_scale_;          ///< pooled within-class deviation (centroids)
-  std::vector<double> weights_;               ///< centroid distance weights
+  std::vector<double> mean_, scale_;  ///< overall mean and deviation (regression, imputation)
+  std::vector<double> within_scale_;  ///< pooled within-class deviation (centroids)
+  std::vector<double> weights_;       ///< centroid distance weights
   std::vector<std::string> classes_;
   std::vector<std::vector<double>> centroids_;  ///< per class, raw units (NaN imputed)
   double intercept_ = 0;

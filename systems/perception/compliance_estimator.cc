@@ -9,9 +9,8 @@ namespace palpate {
 
 ComplianceEstimator::ComplianceEstimator(const ComplianceEstimatorConfig& config) : config_(config) {
   if (!(config.rate_hz > 0)) {
-    throw std::invalid_argument(
-        fmt::format("ComplianceEstimator: rate_hz = {} must be positive (the BioTac frame rate, 100 Hz)",
-                    config.rate_hz));
+    throw std::invalid_argument(fmt::format(
+        "ComplianceEstimator: rate_hz = {} must be positive (the BioTac frame rate, 100 Hz)", config.rate_hz));
   }
   if (config.capacity < 16) {
     throw std::invalid_argument(fmt::format(
@@ -41,8 +40,9 @@ ComplianceEstimator::ComplianceEstimator(const ComplianceEstimatorConfig& config
 
 InputPort ComplianceEstimator::phase() const {
   if (phase_port_ < 0) {
-    throw std::logic_error("ComplianceEstimator::phase(): the block has no phase input; construct it with "
-                           "ComplianceEstimatorConfig::phase_input = true");
+    throw std::logic_error(
+        "ComplianceEstimator::phase(): the block has no phase input; construct it with "
+        "ComplianceEstimatorConfig::phase_input = true");
   }
   return input(phase_port_);
 }

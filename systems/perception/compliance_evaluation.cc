@@ -77,7 +77,9 @@ nlohmann::json ToJson(const ComplianceEvaluation& e) {
   j["log_modulus_rmse"] = Number(e.log_modulus_rmse);
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t i = 0; i < e.predicted.size(); ++i) {
-    rows.push_back({{"material", e.material[i]}, {"predicted", e.predicted[i]}, {"modulus_MPa", e.modulus_MPa[i]},
+    rows.push_back({{"material", e.material[i]},
+                    {"predicted", e.predicted[i]},
+                    {"modulus_MPa", e.modulus_MPa[i]},
                     {"predicted_modulus_MPa", Number(e.predicted_modulus_MPa[i])},
                     {"compliance_index", Number(e.index[i])}});
   }

@@ -65,8 +65,10 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 FeatureTable ReadFeatureTable(const std::string& csv_path) {
   std::ifstream in(csv_path);
   if (!in) {
-    throw std::runtime_error(fmt::format("{}: cannot open the file (expected DIR/results.csv written by `palpate "
-                                         "sweep`)", csv_path));
+    throw std::runtime_error(
+        fmt::format("{}: cannot open the file (expected DIR/results.csv written by `palpate "
+                    "sweep`)",
+                    csv_path));
   }
   FeatureTable t;
   t.source = csv_path;
@@ -82,8 +84,8 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
   auto require = [&](const std::string& name) {
     const int j = find(name);
     if (j < 0) {
-      throw std::runtime_error(fmt::format("{}: line 1: required column '{}' is missing from the header", csv_path,
-                                           name));
+      throw std::runtime_error(
+          fmt::format("{}: line 1: required column '{}' is missing from the header", csv_path, name));
     }
     return j;
   };
@@ -96,8 +98,8 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> f = SplitCsvLine(line);
     if (f.size() != header.size()) {
-      throw std::runtime_error(fmt::format("{}: line {}: {} fields, the header has {}", csv_path, line_no, f.size(),
-                                           header.size()));
+      throw std::runtime_error(
+          fmt::format("{}: line {}: {} fields, the header has {}", csv_path, line_no, f.size(), header.size()));
     }
     if (c_status >= 0 && f[c_status] != "ok") continue;
     auto where = [&](const std::string& column) {
@@ -107,15 +109,13 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
     std::vector<double> values;
     try {
       modulus = ParseDouble(f[c_modulus], where("modulus_MPa"), ValueRange::Positive());
-      for (std::size_t k = 0; k < c_feat.size(); ++k)
-        values.push_back(ParseFeature(f[c_feat[k]], where(t.columns[k])));
-    } catch (const ParseError& e) {
-      throw std::runtime_error(e.what());
-    }
+      for (std::size_t k = 0; k < c_feat.size(); ++k) values.push_back(ParseFeature(f[c_feat[k]], where(t.columns[k])));
+    } catch (const ParseError& e) { throw std::runtime_error(e.what()); }
     if (std::none_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
-      throw std::runtime_error(fmt::format("{}: line {}: every feature column is empty or nan (a press with status "
-                                           "ok has measured features)",
-                                           csv_path, line_no));
+      throw std::runtime_error(
+          fmt::format("{}: line {}: every feature column is empty or nan (a press with status "
+                      "ok has measured features)",
+                      csv_path, line_no));
     t.rows.push_back(std::move(values));
     t.material.push_back(f[c_material].empty() ? fmt::format("E={}MPa", modulus) : f[c_material]);
     t.modulus_MPa.push_back(modulus);

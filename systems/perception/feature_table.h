@@ -14,8 +14,8 @@ struct FeatureTable {
   std::vector<std::vector<double>> rows;  ///< values (NaN allowed: "nan" or empty)
   std::vector<std::string> material;      ///< "material", or "E=<modulus>MPa" where it is empty
   std::vector<double> modulus_MPa;
-  std::vector<std::string> object;        ///< "object" (slab, sphere:R, ...), or "slab" where the file has none
-  std::vector<int> line;                  ///< 1-based line of each row in the file
+  std::vector<std::string> object;  ///< "object" (slab, sphere:R, ...), or "slab" where the file has none
+  std::vector<int> line;            ///< 1-based line of each row in the file
 
   int size() const { return static_cast<int>(rows.size()); }
   /// Index of a feature column; -1 if absent.

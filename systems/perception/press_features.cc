@@ -47,8 +47,7 @@ PressFeatures Compute(const At& at, int n, double target, const PressFeatureOpti
   const double pdc_threshold = base_mean + std::max(o.pdc_sigmas * base_sigma, o.pdc_min_counts);
   auto in_contact = [&](int i) {
     const PressSample& s = at(i);
-    return (std::isfinite(s.force_normal_est_N) && s.force_normal_est_N >= o.contact_force_N) ||
-           s.pdc > pdc_threshold;
+    return (std::isfinite(s.force_normal_est_N) && s.force_normal_est_N >= o.contact_force_N) || s.pdc > pdc_threshold;
   };
   int onset = -1, contact_end = n - 1;  // contact is [onset, contact_end]
   if (has_phase) {
@@ -213,8 +212,7 @@ PressFeatures Compute(const At& at, int n, double target, const PressFeatureOpti
   // The final rise only: from the last sample below the band before the loading ends (a tap or a slip before it
   // would otherwise join the fit).
   int rise_begin = load_end;
-  while (rise_begin > onset &&
-         (force_ok ? force(rise_begin) >= band_lo : at(rise_begin).pdc - pdc_rest >= pdc_lo)) {
+  while (rise_begin > onset && (force_ok ? force(rise_begin) >= band_lo : at(rise_begin).pdc - pdc_rest >= pdc_lo)) {
     --rise_begin;
   }
   for (int i = rise_begin; i <= load_end; ++i) {
@@ -279,20 +277,28 @@ PressFeatures Compute(const At& at, int n, double target, const PressFeatureOpti
 }  // namespace
 
 const std::vector<std::string>& PressFeatures::Names() {
-  static const std::vector<std::string> names = {
-      "feat_slope_N_per_mm",   "feat_indentation_per_N_mm",   "feat_hysteresis",
-      "feat_force_exponent",   "feat_pdc_rise_rate_counts_per_s", "feat_pdc_per_N",
-      "feat_pdc_saturation_counts", "feat_pdc_relaxation", "feat_e17_drop_counts",  "feat_e7_e10_drop_counts",
-      "feat_e17_ratio",        "feat_electrode_change_per_pdc", "feat_time_to_target_s",       "feat_electrode_spread_mm",
-      "feat_compliance_index"};
+  static const std::vector<std::string> names = {"feat_slope_N_per_mm",
+                                                 "feat_indentation_per_N_mm",
+                                                 "feat_hysteresis",
+                                                 "feat_force_exponent",
+                                                 "feat_pdc_rise_rate_counts_per_s",
+                                                 "feat_pdc_per_N",
+                                                 "feat_pdc_saturation_counts",
+                                                 "feat_pdc_relaxation",
+                                                 "feat_e17_drop_counts",
+                                                 "feat_e7_e10_drop_counts",
+                                                 "feat_e17_ratio",
+                                                 "feat_electrode_change_per_pdc",
+                                                 "feat_time_to_target_s",
+                                                 "feat_electrode_spread_mm",
+                                                 "feat_compliance_index"};
   return names;
 }
 
 void PressFeatures::ValuesInto(std::array<double, kNumColumns>* out) const {
-  *out = {slope_N_per_mm,        indentation_per_N_mm, hysteresis,      force_exponent,
-          pdc_rise_rate_counts_per_s, pdc_per_N,       pdc_saturation_counts, pdc_relaxation, e17_drop_counts,
-          e7_e10_drop_counts,    e17_ratio,            electrode_change_per_pdc, time_to_target_s, electrode_spread_mm,
-          compliance_index};
+  *out = {slope_N_per_mm, indentation_per_N_mm,     hysteresis,       force_exponent,      pdc_rise_rate_counts_per_s,
+          pdc_per_N,      pdc_saturation_counts,    pdc_relaxation,   e17_drop_counts,     e7_e10_drop_counts,
+          e17_ratio,      electrode_change_per_pdc, time_to_target_s, electrode_spread_mm, compliance_index};
 }
 
 std::vector<double> PressFeatures::Values() const {
@@ -303,8 +309,10 @@ std::vector<double> PressFeatures::Values() const {
 
 PressFeatures PressFeatures::FromValues(const std::vector<double>& v) {
   if (static_cast<int>(v.size()) != kNumColumns) {
-    throw std::invalid_argument(fmt::format("PressFeatures::FromValues: {} values given, expected {} (the columns "
-                                            "of PressFeatures::Names())", v.size(), kNumColumns));
+    throw std::invalid_argument(
+        fmt::format("PressFeatures::FromValues: {} values given, expected {} (the columns "
+                    "of PressFeatures::Names())",
+                    v.size(), kNumColumns));
   }
   PressFeatures f;
   f.slope_N_per_mm = v[0];

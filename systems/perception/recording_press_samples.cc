@@ -21,11 +21,9 @@ int ExtraColumn(const BioTacRecording& rec, const char* name) {
 // 1-based and line 1 is the header.
 double ExtraNumber(const BioTacRecording& rec, int row, int column) {
   try {
-    return ParseDouble(rec.extra(row, column), fmt::format("{}: line {}: column '{}'", rec.source, row + 2,
-                                                           rec.extra_columns[column]));
-  } catch (const ParseError& e) {
-    throw std::runtime_error(e.what());
-  }
+    return ParseDouble(rec.extra(row, column),
+                       fmt::format("{}: line {}: column '{}'", rec.source, row + 2, rec.extra_columns[column]));
+  } catch (const ParseError& e) { throw std::runtime_error(e.what()); }
 }
 
 }  // namespace

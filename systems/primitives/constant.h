@@ -21,8 +21,8 @@ template <typename T>
 class AbstractConstant final : public LeafSystem {
  public:
   explicit AbstractConstant(T value) : value_(std::move(value)) {
-    y_ = DeclareAbstractOutputPort<T>("y", value_, [this](const LeafContext&, T* out) { *out = value_; },
-                                      Dependencies::None());
+    y_ = DeclareAbstractOutputPort<T>(
+        "y", value_, [this](const LeafContext&, T* out) { *out = value_; }, Dependencies::None());
   }
   const AbstractOutputPort<T>& y_port() const { return y_; }
 

@@ -10,8 +10,8 @@ namespace palpate {
 
 LogSink::LogSink(int size, LogSinkOptions options) : options_(std::move(options)) {
   if (!options_.column_names.empty() && static_cast<int>(options_.column_names.size()) != size)
-    throw std::invalid_argument(fmt::format("LogSink: {} column names for a port of size {}",
-                                            options_.column_names.size(), size));
+    throw std::invalid_argument(
+        fmt::format("LogSink: {} column names for a port of size {}", options_.column_names.size(), size));
   columns_ = options_.column_names;
   if (columns_.empty())
     for (int i = 0; i < size; ++i) columns_.push_back("u" + std::to_string(i));
@@ -56,8 +56,8 @@ void LogSink::Record(const LeafContext& context) const {
   if (!log.file) {
     std::FILE* f = std::fopen(log.csv_path.c_str(), "w");
     if (f == nullptr)
-      throw std::runtime_error(fmt::format("LogSink '{}': cannot open '{}' for writing: {}", name(), log.csv_path,
-                                           std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("LogSink '{}': cannot open '{}' for writing: {}", name(), log.csv_path, std::strerror(errno)));
     log.file.reset(f, [](std::FILE* p) { std::fclose(p); });
     std::fputs("t", f);
     for (const auto& c : columns_) std::fprintf(f, ",%s", c.c_str());

@@ -13,12 +13,12 @@
 namespace palpate {
 
 struct LogSinkOptions {
-  double period = 0.0;            ///< > 0: record at offset + k period; 0: record at every simulator step
+  double period = 0.0;  ///< > 0: record at offset + k period; 0: record at every simulator step
   double offset = 0.0;
-  std::string csv_path;           ///< empty: no file. The file is opened at the first record of each context.
+  std::string csv_path;                   ///< empty: no file. The file is opened at the first record of each context.
   std::vector<std::string> column_names;  ///< one per element; default: the port's component names or u0, u1, ...
   bool keep_in_memory = true;
-  int reserve_rows = 0;           ///< rows preallocated in memory (beyond them the log grows geometrically)
+  int reserve_rows = 0;  ///< rows preallocated in memory (beyond them the log grows geometrically)
 };
 
 /// The recorded data of one context.

@@ -8,9 +8,10 @@ namespace palpate {
 
 Saturation::Saturation(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   if (lower.size() != upper.size() || (lower.array() > upper.array()).any())
-    throw std::invalid_argument(fmt::format("Saturation: lower and upper limits must have one size and lower <= "
-                                            "upper (sizes {} and {})",
-                                            lower.size(), upper.size()));
+    throw std::invalid_argument(
+        fmt::format("Saturation: lower and upper limits must have one size and lower <= "
+                    "upper (sizes {} and {})",
+                    lower.size(), upper.size()));
   const int n = static_cast<int>(lower.size());
   u_ = DeclareVectorInputPort("u", n);
   y_ = DeclareVectorOutputPort(

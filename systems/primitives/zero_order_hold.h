@@ -10,8 +10,7 @@ namespace palpate {
 /// controller's command reaches a continuous plant (the Simulator restarts the integrator after each sample).
 class ZeroOrderHold final : public LeafSystem {
  public:
-  ZeroOrderHold(double period, int size, double offset = 0.0,
-                const Eigen::VectorXd& initial = Eigen::VectorXd());
+  ZeroOrderHold(double period, int size, double offset = 0.0, const Eigen::VectorXd& initial = Eigen::VectorXd());
   double period() const { return period_; }
   const VectorInputPort& u_port() const { return u_; }
   const VectorOutputPort& y_port() const { return y_; }

@@ -81,8 +81,7 @@ DhRobotModel::DhRobotModel(const DhChainDescription& chain, const Options& optio
     : n_(static_cast<int>(chain.dh.size())), options_(options), dh_(chain.dh), gravity_W_(chain.gravity_W) {
   if (n_ == 0 || chain.links.size() != chain.dh.size()) {
     throw std::invalid_argument("DhRobotModel (systems/robot/dh_robot_model.cc): DhChainDescription has " +
-                                std::to_string(chain.dh.size()) + " DH rows and " +
-                                std::to_string(chain.links.size()) +
+                                std::to_string(chain.dh.size()) + " DH rows and " + std::to_string(chain.links.size()) +
                                 " link bodies; give one body per DH row (at least one)");
   }
   if (!chain.reflected_inertia.empty() && chain.reflected_inertia.size() != chain.dh.size()) {
@@ -91,8 +90,9 @@ DhRobotModel::DhRobotModel(const DhChainDescription& chain, const Options& optio
                                 std::to_string(n_));
   }
   if (options_.include_reflected_inertia && chain.reflected_inertia.empty()) {
-    throw std::invalid_argument("DhRobotModel: Options.include_reflected_inertia is set but "
-                                "DhChainDescription.reflected_inertia is empty");
+    throw std::invalid_argument(
+        "DhRobotModel: Options.include_reflected_inertia is set but "
+        "DhChainDescription.reflected_inertia is empty");
   }
   reflected_ = Eigen::VectorXd::Zero(n_);
   for (std::size_t j = 0; j < chain.reflected_inertia.size(); ++j) reflected_[j] = chain.reflected_inertia[j];
@@ -148,8 +148,7 @@ void DhRobotModel::CheckFrame(int frame) const {
 void DhRobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) {
   if (q.size() != n_ || v.size() != n_) {
     throw std::invalid_argument("DhRobotModel::SetState: q has " + std::to_string(q.size()) + " and v " +
-                                std::to_string(v.size()) + " entries; the arm has " + std::to_string(n_) +
-                                " joints");
+                                std::to_string(v.size()) + " entries; the arm has " + std::to_string(n_) + " joints");
   }
   q_ = q;
   v_ = v;

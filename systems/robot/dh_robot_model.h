@@ -82,18 +82,18 @@ class DhRobotModel final : public RobotModel {
   int n_ = 0;
   Options options_;
   std::vector<DhRow> dh_;
-  std::vector<Matrix6d> I_body_;          // spatial inertia of each link about its own frame origin, in its frame
+  std::vector<Matrix6d> I_body_;  // spatial inertia of each link about its own frame origin, in its frame
   std::vector<std::string> names_;
-  std::vector<int> frame_link_;            // link of each frame (0 = base)
-  std::vector<Eigen::Isometry3d> X_LF_;    // frame pose in its link frame
+  std::vector<int> frame_link_;          // link of each frame (0 = base)
+  std::vector<Eigen::Isometry3d> X_LF_;  // frame pose in its link frame
   Eigen::Vector3d gravity_W_;
   Eigen::VectorXd reflected_;
   // State-dependent, filled by SetState.
   Eigen::VectorXd q_, v_;
-  std::vector<Eigen::Isometry3d> X_W_;     // X_Wi, i = 0..n
-  std::vector<Vector6d> S_;                // joint motion subspaces in W
-  std::vector<Vector6d> V_;                // link spatial velocities in W (about W's origin)
-  std::vector<Matrix6d> I_W_;              // link spatial inertias in W (about W's origin)
+  std::vector<Eigen::Isometry3d> X_W_;  // X_Wi, i = 0..n
+  std::vector<Vector6d> S_;             // joint motion subspaces in W
+  std::vector<Vector6d> V_;             // link spatial velocities in W (about W's origin)
+  std::vector<Matrix6d> I_W_;           // link spatial inertias in W (about W's origin)
   // Scratch for the const queries.
   mutable std::vector<Vector6d> a_, f_;
   mutable std::vector<Matrix6d> Ic_;

@@ -12,12 +12,12 @@ namespace palpate {
 
 struct IkOptions {
   int max_iterations = 500;
-  double damping = 1e-2;          ///< lambda of J^T (J J^T + lambda^2 I)^-1
-  double tolerance = 1e-12;       ///< on |rotation error (rad)| + |position error (m)|
-  double max_step = 0.2;          ///< rad per iteration, per joint
-  double nullspace_gain = 0.1;    ///< pull toward q_rest in J's null space (0: none)
-  Eigen::VectorXd q_rest;         ///< empty: the seed
-  Eigen::VectorXd q_min, q_max;   ///< empty: no limits
+  double damping = 1e-2;         ///< lambda of J^T (J J^T + lambda^2 I)^-1
+  double tolerance = 1e-12;      ///< on |rotation error (rad)| + |position error (m)|
+  double max_step = 0.2;         ///< rad per iteration, per joint
+  double nullspace_gain = 0.1;   ///< pull toward q_rest in J's null space (0: none)
+  Eigen::VectorXd q_rest;        ///< empty: the seed
+  Eigen::VectorXd q_min, q_max;  ///< empty: no limits
 };
 
 struct IkResult {

@@ -81,16 +81,16 @@ WamConfig DefaultWamConfig() {
                     Sym(0.13488033, 0.11328369, 0.0904633, 0.00213041, 0.00012485, -0.00068555));
   c.links[1] = Body(3.8749, -0.00237, 0.03106, 0.01542,
                     Sym(0.02140958, 0.01377875, 0.01558906, -0.00027172, -2.461e-05, 0.0018192));
-  c.links[2] = Body(1.8023, -0.03826, 0.20751, 3e-05,
-                    Sym(0.05911077, 0.0032455, 0.05927043, 0.00249612, -7.38e-06, 1.767e-05));
+  c.links[2] =
+      Body(1.8023, -0.03826, 0.20751, 3e-05, Sym(0.05911077, 0.0032455, 0.05927043, 0.00249612, -7.38e-06, 1.767e-05));
   c.links[3] = Body(2.17266212, 0.00553408, 6.822e-05, 0.11927695,
                     Sym(0.01067491, 0.01058659, 0.00282036, -4.503e-05, 0.00135557, 0.00011002));
   c.links[4] = Body(0.35655692, 5.483e-05, 0.02886286, 0.00148493,
                     Sym(0.00037112, 0.00019434, 0.00038209, 8e-08, 3e-08, 1.613e-05));
   c.links[5] = Body(0.40915886, -5.923e-05, -0.01686123, 0.02419052,
                     Sym(0.00054889, 0.00023846, 0.00045133, -1.9e-07, 1e-07, 4.43e-05));
-  c.links[6] = Body(0.0754827, 0.00014836, 7.252e-05, -0.00335185,
-                    Sym(3.911e-05, 3.877e-05, 7.614e-05, -1.9e-07, 0.0, 0.0));
+  c.links[6] =
+      Body(0.0754827, 0.00014836, 7.252e-05, -0.00335185, Sym(3.911e-05, 3.877e-05, 7.614e-05, -1.9e-07, 0.0, 0.0));
   // README convention 4 / wam7_transmission.csv AC02_reflected_inertia_at_output (Barrett AC-02 inertial specs).
   c.reflected_inertia = {0.205, 0.094, 0.094, 0.0346, 0.0016, 0.0016, 0.0003};
   // wam7_friction_identified_sousa2014.csv fv / fc (Sousa & Cortesao IJRR 2014, cdsousa/wam7_dyn_ident cell 164).
@@ -118,9 +118,9 @@ WamConfig DefaultWamConfig() {
   c.finger.distal_link_mass = finger_mass * 0.041377 / jhu_sum;
   const double knuckle_mass = finger_mass - c.finger.inner_link_mass - c.finger.distal_link_mass;
   const double base_scale = 0.664 / 0.60858;
-  RigidBodyParameters palm = Body(0.664, 5.0019e-05, -0.0044561, 0.037268,
-                                  base_scale * Sym(0.0006986, 0.00050354, 0.00062253, -2.7577e-07, 7.8138e-07,
-                                                   6.44e-05));
+  RigidBodyParameters palm =
+      Body(0.664, 5.0019e-05, -0.0044561, 0.037268,
+           base_scale * Sym(0.0006986, 0.00050354, 0.00062253, -2.7577e-07, 7.8138e-07, 6.44e-05));
   std::vector<WeldedBody> extra;
   for (int k = 1; k <= 3; ++k) {
     FingerConfig fk = c.finger;

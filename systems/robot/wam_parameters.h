@@ -54,12 +54,12 @@ struct FixedFrame {
 
 /// The BH8-280 finger that carries the BioTac, with its joints fixed (Barrett's modified-DH finger table).
 struct FingerConfig {
-  int finger = 3;               ///< 1, 2 or 3 (F3 is the fixed "thumb": no spread)
-  double spread = 0.0;          ///< TH_k1 (rad), used by F1/F2 only
-  double inner_angle = 0.0;     ///< TH_k2 (rad): open; with PHI3 = 42 deg the facet normal is 12 deg off z_H
-  double distal_angle = 0.0;    ///< TH_k3 (rad), relative to the inner link (+PHI3)
+  int finger = 3;             ///< 1, 2 or 3 (F3 is the fixed "thumb": no spread)
+  double spread = 0.0;        ///< TH_k1 (rad), used by F1/F2 only
+  double inner_angle = 0.0;   ///< TH_k2 (rad): open; with PHI3 = 42 deg the facet normal is 12 deg off z_H
+  double distal_angle = 0.0;  ///< TH_k3 (rad), relative to the inner link (+PHI3)
   double Aw = 0.025, A1 = 0.050, A2 = 0.070, A3 = 0.050, Dw = 0.076, D3 = 0.0095;  ///< m
-  double phi2 = 0.0, phi3 = 42.0 * M_PI / 180.0;  ///< fixed angle offsets (rad)
+  double phi2 = 0.0, phi3 = 42.0 * M_PI / 180.0;                                   ///< fixed angle offsets (rad)
   double inner_link_mass = 0.0, distal_link_mass = 0.0;  ///< kg (defaults: the measured 179 g finger split)
 };
 
@@ -67,31 +67,31 @@ struct FingerConfig {
 struct BioTacMountConfig {
   /// x_B sits on the distal link's axis, this far beyond the finger's tip frame origin along x_D (m).
   double offset_along_link = 0.020;
-  double mass = 0.030;            ///< kg
-  double core_radius = 5.08e-3;   ///< m, electrodes.csv
-  double skin_thickness = 1.6e-3; ///< m, skin + fluid (biotac README)
-  double length = 0.028;          ///< m, outer skin length (biotac README)
+  double mass = 0.030;             ///< kg
+  double core_radius = 5.08e-3;    ///< m, electrodes.csv
+  double skin_thickness = 1.6e-3;  ///< m, skin + fluid (biotac README)
+  double length = 0.028;           ///< m, outer skin length (biotac README)
 };
 
 struct WamConfig {
   // --- arm (7 joints) ---
   std::array<DhRow, 7> dh{};
   std::array<double, 7> q_min{}, q_max{};
-  std::array<RigidBodyParameters, 7> links{};      ///< libbarrett set, DH link frames
-  std::array<double, 7> reflected_inertia{};       ///< kg m^2 at the joint
-  std::array<double, 7> viscous_friction{};        ///< N m s/rad (Sousa 2014)
-  std::array<double, 7> coulomb_friction{};        ///< N m (Sousa 2014)
-  double coulomb_velocity_scale = 0.05;            ///< rad/s: Coulomb term = fc tanh(qdot / scale)
-  std::array<double, 7> continuous_torque{};       ///< N m
-  std::array<double, 7> kp{}, kd{};                ///< libbarrett default joint PD gains
-  double gravity = 9.805;                          ///< m/s^2 along -z_W (libbarrett)
+  std::array<RigidBodyParameters, 7> links{};  ///< libbarrett set, DH link frames
+  std::array<double, 7> reflected_inertia{};   ///< kg m^2 at the joint
+  std::array<double, 7> viscous_friction{};    ///< N m s/rad (Sousa 2014)
+  std::array<double, 7> coulomb_friction{};    ///< N m (Sousa 2014)
+  double coulomb_velocity_scale = 0.05;        ///< rad/s: Coulomb term = fc tanh(qdot / scale)
+  std::array<double, 7> continuous_torque{};   ///< N m
+  std::array<double, 7> kp{}, kd{};            ///< libbarrett default joint PD gains
+  double gravity = 9.805;                      ///< m/s^2 along -z_W (libbarrett)
   // --- cable drives (plant/wam_multibody.h; stiffness fitted by FitCableStiffness) ---
-  std::array<double, 7> cable_stiffness{};         ///< N m/rad, joint side
-  double cable_damping_ratio = 0.3;                ///< of each drive mode sqrt(k / I_reflected)
+  std::array<double, 7> cable_stiffness{};  ///< N m/rad, joint side
+  double cable_damping_ratio = 0.3;         ///< of each drive mode sqrt(k / I_reflected)
   // --- tool ---
-  bool include_hand = true;     ///< false: the bare arm (no hand, finger, BioTac)
+  bool include_hand = true;                                ///< false: the bare arm (no hand, finger, BioTac)
   Eigen::Isometry3d X_7H = Eigen::Isometry3d::Identity();  ///< palm frame H on the tool plate
-  RigidBodyParameters palm;     ///< palm + the two unmodelled fingers + the modelled finger's knuckle, in H
+  RigidBodyParameters palm;  ///< palm + the two unmodelled fingers + the modelled finger's knuckle, in H
   FingerConfig finger;
   BioTacMountConfig biotac;
   // --- facet frame P in B (docs/conventions.md) ---

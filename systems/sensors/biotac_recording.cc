@@ -49,8 +49,8 @@ class LineReader {
       int err = 0;
       const char* msg = gzerror(file_, &err);
       if (err != Z_OK) {  // Z_BUF_ERROR: the gzip stream ended early (truncated file)
-        throw std::runtime_error(fmt::format("recording '{}', line {}, column 1: read error after this line: {}",
-                                             path_, line_no_ + 1, msg));
+        throw std::runtime_error(
+            fmt::format("recording '{}', line {}, column 1: read error after this line: {}", path_, line_no_ + 1, msg));
       }
       return false;
     }
@@ -116,9 +116,10 @@ void CheckGzipEnd(const std::string& path) {
   const std::size_t at = data.size() - left;
   inflateEnd(&z);
   if (ret == Z_STREAM_END && left > 0) {
-    throw std::runtime_error(fmt::format("recording '{}': {} byte{} after the end of the gzip stream (at byte {} of "
-                                         "{}): the file is not one gzip file",
-                                         path, left, left == 1 ? "" : "s", at, data.size()));
+    throw std::runtime_error(
+        fmt::format("recording '{}': {} byte{} after the end of the gzip stream (at byte {} of "
+                    "{}): the file is not one gzip file",
+                    path, left, left == 1 ? "" : "s", at, data.size()));
   }
 }
 
@@ -167,8 +168,8 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
   for (int c = 0; c < n_columns; ++c) {
     if (fields[c].empty()) throw fail(1, c + 1, "empty column name in the header");
     if (!column_of.emplace(fields[c], c).second) {
-      throw fail(1, c + 1, fmt::format("column '{}' appears twice (first at column {})", fields[c],
-                                       column_of[fields[c]] + 1));
+      throw fail(1, c + 1,
+                 fmt::format("column '{}' appears twice (first at column {})", fields[c], column_of[fields[c]] + 1));
     }
   }
   std::array<int, kNumRequired> required_col{};
@@ -194,9 +195,9 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
   if (n_force != 0 && n_force != 3) {
     for (int k = 0; k < 3; ++k) {
       if (force_col[k] < 0) {
-        throw fail(1, n_columns + 1,
-                   fmt::format("missing column '{}': reference forces need all of Fx_ref, Fy_ref, Fz_ref",
-                               force_names[k]));
+        throw fail(
+            1, n_columns + 1,
+            fmt::format("missing column '{}': reference forces need all of Fx_ref, Fy_ref, Fz_ref", force_names[k]));
       }
     }
   }
@@ -220,13 +221,14 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
     Split(line, &fields);
     if (static_cast<int>(fields.size()) < n_columns) {
       throw fail(ln, static_cast<int>(fields.size()) + 1,
-                 fmt::format("missing value for column '{}' (the row has {} values, the header {} columns)",
-                             [&] {
-                               for (const auto& [name, c] : column_of)
-                                 if (c == static_cast<int>(fields.size())) return name;
-                               return std::string("?");
-                             }(),
-                             fields.size(), n_columns));
+                 fmt::format(
+                     "missing value for column '{}' (the row has {} values, the header {} columns)",
+                     [&] {
+                       for (const auto& [name, c] : column_of)
+                         if (c == static_cast<int>(fields.size())) return name;
+                       return std::string("?");
+                     }(),
+                     fields.size(), n_columns));
     }
     if (static_cast<int>(fields.size()) > n_columns) {
       throw fail(ln, n_columns + 1,
@@ -236,9 +238,7 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
     const auto number = [&](int c, const std::string& name) {
       try {
         return ParseDouble(fields[c], fmt::format("column '{}'", name));
-      } catch (const ParseError& e) {
-        throw fail(ln, c + 1, e.what());
-      }
+      } catch (const ParseError& e) { throw fail(ln, c + 1, e.what()); }
     };
     BioTacRecordingRow row;
     for (int k = 0; k < kNumRequired; ++k) {
@@ -250,8 +250,7 @@ BioTacRecording BioTacRecording::Read(const std::string& path) {
       }
       if (k == 0) {
         if (!(v > previous_t)) {
-          throw fail(ln, c + 1,
-                     fmt::format("time t_s = {} does not increase (previous row: {})", v, previous_t));
+          throw fail(ln, c + 1, fmt::format("time t_s = {} does not increase (previous row: {})", v, previous_t));
         }
         previous_t = v;
         row.t = v;

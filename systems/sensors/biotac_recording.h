@@ -16,8 +16,8 @@ namespace palpate {
 /// One row of a recording: time, the 23 channels as counts, and the reference force if the file has one.
 struct BioTacRecordingRow {
   static constexpr int kNumElectrodes = BioTacFrame::kNumElectrodes;
-  double t = 0.0;                      ///< s
-  std::array<double, kNumElectrodes> E{};  ///< E1..E19 (counts)
+  double t = 0.0;                                     ///< s
+  std::array<double, kNumElectrodes> E{};             ///< E1..E19 (counts)
   double pdc = 0.0, pac = 0.0, tdc = 0.0, tac = 0.0;  ///< counts
   /// Reference force (N, sensor frame B; the force the fingertip applies to the object, as ForceEstimate's F).
   /// NaN when the recording has no Fx_ref/Fy_ref/Fz_ref columns.

@@ -13,8 +13,7 @@ namespace palpate {
 /// flushes. Errors (cannot open, write failed) throw std::runtime_error naming the file.
 class BioTacRecordingWriter {
  public:
-  BioTacRecordingWriter(const std::string& path, bool with_force_ref,
-                        std::vector<std::string> extra_columns = {});
+  BioTacRecordingWriter(const std::string& path, bool with_force_ref, std::vector<std::string> extra_columns = {});
   ~BioTacRecordingWriter();
   BioTacRecordingWriter(const BioTacRecordingWriter&) = delete;
   BioTacRecordingWriter& operator=(const BioTacRecordingWriter&) = delete;

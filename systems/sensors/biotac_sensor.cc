@@ -40,9 +40,9 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
   const double pac_period = 1.0 / config.pac_rate_hz;
   const double per_frame = config.pac_rate_hz / 100.0;
   if (std::abs(per_frame - BioTacFrame::kPacPerFrame) > 1e-9) {
-    throw std::invalid_argument(fmt::format(
-        "BioTacSensor: pac_rate_hz = {} must be {} x the 100 Hz frame rate ({} Hz)", config.pac_rate_hz,
-        BioTacFrame::kPacPerFrame, 100 * BioTacFrame::kPacPerFrame));
+    throw std::invalid_argument(fmt::format("BioTacSensor: pac_rate_hz = {} must be {} x the 100 Hz frame rate ({} Hz)",
+                                            config.pac_rate_hz, BioTacFrame::kPacPerFrame,
+                                            100 * BioTacFrame::kPacPerFrame));
   }
 
   skin_port_ = DeclareAbstractInputPort<SkinState>("skin_state");
@@ -59,38 +59,38 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
     pressure_rate_port_ = DeclareVectorInputPort("fluid_pressure_rate", 1);
     const double pac_dt = pac_period;
     const double knot_rate = pressure_knot_rate_hz;
-    DeclarePeriodicDiscreteUpdate(1.0 / knot_rate, 0.0, [this, k, pac_dt, knot_rate](const LeafContext& c,
-                                                                                       State& next) {
-      SensorState& s = next.abstract(state_);
-      const double t = c.time();
-      const double P = EvalVectorInput(c, pressure_port_)[0], dP = EvalVectorInput(c, pressure_rate_port_)[0];
-      s.knot_t[s.knots] = t;
-      s.knot_p[s.knots] = P;
-      s.knot_dp[s.knots] = dP;
-      ++s.knots;
-      if (s.tick == 0) {  // the first frame, at t = 0: one PAC sample
-        s.pressure_only.fluid_pressure = P;
-        s.model.SamplePressure(t, s.pressure_only);
-      } else if (s.knots == k + 1) {
-        // The 22 samples after the last frame's instant, by cubic Hermite interpolation on the knots.
-        const double t0 = s.knot_t[0];
-        for (int i = 1; i <= BioTacFrame::kPacPerFrame; ++i) {
-          const double ti = t0 + i * pac_dt;
-          const int j = std::clamp(static_cast<int>((ti - t0) * knot_rate), 0, k - 1);
-          s.pressure_only.fluid_pressure = CubicHermite(s.knot_t[j], s.knot_p[j], s.knot_dp[j], s.knot_t[j + 1],
-                                                        s.knot_p[j + 1], s.knot_dp[j + 1], ti);
-          s.model.SamplePressure(ti, s.pressure_only);
-        }
-      } else {
-        return;  // a knot between frames
-      }
-      s.model.MakeFrame(t, EvalInput(c, skin_port_), &s.frame);
-      s.tick += s.tick == 0 ? 1 : BioTacFrame::kPacPerFrame;
-      s.knot_t[0] = t;
-      s.knot_p[0] = P;
-      s.knot_dp[0] = dP;
-      s.knots = 1;
-    });
+    DeclarePeriodicDiscreteUpdate(
+        1.0 / knot_rate, 0.0, [this, k, pac_dt, knot_rate](const LeafContext& c, State& next) {
+          SensorState& s = next.abstract(state_);
+          const double t = c.time();
+          const double P = EvalVectorInput(c, pressure_port_)[0], dP = EvalVectorInput(c, pressure_rate_port_)[0];
+          s.knot_t[s.knots] = t;
+          s.knot_p[s.knots] = P;
+          s.knot_dp[s.knots] = dP;
+          ++s.knots;
+          if (s.tick == 0) {  // the first frame, at t = 0: one PAC sample
+            s.pressure_only.fluid_pressure = P;
+            s.model.SamplePressure(t, s.pressure_only);
+          } else if (s.knots == k + 1) {
+            // The 22 samples after the last frame's instant, by cubic Hermite interpolation on the knots.
+            const double t0 = s.knot_t[0];
+            for (int i = 1; i <= BioTacFrame::kPacPerFrame; ++i) {
+              const double ti = t0 + i * pac_dt;
+              const int j = std::clamp(static_cast<int>((ti - t0) * knot_rate), 0, k - 1);
+              s.pressure_only.fluid_pressure = CubicHermite(s.knot_t[j], s.knot_p[j], s.knot_dp[j], s.knot_t[j + 1],
+                                                            s.knot_p[j + 1], s.knot_dp[j + 1], ti);
+              s.model.SamplePressure(ti, s.pressure_only);
+            }
+          } else {
+            return;  // a knot between frames
+          }
+          s.model.MakeFrame(t, EvalInput(c, skin_port_), &s.frame);
+          s.tick += s.tick == 0 ? 1 : BioTacFrame::kPacPerFrame;
+          s.knot_t[0] = t;
+          s.knot_p[0] = P;
+          s.knot_dp[0] = dP;
+          s.knots = 1;
+        });
   } else {
     DeclarePeriodicDiscreteUpdate(pac_period, 0.0, [this](const LeafContext& c, State& next) {
       SensorState& s = next.abstract(state_);
@@ -108,8 +108,7 @@ BioTacSensor::BioTacSensor(const BioTacSensorModelConfig& config, std::shared_pt
     });
   }
   frame_port_ = DeclareAbstractOutputPort<BioTacFrame>(
-      "frame", BioTacFrame{},
-      [this](const LeafContext& c, BioTacFrame* out) { *out = c.abstract_state(state_).frame; },
+      "frame", BioTacFrame{}, [this](const LeafContext& c, BioTacFrame* out) { *out = c.abstract_state(state_).frame; },
       Dependencies::StateOnly());
 }
 

@@ -74,7 +74,7 @@ class BioTacSensor final : public LeafSystem {
   struct SensorState {
     BioTacSensorModel model;
     BioTacFrame frame;
-    std::int64_t tick = 0;  ///< PAC samples taken
+    std::int64_t tick = 0;    ///< PAC samples taken
     SkinState pressure_only;  ///< the fluid_pressure input as a SkinState (no per-patch data), for PAC samples
     /// Pressure knots since the last frame: time (s), pressure (Pa), rate (Pa/s); [0] is the last frame's.
     std::array<double, kMaxKnotsPerFrame + 1> knot_t{}, knot_p{}, knot_dp{};

@@ -92,8 +92,8 @@ BioTacSensorModel::BioTacSensorModel(const BioTacSensorModelConfig& config, std:
         fmt::format("BioTacSensorModelConfig: asperity_channel = {} must be >= 0", config.asperity_channel));
   }
   if (!(config.fluid_impedance_share > 0 && config.fluid_impedance_share <= 1)) {
-    throw std::invalid_argument(fmt::format(
-        "BioTacSensorModelConfig: fluid_impedance_share = {} must be in (0, 1]", config.fluid_impedance_share));
+    throw std::invalid_argument(fmt::format("BioTacSensorModelConfig: fluid_impedance_share = {} must be in (0, 1]",
+                                            config.fluid_impedance_share));
   }
   if (!(config.floor_fraction >= 0 && config.floor_fraction < 1)) {
     throw std::invalid_argument(

@@ -40,7 +40,7 @@ struct BioTacSensorModelConfig {
   /// within 7%; 20 g0 and 0.4 MPa: 3.0% and 4.9%).
   double asperity_channel = 20.0;
   double asperity_pressure = 0.4e6;  ///< Pa: load at which the channels are nearly closed (~15 N on a hard plate)
-  double floor_fraction = 0.35;  ///< count when the skin touches the core, as a fraction of the resting count
+  double floor_fraction = 0.35;      ///< count when the skin touches the core, as a fraction of the resting count
   double rest_min = 3093, rest_max = 3663;  ///< resting counts are drawn uniformly here (medians per electrode)
   /// Change of relative conductance G per unit of (lumped shear displacement projected on an electrode's normal) /
   /// g0, for electrodes near the contact; see biotac_sensor_model.cc for the sign. Approximation (no measured shear
@@ -69,12 +69,12 @@ struct BioTacSensorModelConfig {
   // Thermal: one lumped node (core and thermistor) heated toward heater_temperature through heater_conductance,
   // cooled by air and, in contact, by the object (see biotac_sensor_model.cc).
   double ambient_temperature_K = 295.15;
-  double resting_excess_K = 5.0;       ///< core above ambient at rest (approximation: "a few K")
-  double heat_capacity = 0.5;          ///< J/K of the lumped node (approximation)
-  double air_conductance = 0.01;       ///< W/K to ambient air (approximation)
-  double skin_resistance = 3.0e-4;     ///< m^2 K/W between core and the skin's outer surface (approximation)
-  double contact_time_scale = 1.0;     ///< s; the object's transient conductance is e / sqrt(pi * this)
-  double tdc_counts_per_K = 50.0;      ///< approximation; TDC rises with temperature
+  double resting_excess_K = 5.0;         ///< core above ambient at rest (approximation: "a few K")
+  double heat_capacity = 0.5;            ///< J/K of the lumped node (approximation)
+  double air_conductance = 0.01;         ///< W/K to ambient air (approximation)
+  double skin_resistance = 3.0e-4;       ///< m^2 K/W between core and the skin's outer surface (approximation)
+  double contact_time_scale = 1.0;       ///< s; the object's transient conductance is e / sqrt(pi * this)
+  double tdc_counts_per_K = 50.0;        ///< approximation; TDC rises with temperature
   double tac_counts_per_K_per_s = 50.0;  ///< approximation; TAC is inverted: it rises while the core cools
   double tdc_rest_min = 1837, tdc_rest_max = 2098;
   double tac_rest_min = 2005, tac_rest_max = 2067;

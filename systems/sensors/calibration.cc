@@ -9,7 +9,6 @@
 
 #include "systems/sensors/biotac_geometry.h"
 
-
 namespace palpate {
 namespace {
 
@@ -89,9 +88,7 @@ ForceCalibration ForceCalibrationFit::Fit(const BioTacRecording& rec, const Cont
 CalibrationErrors ForceCalibrationFit::Evaluate(const BioTacRecording& rec, const ForceCalibration& calibration,
                                                 const ContactDetectionConfig& tare) {
   RequireForces(rec, "ForceCalibrationFit::Evaluate");
-  if (!calibration.valid()) {
-    throw std::invalid_argument("ForceCalibrationFit::Evaluate: calibration S is not set");
-  }
+  if (!calibration.valid()) { throw std::invalid_argument("ForceCalibrationFit::Evaluate: calibration S is not set"); }
   const RecordingRest rest = RecordingRest::Find(rec, tare);
   CalibrationErrors e;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -134,7 +131,8 @@ ForceCalibration ForceCalibrationFit::FitPdcFusion(ForceCalibration calibration,
   if (!calibration.valid()) throw std::invalid_argument("ForceCalibrationFit::FitPdcFusion: calibration S is not set");
   const RecordingRest rigid_rest = RecordingRest::Find(rigid, tare);
   double knee = 0.0;
-  for (int k = rigid_rest.tare_end; k < rigid.size(); ++k) knee = std::max(knee, rigid.rows[k].pdc - rigid_rest.pdc_rest);
+  for (int k = rigid_rest.tare_end; k < rigid.size(); ++k)
+    knee = std::max(knee, rigid.rows[k].pdc - rigid_rest.pdc_rest);
   const RecordingRest pad_rest = RecordingRest::Find(pad, tare);
   double sxx = 0.0, sxr = 0.0;
   int n = 0;
@@ -143,8 +141,8 @@ ForceCalibration ForceCalibrationFit::FitPdcFusion(ForceCalibration calibration,
     if (!row.F_ref.allFinite()) continue;
     const double x = row.pdc - pad_rest.pdc_rest - knee;
     if (x <= 0.0) continue;
-    const Eigen::Vector3d F_B = ForceEstimator::ForceFromWeightedSum_B(Raw(row, pad_rest), calibration.S,
-                                                                      calibration.frame);
+    const Eigen::Vector3d F_B =
+        ForceEstimator::ForceFromWeightedSum_B(Raw(row, pad_rest), calibration.S, calibration.frame);
     const double missed = ForceEstimator::ToFacetFrame(row.F_ref).z() - ForceEstimator::ToFacetFrame(F_B).z();
     sxx += x * x;
     sxr += x * missed;

@@ -20,21 +20,21 @@ Eigen::Vector3d ReadVector3(const nlohmann::json& j, const char* field, const st
   if (!j.contains(field)) {
     if (required) {
       throw std::runtime_error(fmt::format(
-          "calibration file '{}': missing field '{}' (an array of 3 numbers, e.g. \"{}\": [0.003, 0.003, 0.003])",
-          path, field, field));
+          "calibration file '{}': missing field '{}' (an array of 3 numbers, e.g. \"{}\": [0.003, 0.003, 0.003])", path,
+          field, field));
     }
     return Eigen::Vector3d::Constant(ForceCalibration::kNaN);
   }
   const auto& a = j.at(field);
   if (!a.is_array() || a.size() != 3) {
-    throw std::runtime_error(fmt::format("calibration file '{}': field '{}' must be an array of 3 numbers, got {}",
-                                         path, field, a.dump()));
+    throw std::runtime_error(
+        fmt::format("calibration file '{}': field '{}' must be an array of 3 numbers, got {}", path, field, a.dump()));
   }
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) {
     if (!a[i].is_number()) {
-      throw std::runtime_error(fmt::format("calibration file '{}': field '{}'[{}] must be a number, got {}", path,
-                                           field, i, a[i].dump()));
+      throw std::runtime_error(
+          fmt::format("calibration file '{}': field '{}'[{}] must be a number, got {}", path, field, i, a[i].dump()));
     }
     v[i] = a[i].get<double>();
   }
@@ -106,8 +106,8 @@ ForceCalibration ForceCalibration::Load(const std::string& path) {
     for (const char* field : {"pdc_knee_counts", "pdc_scale_N_per_count"}) {
       const auto& v = j.at(field);
       if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0) {
-        throw std::runtime_error(fmt::format(
-            "calibration file '{}': field '{}' must be a finite number >= 0, got {}", path, field, v.dump()));
+        throw std::runtime_error(fmt::format("calibration file '{}': field '{}' must be a finite number >= 0, got {}",
+                                             path, field, v.dump()));
       }
     }
     c.pdc_knee = j.at("pdc_knee_counts").get<double>();
@@ -124,9 +124,10 @@ void ForceCalibration::Save(const std::string& path) const {
   j["S"] = VectorJson(S);
   const bool facet = frame == Frame::kFacet;
   j["frame"] = facet ? "P" : "B";
-  j["units"] = facet ? "N per count; F_P = diag(S) R_PB N (E_rest - E), the force the fingertip applies to the "
-                       "object, facet frame P (F_B = R_BP F_P)"
-                     : "N per count; F = diag(S) N (E_rest - E), the force the fingertip applies to the object, frame B";
+  j["units"] = facet
+                   ? "N per count; F_P = diag(S) R_PB N (E_rest - E), the force the fingertip applies to the "
+                     "object, facet frame P (F_B = R_BP F_P)"
+                   : "N per count; F = diag(S) N (E_rest - E), the force the fingertip applies to the object, frame B";
   j["sensor_id"] = sensor_id;
   j["fitted_from"] = fitted_from;
   j["notes"] = notes;
@@ -149,13 +150,12 @@ ForceEstimator::ForceEstimator(const ForceEstimatorConfig& config) : config_(con
         "(newtons per count)");
   }
   if (config.tare_frames < 1) {
-    throw std::invalid_argument(
-        fmt::format("ForceEstimator: tare_frames = {} must be at least 1", config.tare_frames));
+    throw std::invalid_argument(fmt::format("ForceEstimator: tare_frames = {} must be at least 1", config.tare_frames));
   }
   if (!(config.contact_pdc_sigmas >= 0) || !(config.contact_pdc_min_counts > 0)) {
-    throw std::invalid_argument(fmt::format(
-        "ForceEstimator: contact_pdc_sigmas = {} must be >= 0 and contact_pdc_min_counts = {} > 0",
-        config.contact_pdc_sigmas, config.contact_pdc_min_counts));
+    throw std::invalid_argument(
+        fmt::format("ForceEstimator: contact_pdc_sigmas = {} must be >= 0 and contact_pdc_min_counts = {} > 0",
+                    config.contact_pdc_sigmas, config.contact_pdc_min_counts));
   }
 }
 

@@ -73,8 +73,8 @@ struct ForceEstimatorConfig {
 struct ForceEstimate {
   Eigen::Vector3d F_B = Eigen::Vector3d::Zero();  ///< N, sensor frame B
   Eigen::Vector3d F_P = Eigen::Vector3d::Zero();  ///< N, facet frame P
-  bool tared = false;       ///< false while E_rest is still being averaged (F is zero then)
-  bool in_contact = false;  ///< PDC above its resting level by the contact threshold
+  bool tared = false;                             ///< false while E_rest is still being averaged (F is zero then)
+  bool in_contact = false;                        ///< PDC above its resting level by the contact threshold
 };
 
 /// The seed paper's force estimator:  F = diag(Sx, Sy, Sz) N (E_rest - E),  with N the 3x19 matrix of electrode
@@ -96,8 +96,8 @@ class ForceEstimator {
   /// calibration.
   Eigen::Vector3d ForceFromDrops_B(const ElectrodeArray& drops) const;
   /// The same for any calibration scales S acting in `frame` (used by the fit, which has no estimator).
-  static Eigen::Vector3d ForceFromWeightedSum_B(const Eigen::Vector3d& weighted_normal_sum_B,
-                                                const Eigen::Vector3d& S, ForceCalibration::Frame frame);
+  static Eigen::Vector3d ForceFromWeightedSum_B(const Eigen::Vector3d& weighted_normal_sum_B, const Eigen::Vector3d& S,
+                                                ForceCalibration::Frame frame);
   /// The calibration's PDC fusion applied to an electrode estimate F_B, for a PDC rise (counts above rest); F_B
   /// unchanged without a fusion. Shared by Evaluate() and ForceCalibrationFit::Evaluate.
   static Eigen::Vector3d WithPdcFusion_B(const ForceCalibration& calibration, const Eigen::Vector3d& F_B,

@@ -13,9 +13,7 @@
 namespace palpate {
 
 RecordingRest RecordingRest::Find(const BioTacRecording& rec, const ContactDetectionConfig& config) {
-  if (rec.rows.empty()) {
-    throw std::invalid_argument(fmt::format("recording '{}' has no rows to tare", rec.source));
-  }
+  if (rec.rows.empty()) { throw std::invalid_argument(fmt::format("recording '{}' has no rows to tare", rec.source)); }
   RecordingRest r;
   const double t0 = rec.rows.front().t;
   int baseline_end = 0;

@@ -12,11 +12,11 @@ namespace palpate {
 
 /// How a recording is tared and where its contact starts.
 struct ContactDetectionConfig {
-  double baseline_s = 0.5;      ///< PDC resting mean and sigma from the frames of the first baseline_s seconds
-  double pdc_sigmas = 10.0;     ///< contact when PDC > mean + max(pdc_sigmas x sigma, pdc_min_counts) ...
-  double pdc_min_counts = 5.0;  ///< (PDC often sits on one count at rest, sigma 0: the floor keeps noise out)
-  int consecutive_frames = 3;   ///< ... for this many frames in a row; the onset is the first of them
-  double guard_s = 0.1;         ///< frames closer than this before the onset are left out of the tare
+  double baseline_s = 0.5;         ///< PDC resting mean and sigma from the frames of the first baseline_s seconds
+  double pdc_sigmas = 10.0;        ///< contact when PDC > mean + max(pdc_sigmas x sigma, pdc_min_counts) ...
+  double pdc_min_counts = 5.0;     ///< (PDC often sits on one count at rest, sigma 0: the floor keeps noise out)
+  int consecutive_frames = 3;      ///< ... for this many frames in a row; the onset is the first of them
+  double guard_s = 0.1;            ///< frames closer than this before the onset are left out of the tare
   double centroid_min_drop = 5.0;  ///< counts; smaller drops are noise and do not weigh in the centroid
 };
 
@@ -47,8 +47,8 @@ struct RecordingFeatures {
   std::array<double, 19> drop_at_pdc_max{};
   std::array<double, 4> drop_E7_E10{};
   double drop_E17 = 0.0, mean_drop_E7_E10 = 0.0;
-  double e17_ratio = 0.0;            ///< drop_E17 / mean_drop_E7_E10 (NaN if the facet did not drop)
-  bool centroid_valid = false;       ///< false if no electrode dropped by centroid_min_drop
+  double e17_ratio = 0.0;       ///< drop_E17 / mean_drop_E7_E10 (NaN if the facet did not drop)
+  bool centroid_valid = false;  ///< false if no electrode dropped by centroid_min_drop
   Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  ///< m, sensor frame B
   Eigen::Vector3d centroid_P = Eigen::Vector3d::Zero();  ///< m, facet frame P
 

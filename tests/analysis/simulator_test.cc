@@ -19,8 +19,8 @@ class DoubleIntegrator : public LeafSystem {
   DoubleIntegrator() {
     DeclareVectorInputPort("u", 1);
     DeclareContinuousState(Eigen::Vector2d(1.0, 0.0), Dependencies::AllInputs());
-    DeclareVectorOutputPort("x", 2, [](const LeafContext& c, VectorRef y) { y = c.continuous_state(); },
-                            Dependencies::None());
+    DeclareVectorOutputPort(
+        "x", 2, [](const LeafContext& c, VectorRef y) { y = c.continuous_state(); }, Dependencies::None());
   }
   void DoCalcTimeDerivatives(const LeafContext& c, VectorRef xdot) const override {
     xdot << c.continuous_state()[1], EvalVectorInput(c, 0)[0];
@@ -36,8 +36,8 @@ class StateFeedback : public LeafSystem {
     DeclarePeriodicDiscreteUpdate(period, 0.0, [this, K](const LeafContext& c, State& next) {
       next.discrete()[0] = -K.dot(EvalVectorInput(c, 0));
     });
-    DeclareVectorOutputPort("u", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); },
-                            Dependencies::StateOnly());
+    DeclareVectorOutputPort(
+        "u", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::StateOnly());
   }
 };
 
@@ -148,14 +148,15 @@ class BouncingBall : public LeafSystem {
   BouncingBall() {
     DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
     DeclareDiscreteState(Eigen::VectorXd::Zero(9));  // [number of bounces, their times]
-    DeclareWitness("height", CrossingDirection::kFalling, [](const LeafContext& c) { return c.continuous_state()[0]; },
-                   [](const LeafContext& c, State& next) {
-                     next.continuous()[0] = 0.0;
-                     next.continuous()[1] = -kRestitution * c.continuous_state()[1];
-                     const int n = static_cast<int>(c.discrete_state()[0]);
-                     if (n < 8) next.discrete()[1 + n] = c.time();
-                     next.discrete()[0] = n + 1;
-                   });
+    DeclareWitness(
+        "height", CrossingDirection::kFalling, [](const LeafContext& c) { return c.continuous_state()[0]; },
+        [](const LeafContext& c, State& next) {
+          next.continuous()[0] = 0.0;
+          next.continuous()[1] = -kRestitution * c.continuous_state()[1];
+          const int n = static_cast<int>(c.discrete_state()[0]);
+          if (n < 8) next.discrete()[1 + n] = c.time();
+          next.discrete()[0] = n + 1;
+        });
   }
   void DoCalcTimeDerivatives(const LeafContext& c, VectorRef xdot) const override {
     xdot << c.continuous_state()[1], -kG;

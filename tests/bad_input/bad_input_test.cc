@@ -59,9 +59,9 @@ struct CaseFile {
 };
 
 struct BadInputCase {
-  std::string file;     ///< the .cases file
-  int line = 0;         ///< the line of `case`
-  std::string name;     ///< as written after `case`
+  std::string file;               ///< the .cases file
+  int line = 0;                   ///< the line of `case`
+  std::string name;               ///< as written after `case`
   std::vector<std::string> argv;  ///< run's words, placeholders not yet expanded
   std::vector<CaseFile> files;
   int exit_code = -1;
@@ -95,9 +95,10 @@ std::vector<std::string> SplitRunWords(const std::string& text, const std::strin
       std::size_t j = i + 1;
       while (j < n && !(text[j] == '\'' && (j + 1 == n || text[j + 1] == ' '))) ++j;
       if (j >= n)
-        throw CasesFileError(file, line, fmt::format("run: the quote at column {} is not closed (a quoted word "
-                                                     "ends with a quote followed by a space or the line's end)",
-                                                     i + 1 + 4));
+        throw CasesFileError(file, line,
+                             fmt::format("run: the quote at column {} is not closed (a quoted word "
+                                         "ends with a quote followed by a space or the line's end)",
+                                         i + 1 + 4));
       words.push_back(text.substr(i + 1, j - i - 1));
       i = j + 1;
       continue;
@@ -141,8 +142,10 @@ std::vector<BadInputCase> ParseCases(const std::string& text, const std::string&
     ++line_no;
     if (!raw.empty() && raw.back() == '\r') raw.pop_back();
     if (open_file) {
-      if (raw == "end") open_file = nullptr;
-      else open_file->content += raw + "\n";
+      if (raw == "end")
+        open_file = nullptr;
+      else
+        open_file->content += raw + "\n";
       continue;
     }
     if (raw.empty()) {
@@ -155,8 +158,8 @@ std::vector<BadInputCase> ParseCases(const std::string& text, const std::string&
     const std::string arg = space == std::string::npos ? "" : raw.substr(space + 1);
     if (key == "case") {
       if (in_case)
-        throw CasesFileError(file, line_no, fmt::format("'case' inside case '{}' (a blank line ends a case)",
-                                                        cases.back().name));
+        throw CasesFileError(file, line_no,
+                             fmt::format("'case' inside case '{}' (a blank line ends a case)", cases.back().name));
       if (!IsCaseName(arg))
         throw CasesFileError(file, line_no, fmt::format("case name '{}' must be letters, digits, '-' and '_'", arg));
       if (!names.insert(arg).second)
@@ -182,9 +185,7 @@ std::vector<BadInputCase> ParseCases(const std::string& text, const std::string&
       if (has_exit) throw CasesFileError(file, line_no, fmt::format("case '{}' has a second 'exit' line", c.name));
       try {
         c.exit_code = static_cast<int>(ParseInteger(arg, "exit", 0, 255));
-      } catch (const ParseError& e) {
-        throw CasesFileError(file, line_no, e.what());
-      }
+      } catch (const ParseError& e) { throw CasesFileError(file, line_no, e.what()); }
       has_exit = true;
     } else if (key == "says") {
       if (arg.empty()) throw CasesFileError(file, line_no, "says: no text");
@@ -195,25 +196,25 @@ std::vector<BadInputCase> ParseCases(const std::string& text, const std::string&
     } else if (key == "timeout") {
       try {
         c.timeout_s = ParseDouble(arg, "timeout", ValueRange::OpenClosed(0.0, 3600.0));
-      } catch (const ParseError& e) {
-        throw CasesFileError(file, line_no, e.what());
-      }
+      } catch (const ParseError& e) { throw CasesFileError(file, line_no, e.what()); }
     } else if (key == "file") {
       const fs::path p(arg);
       if (arg.empty() || p.is_absolute() ||
           std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".." || part == "."; }))
-        throw CasesFileError(file, line_no, fmt::format("file: '{}' must be a relative path inside {{tmp}} (no "
-                                                        "'..')",
-                                                        arg));
+        throw CasesFileError(file, line_no,
+                             fmt::format("file: '{}' must be a relative path inside {{tmp}} (no "
+                                         "'..')",
+                                         arg));
       c.files.push_back({arg, ""});
       open_file = &c.files.back();
       open_file_line = line_no;
     } else if (key == "end") {
       throw CasesFileError(file, line_no, "'end' without a 'file' block");
     } else {
-      throw CasesFileError(file, line_no, fmt::format("unknown line '{}' (known: case, run, exit, says, absent, "
-                                                      "timeout, file ... end, # comment)",
-                                                      key));
+      throw CasesFileError(file, line_no,
+                           fmt::format("unknown line '{}' (known: case, run, exit, says, absent, "
+                                       "timeout, file ... end, # comment)",
+                                       key));
     }
   }
   if (open_file)
@@ -295,8 +296,8 @@ std::string ReadAll(const fs::path& path) {
 struct RunResult {
   bool hung = false;
   bool signaled = false;
-  int code = -1;      ///< exit code, or the signal's number if signaled
-  std::string output; ///< stdout then stderr
+  int code = -1;       ///< exit code, or the signal's number if signaled
+  std::string output;  ///< stdout then stderr
 };
 
 /// Runs exe with args in cwd (its own process group, stdin /dev/null, stdout and stderr to files in capture_dir);
@@ -339,8 +340,7 @@ RunResult Spawn(const std::string& exe, const std::vector<std::string>& args, co
   // Whatever is left of the group (the hung program, or a helper process it started and left behind).
   kill(-pid, SIGKILL);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   if (WIFSIGNALED(status)) {
     r.signaled = true;
     r.code = WTERMSIG(status);
@@ -374,9 +374,7 @@ TEST_P(Case, Run) {
   const fs::path tmp = root / "tmp";
   fs::create_directories(tmp);
   const std::map<std::string, std::string> vars = {
-      {"{tmp}", tmp.string()},
-      {"{fixtures}", CasesDir() + "/fixtures"},
-      {"{src}", std::string(PALPATE_SOURCE_DIR)}};
+      {"{tmp}", tmp.string()}, {"{fixtures}", CasesDir() + "/fixtures"}, {"{src}", std::string(PALPATE_SOURCE_DIR)}};
 
   for (const auto& f : c.files) {
     const fs::path p = tmp / Expand(f.name, vars);
@@ -394,11 +392,13 @@ TEST_P(Case, Run) {
   bool ok = true;
   if (r.hung) {
     ADD_FAILURE() << where << "\n  hang: did not exit within " << c.timeout_s << " s (process group killed)\n"
-                  << "output:\n" << output;
+                  << "output:\n"
+                  << output;
     ok = false;
   } else if (r.signaled) {
     ADD_FAILURE() << where << "\n  crashed: killed by signal " << r.code << " (" << strsignal(r.code) << ")\n"
-                  << "output:\n" << output;
+                  << "output:\n"
+                  << output;
     ok = false;
   } else if (r.code != c.exit_code) {
     ADD_FAILURE() << where << "\n  exit code " << r.code << ", expected " << c.exit_code << "\noutput:\n" << output;
@@ -419,8 +419,10 @@ TEST_P(Case, Run) {
       ok = false;
     }
   }
-  if (ok) fs::remove_all(root);
-  else std::cerr << "bad input: the case's folder is kept: " << root << "\n";
+  if (ok)
+    fs::remove_all(root);
+  else
+    std::cerr << "bad input: the case's folder is kept: " << root << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(BadInput, Case, ::testing::ValuesIn(LoadAllCases()),
@@ -431,9 +433,7 @@ INSTANTIATE_TEST_SUITE_P(BadInput, Case, ::testing::ValuesIn(LoadAllCases()),
 std::string ErrorOf(const std::string& text) {
   try {
     ParseCases(text, "x.cases");
-  } catch (const CasesFileError& e) {
-    return e.what();
-  }
+  } catch (const CasesFileError& e) { return e.what(); }
   return "";
 }
 

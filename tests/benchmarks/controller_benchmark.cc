@@ -92,7 +92,8 @@ void BM_OperationalSpaceControllerTick(benchmark::State& state) {
         ctx.FixInputPort(osc.input("encoders").index, enc);
         ctx.FixInputPort(osc.input("position_d").index, Eigen::VectorXd(X.translation()));
         ctx.FixInputPort(osc.input("velocity_d").index, Eigen::VectorXd(Eigen::Vector3d::Zero()));
-        ctx.FixInputPort(osc.input("orientation_d").index, Eigen::VectorXd(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())));
+        ctx.FixInputPort(osc.input("orientation_d").index,
+                         Eigen::VectorXd(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())));
         ctx.FixInputPort(osc.input("omega_d").index, Eigen::VectorXd(Eigen::Vector3d::Zero()));
         ctx.FixInputPort(osc.input("compliant_axis").index, Eigen::VectorXd(Eigen::Vector3d(0, 0, -1)));
       },

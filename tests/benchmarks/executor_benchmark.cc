@@ -108,11 +108,11 @@ void CountAllocations(void*, int phase) {
 }
 
 void PrintRow(const char* what, const ExecutorStats& s) {
-  std::printf("%-22s %6.1f %7lld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6lld %6lld %6ld  %s%s %s\n", what, s.period_s * 1e3,
-              static_cast<long long>(s.ticks), s.tick_compute.p50_us, s.tick_compute.p99_us, s.tick_compute.max_us,
-              s.jitter.p50_us, s.jitter.p99_us, s.jitter.max_us, static_cast<long long>(s.overruns),
-              static_cast<long long>(s.missed_deadlines), g_allocs, s.sched_fifo ? "fifo" : "normal",
-              s.memory_locked ? ",locked" : "", StopReasonName(s.stop_reason));
+  std::printf("%-22s %6.1f %7lld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6lld %6lld %6ld  %s%s %s\n", what,
+              s.period_s * 1e3, static_cast<long long>(s.ticks), s.tick_compute.p50_us, s.tick_compute.p99_us,
+              s.tick_compute.max_us, s.jitter.p50_us, s.jitter.p99_us, s.jitter.max_us,
+              static_cast<long long>(s.overruns), static_cast<long long>(s.missed_deadlines), g_allocs,
+              s.sched_fifo ? "fifo" : "normal", s.memory_locked ? ",locked" : "", StopReasonName(s.stop_reason));
   g_allocs = 0;
 }
 

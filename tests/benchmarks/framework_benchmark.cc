@@ -13,8 +13,8 @@ namespace {
 void Report(benchmark::State& state, int blocks, std::int64_t allocations) {
   state.counters["blocks"] = blocks;
   // Seconds of CPU time per block per evaluation (printed with an SI prefix: "10n" is 10 ns).
-  state.counters["per_block"] = benchmark::Counter(
-      blocks, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_block"] =
+      benchmark::Counter(blocks, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["allocs"] = static_cast<double>(allocations);
 }
 

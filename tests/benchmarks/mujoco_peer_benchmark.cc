@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "diagrams/exploration_diagram.h"
 #include "diagrams/press.h"
@@ -69,9 +69,10 @@ std::string Placement(const Eigen::Isometry3d& X) {
 }
 // <inertial> of a body whose centre of mass is at X_BC's origin with the central inertia I_C (both in B after X).
 std::string Inertial(double m, const Eigen::Vector3d& c_B, const Eigen::Matrix3d& I_B) {
-  return fmt::format("<inertial pos=\"{}\" mass=\"{:.17g}\" fullinertia=\"{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} "
-                     "{:.17g}\"/>",
-                     Pos(c_B), m, I_B(0, 0), I_B(1, 1), I_B(2, 2), I_B(0, 1), I_B(0, 2), I_B(1, 2));
+  return fmt::format(
+      "<inertial pos=\"{}\" mass=\"{:.17g}\" fullinertia=\"{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} "
+      "{:.17g}\"/>",
+      Pos(c_B), m, I_B(0, 0), I_B(1, 1), I_B(2, 2), I_B(0, 1), I_B(0, 2), I_B(1, 2));
 }
 
 // Standard DH's fixed part of row i: Tz(d) Tx(a) Rx(alpha).
@@ -106,8 +107,9 @@ std::string MakeMjcf(const WamConfig& c, const PeerGeometry& g) {
     xml += fmt::format("{}<body name=\"link{}\" {}>\n", indent, i + 1, Placement(X_parent));
     xml += fmt::format("{}  {}\n", indent,
                        Inertial(link.mass, F * link.p_com, F.linear() * link.I_com * F.linear().transpose()));
-    xml += fmt::format("{}  <joint name=\"j{}\" type=\"hinge\" axis=\"0 0 1\" armature=\"{:.17g}\" damping=\"{:.17g}\"/>\n",
-                       indent, i + 1, c.reflected_inertia[i], c.viscous_friction[i]);
+    xml += fmt::format(
+        "{}  <joint name=\"j{}\" type=\"hinge\" axis=\"0 0 1\" armature=\"{:.17g}\" damping=\"{:.17g}\"/>\n", indent,
+        i + 1, c.reflected_inertia[i], c.viscous_friction[i]);
     indent += "  ";
   }
   // The tool, welded to link 7 (whose MuJoCo frame is DH frame 6 turned by q7: row 7's fixed part to frame 7).
@@ -123,8 +125,10 @@ std::string MakeMjcf(const WamConfig& c, const PeerGeometry& g) {
     xml += fmt::format("{}<site name=\"facet\" {}/>\n", indent, Placement(X));
     // The sphere touches the facet point from inside, along the facet's outward normal z_P.
     const Eigen::Vector3d centre = X.translation() - g.sphere_radius * X.linear().col(2);
-    xml += fmt::format("{}<geom name=\"tip\" type=\"sphere\" size=\"{:.17g}\" pos=\"{}\" "
-                       "solref=\"0.004 1\"/>\n", indent, g.sphere_radius, Pos(centre));
+    xml += fmt::format(
+        "{}<geom name=\"tip\" type=\"sphere\" size=\"{:.17g}\" pos=\"{}\" "
+        "solref=\"0.004 1\"/>\n",
+        indent, g.sphere_radius, Pos(centre));
   }
   for (int i = 6; i >= 0; --i) {
     indent.resize(indent.size() - 2);
@@ -189,8 +193,7 @@ ModelCheck CheckModel(const WamConfig& c, const mjModel* m, mjData* d, Articulat
     Eigen::Matrix<double, 7, 7> M_mj = Eigen::Map<const Eigen::Matrix<double, 7, 7, Eigen::RowMajor>>(M);
     for (int j = 0; j < 7; ++j) M_mj(j, j) -= c.reflected_inertia[j];
     check.gravity = std::max(check.gravity, (g_mj - g_ref).cwiseAbs().maxCoeff() / g_ref.cwiseAbs().maxCoeff());
-    check.mass_matrix =
-        std::max(check.mass_matrix, (M_mj - M_ref).cwiseAbs().maxCoeff() / M_ref.cwiseAbs().maxCoeff());
+    check.mass_matrix = std::max(check.mass_matrix, (M_mj - M_ref).cwiseAbs().maxCoeff() / M_ref.cwiseAbs().maxCoeff());
     const Eigen::Vector3d p_mj(d->site_xpos[3 * facet_site], d->site_xpos[3 * facet_site + 1],
                                d->site_xpos[3 * facet_site + 2]);
     const Eigen::Vector3d p_ref = abd->CalcFramePose(facet_frame).translation();
@@ -225,7 +228,8 @@ PeerRun RunPeerPress(const WamConfig& c, const mjModel* m, mjData* d, mjData* sc
   double jacp[21];
   mj_jacSite(m, d, jacp, nullptr, site);
   const Eigen::Matrix<double, 3, 7> Jp = Eigen::Map<Eigen::Matrix<double, 3, 7, Eigen::RowMajor>>(jacp);
-  const Eigen::Matrix<double, 7, 1> down = Jp.transpose() * (Jp * Jp.transpose()).ldlt().solve(Eigen::Vector3d(0, 0, -1));
+  const Eigen::Matrix<double, 7, 1> down =
+      Jp.transpose() * (Jp * Jp.transpose()).ldlt().solve(Eigen::Vector3d(0, 0, -1));
   const double control_dt = 0.002, duration = 10.0, ramp = 5.0, target = 10.0, ki = 5e-4;  // ki: m of setpoint per N s
   const int steps_per_tick = static_cast<int>(std::lround(control_dt / m->opt.timestep));
   const int ticks = static_cast<int>(std::lround(duration / control_dt));
@@ -320,20 +324,22 @@ int Main(int argc, char** argv) {
   mjData* d = mj_makeData(m);
   mjData* scratch = mj_makeData(m);
   const ModelCheck check = CheckModel(c, m, scratch, &abd);
-  std::printf("MuJoCo %s model generated from palpate's WamConfig (%d bodies, %d dofs); against palpate's model at 20 "
-              "configurations, max relative difference: gravity torques %.1e, mass matrix (less armature) %.1e, "
-              "facet position %.1e\n",
-              mj_versionString(), m->nbody, m->nv, check.gravity, check.mass_matrix, check.facet_position);
+  std::printf(
+      "MuJoCo %s model generated from palpate's WamConfig (%d bodies, %d dofs); against palpate's model at 20 "
+      "configurations, max relative difference: gravity torques %.1e, mass matrix (less armature) %.1e, "
+      "facet position %.1e\n",
+      mj_versionString(), m->nbody, m->nv, check.gravity, check.mass_matrix, check.facet_position);
   if (!(check.gravity < 1e-6 && check.mass_matrix < 1e-6 && check.facet_position < 1e-6)) {
     std::fprintf(stderr, "mujoco_peer_benchmark: the MuJoCo model disagrees with palpate's (above 1e-6)\n");
     return 1;
   }
   const PeerRun peer = RunPeerPress(c, m, d, scratch);
   const double peer_rt = peer.sim_s / peer.cpu_s;
-  std::printf("MuJoCo peer press: %.1f s simulated in %.3f s CPU, %.2f us per %g ms step, %.1fx real time; hold force "
-              "%.3f N (target 10), %d warnings\n",
-              peer.sim_s, peer.cpu_s, 1e6 * peer.cpu_s / peer.steps, 1e3 * m->opt.timestep, peer_rt,
-              peer.hold_force_N, peer.warnings);
+  std::printf(
+      "MuJoCo peer press: %.1f s simulated in %.3f s CPU, %.2f us per %g ms step, %.1fx real time; hold force "
+      "%.3f N (target 10), %d warnings\n",
+      peer.sim_s, peer.cpu_s, 1e6 * peer.cpu_s / peer.steps, 1e3 * m->opt.timestep, peer_rt, peer.hold_force_N,
+      peer.warnings);
   mj_deleteData(scratch);
   mj_deleteData(d);
   mj_deleteModel(m);
@@ -345,9 +351,8 @@ int Main(int argc, char** argv) {
     for (const std::string& plant : plants) {
       const PalpateRun run = RunPalpatePress(material, plant);
       const double rt = run.sim_s / run.cpu_s;
-      std::printf("%-18s %-8s | %7.2f %7.2f %9.2f %7.1fx %9.3f | %9.2fx\n", material.c_str(), plant.c_str(),
-                  run.sim_s, run.cpu_s, 1e6 * run.cpu_s / std::max<long>(run.rhs, 1), rt, run.hold_true_N,
-                  peer_rt / rt);
+      std::printf("%-18s %-8s | %7.2f %7.2f %9.2f %7.1fx %9.3f | %9.2fx\n", material.c_str(), plant.c_str(), run.sim_s,
+                  run.cpu_s, 1e6 * run.cpu_s / std::max<long>(run.rhs, 1), rt, run.hold_true_N, peer_rt / rt);
       std::fflush(stdout);
     }
   }

@@ -110,59 +110,67 @@ int Main(int argc, char** argv) {
     } else if (flag == "--plants") {
       plants = Split(value);
     } else {
-      std::fprintf(stderr, "press_benchmark: unknown option %s (--materials, --integrator, --rtol, --patches, "
+      std::fprintf(stderr,
+                   "press_benchmark: unknown option %s (--materials, --integrator, --rtol, --patches, "
                    "--dynamics-patches, --pac-knot-rates, --plants)\n",
                    flag.c_str());
       return 2;
     }
   }
-  std::printf("press benchmark: integrator %s, rtol %g, %d sensor patches, %d dynamics patches; one thread; CPU = "
-              "thread CPU time\n", base.integrator.c_str(), base.rtol, base.patches, base.dynamics_patches);
+  std::printf(
+      "press benchmark: integrator %s, rtol %g, %d sensor patches, %d dynamics patches; one thread; CPU = "
+      "thread CPU time\n",
+      base.integrator.c_str(), base.rtol, base.patches, base.dynamics_patches);
   for (const std::string& plant : plants) ParseWamDynamics(plant, "--plants");
   std::printf("%-20s | %-34s | %-34s | %8s %8s %8s %8s | %7s\n", "", "free motion (reach, approach)",
               "in contact (press, hold)", "", "", "", "", "");
   std::printf("%-20s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s %8s | %7s\n", "material", "sim s",
               "cpu s", "st/t", "rhs/t", "us/rhs", "sim s", "cpu s", "st/t", "rhs/t", "us/rhs", "rt(cpu)", "rt(wall)",
               "F_true N", "F_est N", "peak MB");
-  for (const std::string& material : materials) for (const double knot_rate : knot_rates)
-  for (const std::string& plant : plants) {
-    Scenario s = base;
-    s.material = material;
-    s.pac_knot_rate_hz = knot_rate;
-    s.plant = plant;
-    ValidateScenario(s);
-    ExplorationDiagram e = BuildExplorationDiagram(s);
-    Simulator sim(*e.diagram, PressSimulatorOptions(s));
-    sim.Initialize();
-    PhaseCost free_motion, contact;
-    double cpu_prev = ThreadCpuSeconds(), t_prev = sim.time();
-    SimulatorStats st_prev = sim.stats();
-    const double sim_wall0 = WallSeconds(), sim_cpu0 = cpu_prev;
-    AdvancePress(s, e, sim, [&](double, double, double phase) {
-      const double cpu = ThreadCpuSeconds();
-      const SimulatorStats st = sim.stats();
-      Add(phase >= 2.0 ? &contact : &free_motion, sim.time() - t_prev, cpu - cpu_prev, st.steps - st_prev.steps,
-          st.rhs_evals - st_prev.rhs_evals);
-      cpu_prev = cpu;
-      t_prev = sim.time();
-      st_prev = st;
-    });
-    const double sim_cpu = ThreadCpuSeconds() - sim_cpu0, sim_wall = WallSeconds() - sim_wall0;
-    const PressSummary summary = Summarize(s, e.trace->rows(sim.context()));
-    auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };
-    auto per_tick = [&](const PhaseCost& c, long n) { return c.sim_s > 0 ? n / (c.sim_s * s.control_rate_hz) : 0.0; };
-    std::printf("%-20s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.3f %8.3f | "
-                "%7.1f\n",
-                RowLabel(material, knot_rates.size() > 1, knot_rate, plants.size() > 1, plant).c_str(),
-                free_motion.sim_s, free_motion.cpu_s, per_tick(free_motion, free_motion.steps),
-                per_tick(free_motion, free_motion.rhs), us(free_motion), contact.sim_s, contact.cpu_s,
-                per_tick(contact, contact.steps), per_tick(contact, contact.rhs), us(contact),
-                sim.time() / sim_cpu, sim.time() / sim_wall, summary.hold.normal_force_true_N,
-                summary.hold.normal_force_est_N, PeakRssMb());
-    std::fflush(stdout);
-  }
-  std::printf("st/t, rhs/t: integrator steps and right-hand sides per control tick (%.0f Hz); rt: simulated s per CPU s / per wall s\n",
-              base.control_rate_hz);
+  for (const std::string& material : materials)
+    for (const double knot_rate : knot_rates)
+      for (const std::string& plant : plants) {
+        Scenario s = base;
+        s.material = material;
+        s.pac_knot_rate_hz = knot_rate;
+        s.plant = plant;
+        ValidateScenario(s);
+        ExplorationDiagram e = BuildExplorationDiagram(s);
+        Simulator sim(*e.diagram, PressSimulatorOptions(s));
+        sim.Initialize();
+        PhaseCost free_motion, contact;
+        double cpu_prev = ThreadCpuSeconds(), t_prev = sim.time();
+        SimulatorStats st_prev = sim.stats();
+        const double sim_wall0 = WallSeconds(), sim_cpu0 = cpu_prev;
+        AdvancePress(s, e, sim, [&](double, double, double phase) {
+          const double cpu = ThreadCpuSeconds();
+          const SimulatorStats st = sim.stats();
+          Add(phase >= 2.0 ? &contact : &free_motion, sim.time() - t_prev, cpu - cpu_prev, st.steps - st_prev.steps,
+              st.rhs_evals - st_prev.rhs_evals);
+          cpu_prev = cpu;
+          t_prev = sim.time();
+          st_prev = st;
+        });
+        const double sim_cpu = ThreadCpuSeconds() - sim_cpu0, sim_wall = WallSeconds() - sim_wall0;
+        const PressSummary summary = Summarize(s, e.trace->rows(sim.context()));
+        auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };
+        auto per_tick = [&](const PhaseCost& c, long n) {
+          return c.sim_s > 0 ? n / (c.sim_s * s.control_rate_hz) : 0.0;
+        };
+        std::printf(
+            "%-20s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.3f %8.3f | "
+            "%7.1f\n",
+            RowLabel(material, knot_rates.size() > 1, knot_rate, plants.size() > 1, plant).c_str(), free_motion.sim_s,
+            free_motion.cpu_s, per_tick(free_motion, free_motion.steps), per_tick(free_motion, free_motion.rhs),
+            us(free_motion), contact.sim_s, contact.cpu_s, per_tick(contact, contact.steps),
+            per_tick(contact, contact.rhs), us(contact), sim.time() / sim_cpu, sim.time() / sim_wall,
+            summary.hold.normal_force_true_N, summary.hold.normal_force_est_N, PeakRssMb());
+        std::fflush(stdout);
+      }
+  std::printf(
+      "st/t, rhs/t: integrator steps and right-hand sides per control tick (%.0f Hz); rt: simulated s per CPU s / per "
+      "wall s\n",
+      base.control_rate_hz);
   return 0;
 }
 

@@ -19,9 +19,8 @@ class Sampler : public LeafSystem {
   explicit Sampler(double period) {
     DeclareVectorInputPort("x", 1);
     DeclareDiscreteState(Eigen::VectorXd::Zero(1));
-    DeclarePeriodicDiscreteUpdate(period, 0.0, [this](const LeafContext& c, State& next) {
-      next.discrete() = EvalVectorInput(c, 0);
-    });
+    DeclarePeriodicDiscreteUpdate(
+        period, 0.0, [this](const LeafContext& c, State& next) { next.discrete() = EvalVectorInput(c, 0); });
   }
 };
 

@@ -89,8 +89,8 @@ void BM_Sweep(benchmark::State& state, Config c) {
     int status = 0;
     struct rusage usage {};
     wait4(pid, &status, 0, &usage);
-    g_cpu[jobs] = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
-                  1e-6 * usage.ru_stime.tv_usec;
+    g_cpu[jobs] =
+        usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec + 1e-6 * usage.ru_stime.tv_usec;
     double load[1] = {0};
     getloadavg(load, 1);
     g_load[jobs] = load[0];
@@ -115,14 +115,20 @@ int main(int argc, char** argv) {
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--presses" && i + 1 < argc) c.presses = std::atoi(argv[++i]);
-    else if (a == "--press" && i + 1 < argc) c.press = argv[++i];
-    else if (a == "--out" && i + 1 < argc) c.out = argv[++i];
-    else rest.push_back(argv[i]);
+    if (a == "--presses" && i + 1 < argc)
+      c.presses = std::atoi(argv[++i]);
+    else if (a == "--press" && i + 1 < argc)
+      c.press = argv[++i];
+    else if (a == "--out" && i + 1 < argc)
+      c.out = argv[++i];
+    else
+      rest.push_back(argv[i]);
   }
   if (c.presses < 5 || c.presses % 5 != 0 || (c.press != "short" && c.press != "paper")) {
-    std::fprintf(stderr, "sweep_benchmark: --presses must be a positive multiple of 5 (got %d) and --press short or "
-                         "paper (got '%s')\n", c.presses, c.press.c_str());
+    std::fprintf(stderr,
+                 "sweep_benchmark: --presses must be a positive multiple of 5 (got %d) and --press short or "
+                 "paper (got '%s')\n",
+                 c.presses, c.press.c_str());
     return 2;
   }
   int n = static_cast<int>(rest.size());
@@ -152,9 +158,10 @@ int main(int argc, char** argv) {
     fmt::print("cpu time jobs 2 / jobs 1: {:.2f} (about 1: the parallel presses do not slow each other)\n",
                palpate::g_cpu[2] / palpate::g_cpu[1]);
     if (palpate::g_cpu[2] / palpate::g_wall[2] < 1.8 || palpate::g_cpu[1] / palpate::g_wall[1] < 0.9)
-      fmt::print("warning: the machine was busy (cores obtained: {:.2f} at jobs 1, {:.2f} at jobs 2): the wall "
-                 "speedup above says nothing about the sweep; run again on an idle machine\n",
-                 palpate::g_cpu[1] / palpate::g_wall[1], palpate::g_cpu[2] / palpate::g_wall[2]);
+      fmt::print(
+          "warning: the machine was busy (cores obtained: {:.2f} at jobs 1, {:.2f} at jobs 2): the wall "
+          "speedup above says nothing about the sweep; run again on an idle machine\n",
+          palpate::g_cpu[1] / palpate::g_wall[1], palpate::g_cpu[2] / palpate::g_wall[2]);
   }
   return 0;
 }

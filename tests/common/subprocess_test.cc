@@ -33,8 +33,12 @@ void ExpectNoInjection(const fs::path& d) {
 
 TEST(SubprocessTest, ArgumentsReachTheProgramVerbatimWithoutAShell) {
   const fs::path d = HostileDir("args");
-  const std::vector<std::string> words = {"a'b", "two words", "$(touch " + (d / "INJECTED").string() + ")",
-                                          "`touch " + (d / "INJECTED").string() + "`", "x;touch INJECTED;", "*"};
+  const std::vector<std::string> words = {"a'b",
+                                          "two words",
+                                          "$(touch " + (d / "INJECTED").string() + ")",
+                                          "`touch " + (d / "INJECTED").string() + "`",
+                                          "x;touch INJECTED;",
+                                          "*"};
   std::vector<std::string> argv = {"printf", "[%s]\n"};
   argv.insert(argv.end(), words.begin(), words.end());
   const SubprocessResult r = RunSubprocess(argv);

@@ -10,9 +10,7 @@ namespace {
 std::string MessageOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const ParseError& e) {
-    return e.what();
-  }
+  } catch (const ParseError& e) { return e.what(); }
   return "";
 }
 

@@ -48,8 +48,8 @@ TEST(QuaternionError, SignAmbiguity) {
   EXPECT_NEAR((raw + e).norm(), 0, 1e-15);
   // Across +-pi: current Rz(170 deg), desired Rz(-170 deg) are 20 deg apart; the error must turn the short way
   // (omega_z = -K e_z > 0: from 170 deg up through 180 deg).
-  const Eigen::Vector3d e2 = QuaternionError(Q(170 * M_PI / 180, Eigen::Vector3d::UnitZ()),
-                                             Q(-170 * M_PI / 180, Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d e2 =
+      QuaternionError(Q(170 * M_PI / 180, Eigen::Vector3d::UnitZ()), Q(-170 * M_PI / 180, Eigen::Vector3d::UnitZ()));
   EXPECT_NEAR(e2.z(), -std::sin(10 * M_PI / 180), 1e-12);
 }
 

@@ -167,7 +167,7 @@ TEST(ExplorationSupervisor, StopsOnLostContact) {
   rig.RunUntil(5.0);
   ASSERT_EQ(rig.phase(), Phase::kPress);
   rig.override_force = true;
-  rig.forced = 0.1;  // below lost_contact_force_N
+  rig.forced = 0.1;                         // below lost_contact_force_N
   for (int i = 0; i < 49; ++i) rig.Tick();  // 0.098 s: not yet
   EXPECT_EQ(rig.phase(), Phase::kPress);
   rig.Tick();

@@ -94,7 +94,7 @@ TEST(ForceController, IntegralWindow) {
   rig.Tick(20);
   EXPECT_NEAR(rig.integral().z(), 0.1, 1e-12);
   rig.Tick(100);
-  EXPECT_NEAR(rig.integral().z(), 0.1, 1e-12);  // the window: 1 N x 0.1 s, no more
+  EXPECT_NEAR(rig.integral().z(), 0.1, 1e-12);                    // the window: 1 N x 0.1 s, no more
   rig.Set(Eigen::Vector3d(0, 0, 10), Eigen::Vector3d(0, 0, 10));  // e = 0
   rig.Tick(25);
   EXPECT_NEAR(rig.integral().z(), 0.05, 1e-12);

@@ -65,7 +65,8 @@ TEST(OperationalSpaceController, TorquesOfAHandDerivedCase) {
   config.q_post = q;
   config.q_post[6] += 0.2;
   OscRig rig(config, q);
-  rig.SetPose(Eigen::Vector3d(0.11, 0.02, -0.01), Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ())));
+  rig.SetPose(Eigen::Vector3d(0.11, 0.02, -0.01),
+              Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ())));
   rig.Tick();
   V7 qdot_d;
   qdot_d << 0.05 - 0.2, 0.2, -0.1, 0, 0, 10 * std::sin(0.01), 0.05 + 0.2;
@@ -106,8 +107,8 @@ TEST(OperationalSpaceController, NullSpaceTermLeavesTheTaskUntouched) {
   Eigen::Matrix<double, 6, 7> J;
   ra.robot->SetState(q, V7::Zero());
   ra.robot->CalcFrameJacobian(1, J);
-  EXPECT_GT(d.norm(), 0.1);                 // the posture term moves the joints ...
-  EXPECT_LT((J * d).norm(), 1e-12);         // ... without moving the task
+  EXPECT_GT(d.norm(), 0.1);          // the posture term moves the joints ...
+  EXPECT_LT((J * d).norm(), 1e-12);  // ... without moving the task
   EXPECT_GT((J * ra.Out("qdot_d")).norm(), 0.1);
 }
 
@@ -134,7 +135,8 @@ TEST(OperationalSpaceController, CompliantAxisDropsStiffnessAlongIt) {
   const auto x = rig.ctx->discrete_state();
   const auto& slots = rig.osc.state_slots();
   const V7 q_d = slots.q_d(x), qdot_d = slots.qdot_d(x), qddot = slots.qddot_d(x);
-  const V7 tau_kp = rig.Out("tau") - rig.robot->mass_.cwiseProduct(qddot) - rig.robot->h0_ - config.K_d.cwiseProduct(qdot_d);
+  const V7 tau_kp =
+      rig.Out("tau") - rig.robot->mass_.cwiseProduct(qddot) - rig.robot->h0_ - config.K_d.cwiseProduct(qdot_d);
   const Eigen::Matrix<double, 6, 1> f = (J * J.transpose()).ldlt().solve(J * tau_kp);
   EXPECT_NEAR(n.dot(f.tail<3>()), 0, 1e-9);
   EXPECT_GT(f.tail<3>().norm(), 1e-3);  // but it does push across n, where q_d - q has a component

@@ -140,7 +140,7 @@ TEST(OrientationServo, PressesTheLessCompressedSideDeeper) {
     rig.robot->SetState(q, Eigen::VectorXd::Zero(7));
     const Eigen::Isometry3d X_WP = rig.robot->CalcFramePose(1);
     const Eigen::Vector3d z_P = X_WP.rotation().col(2);
-    const double depth_now = z_P.dot(X_WP.rotation() * k.deeper);           // 0: the electrode lies in the facet
+    const double depth_now = z_P.dot(X_WP.rotation() * k.deeper);  // 0: the electrode lies in the facet
     const double depth_desired = z_P.dot(rig.q_d().toRotationMatrix() * k.deeper);
     EXPECT_NEAR(depth_now, 0.0, 1e-15);
     // 50 steps of 0.01 deg: r sin(0.5 deg).
@@ -177,7 +177,8 @@ TEST(OrientationServo, DisabledPassesTheReferenceThrough) {
   rig.Tick();
   rig.SetEnable(false);
   const Eigen::Quaterniond ref(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 1, 0).normalized()));
-  rig.ctx->FixInputPort(rig.servo.input("orientation_ref").index, Eigen::Vector4d(-ref.w(), -ref.x(), -ref.y(), -ref.z()));
+  rig.ctx->FixInputPort(rig.servo.input("orientation_ref").index,
+                        Eigen::Vector4d(-ref.w(), -ref.x(), -ref.y(), -ref.z()));
   rig.Tick();
   EXPECT_EQ(rig.angles()[0], 0.0);
   EXPECT_NEAR(rig.q_d().angularDistance(ref), 0, 1e-12);

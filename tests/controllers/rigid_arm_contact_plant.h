@@ -31,14 +31,14 @@ namespace palpate::test {
 
 struct ContactPlaneConfig {
   Eigen::Vector3d point = Eigen::Vector3d(0.5, 0.0, -0.22);  ///< a point of the plane (W)
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();           ///< out of the object (W)
-  double stiffness = 2000.0;        ///< N/m (skin + soft object)
-  double damping = 20.0;            ///< N s/m
-  double electrode_rest = 3000.0;   ///< counts
-  double electrode_gain = 1.0e5;    ///< counts per m of depth (100 counts/mm)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();         ///< out of the object (W)
+  double stiffness = 2000.0;                                 ///< N/m (skin + soft object)
+  double damping = 20.0;                                     ///< N s/m
+  double electrode_rest = 3000.0;                            ///< counts
+  double electrode_gain = 1.0e5;                             ///< counts per m of depth (100 counts/mm)
   double pdc_rest = 2000.0, pdc_per_N = 10.0;
-  int electrode_noise_counts = 0;   ///< uniform integer noise in [-n, n] on E7..E10 (deterministic in time)
-  double frame_period = 0.0;        ///< > 0: frames are sampled and held at this period (the BioTac: 0.01 s)
+  int electrode_noise_counts = 0;  ///< uniform integer noise in [-n, n] on E7..E10 (deterministic in time)
+  double frame_period = 0.0;       ///< > 0: frames are sampled and held at this period (the BioTac: 0.01 s)
   Eigen::Matrix<double, 7, 1> joint_damping =
       (Eigen::Matrix<double, 7, 1>() << 1.65, 2.36, 0.81, 0.60, 0.14, 0.13, 0.056).finished();  // Sousa 2014
 };
@@ -67,8 +67,7 @@ class RigidArmContactPlant final : public LeafSystem {
         f.sequence = seq + 1;
       });
       DeclareAbstractOutputPort<BioTacFrame>(
-          "frame", model_frame,
-          [](const LeafContext& c, BioTacFrame* f) { *f = c.abstract_state<BioTacFrame>(0); },
+          "frame", model_frame, [](const LeafContext& c, BioTacFrame* f) { *f = c.abstract_state<BioTacFrame>(0); },
           Dependencies::StateOnly());
     } else {
       DeclareAbstractOutputPort<BioTacFrame>(
@@ -111,8 +110,8 @@ class RigidArmContactPlant final : public LeafSystem {
     model_->CalcFrameJacobian(facet_, J);
     model_->CalcMassMatrix(M);
     model_->CalcBiasTorques(h);
-    const V7 rhs = V7(EvalVectorInput(c, in_tau_)) - h - plane_.joint_damping.cwiseProduct(v) +
-                   J.bottomRows<3>().transpose() * f;
+    const V7 rhs =
+        V7(EvalVectorInput(c, in_tau_)) - h - plane_.joint_damping.cwiseProduct(v) + J.bottomRows<3>().transpose() * f;
     xdot.head<7>() = v;
     xdot.tail<7>() = M.ldlt().solve(rhs);
   }
@@ -135,8 +134,8 @@ class RigidArmContactPlant final : public LeafSystem {
         h *= 0xbf58476d1ce4e5b9ULL;
         h ^= h >> 32;
         const int span = 2 * plane_.electrode_noise_counts + 1;
-        counts += static_cast<double>(static_cast<int>(h % static_cast<std::uint64_t>(span)) -
-                                      plane_.electrode_noise_counts);
+        counts +=
+            static_cast<double>(static_cast<int>(h % static_cast<std::uint64_t>(span)) - plane_.electrode_noise_counts);
       }
       counts = std::clamp(counts, 0.0, 4095.0);
       frame->electrodes[6 + i] = static_cast<std::uint16_t>(std::lround(counts));

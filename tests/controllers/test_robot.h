@@ -30,9 +30,7 @@ class CartesianTestRobot final : public RobotModel {
   }
   int num_joints() const override { return 7; }
   int num_frames() const override { return 2; }
-  int FrameIndex(const std::string& name) const override {
-    return name == "base" ? 0 : (name == "facet" ? 1 : -1);
-  }
+  int FrameIndex(const std::string& name) const override { return name == "base" ? 0 : (name == "facet" ? 1 : -1); }
   const std::string& FrameName(int frame) const override { return frame == 0 ? base_ : facet_; }
   void SetState(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) override {
     q_ = q;
@@ -42,10 +40,10 @@ class CartesianTestRobot final : public RobotModel {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     if (frame == 0) return X;
     X.translation() << q_[0] + q_[6], q_[1], q_[2];
-    X.linear() = (Eigen::AngleAxisd(q_[5], Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(q_[4], Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(q_[3], Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() =
+        (Eigen::AngleAxisd(q_[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(q_[4], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(q_[3], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     return X;
   }
   void CalcFrameJacobian(int frame, Eigen::Ref<Eigen::MatrixXd> J) const override {

@@ -28,10 +28,11 @@ TEST(ForcePlateCalibrationTest, CalibrationGeneralizesToAnotherMotion) {
   other.name = "staircase-diagonal";
   const BioTacRecording eval = SimulateForcePlate(other, setup);
   const CalibrationErrors e = ForceCalibrationFit::Evaluate(eval, cal);
-  std::printf("force plate: S = (%.4g, %.4g, %.4g); evaluation RMS x %.3f N (%.1f%%), y %.3f N (%.1f%%), z %.3f N "
-              "(%.1f%%) of the range, %d frames\n",
-              cal.S.x(), cal.S.y(), cal.S.z(), e.rms_N.x(), e.percent.x(), e.rms_N.y(), e.percent.y(), e.rms_N.z(),
-              e.percent.z(), e.frames);
+  std::printf(
+      "force plate: S = (%.4g, %.4g, %.4g); evaluation RMS x %.3f N (%.1f%%), y %.3f N (%.1f%%), z %.3f N "
+      "(%.1f%%) of the range, %d frames\n",
+      cal.S.x(), cal.S.y(), cal.S.z(), e.rms_N.x(), e.percent.x(), e.rms_N.y(), e.percent.y(), e.rms_N.z(),
+      e.percent.z(), e.frames);
   // The paper: below 10% of the applied force range in each axis. Measured: x_B 7.6%, y_B 0.2%, z_B 3.2%. With the
   // scales in the sensor frame B (the paper's equation as written) x_B was 12.7%: the axial drag of the skin shows
   // only along z_B in N (E_rest - E) (ForceCalibration explains it), so it is also checked that B stays worse here.
@@ -91,11 +92,12 @@ TEST(ForcePlateCalibrationTest, PdcFusionReadsASofterPadItNeverSaw) {
   const double soft_peak = peak_errors(0.08, &plain_soft, &fused_soft);
   peak_errors(0.05, &plain_softer, &fused_softer);
   peak_errors(0.0, &plain_rigid, &fused_rigid);
-  std::printf("true / estimated normal force at %.1f N: 0.08 MPa pad %.2f (electrodes) vs %.2f (fused); 0.05 MPa "
-              "%.2f vs %.2f; rigid plate %.2f vs %.2f\n",
-              soft_peak, plain_soft, fused_soft, plain_softer, fused_softer, plain_rigid, fused_rigid);
-  EXPECT_GT(plain_soft, 1.3);               // the paper's estimator reads the soft pad >30% low ...
-  EXPECT_NEAR(fused_soft, 1.0, 0.15);       // ... the fused one within 15%
+  std::printf(
+      "true / estimated normal force at %.1f N: 0.08 MPa pad %.2f (electrodes) vs %.2f (fused); 0.05 MPa "
+      "%.2f vs %.2f; rigid plate %.2f vs %.2f\n",
+      soft_peak, plain_soft, fused_soft, plain_softer, fused_softer, plain_rigid, fused_rigid);
+  EXPECT_GT(plain_soft, 1.3);                                 // the paper's estimator reads the soft pad >30% low ...
+  EXPECT_NEAR(fused_soft, 1.0, 0.15);                         // ... the fused one within 15%
   EXPECT_LT(fused_softer - 1.0, 0.3 * (plain_softer - 1.0));  // softer still: less than a third of the shortfall
   EXPECT_NEAR(fused_rigid, plain_rigid, 0.03);
 }

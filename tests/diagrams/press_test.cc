@@ -59,9 +59,9 @@ TEST(PressTest, ShortPressFindsTheSurfaceAndWritesTraceAndSummary) {
   EXPECT_EQ(rec.size(), static_cast<int>(r.rows.size()));
   std::ifstream json(dir + "/summary.json");
   const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-  for (const char* field : {"\"material\"", "\"reached_target\"", "\"hold\"", "\"indentation_encoder_mm\"",
-                            "\"pdc_rise_counts\"", "\"e17_drop_counts\"", "\"realtime_factor\"", "\"scenario\"",
-                            "\"reach_duration_s\""})
+  for (const char* field :
+       {"\"material\"", "\"reached_target\"", "\"hold\"", "\"indentation_encoder_mm\"", "\"pdc_rise_counts\"",
+        "\"e17_drop_counts\"", "\"realtime_factor\"", "\"scenario\"", "\"reach_duration_s\""})
     EXPECT_NE(text.find(field), std::string::npos) << field;
 }
 
@@ -81,7 +81,7 @@ TEST(PressTest, IndentationAtFiveNewtonsIsReadOffALineNotTheFirstCrossing) {
   for (int i = 0; i <= 800; ++i) {
     TraceRow r;
     r.t = 0.01 * i;
-    r.phase = r.t < 6.0 ? 2.0 : 3.0;  // press, then hold
+    r.phase = r.t < 6.0 ? 2.0 : 3.0;             // press, then hold
     const double F = std::min(10.0, 1.5 * r.t);  // the force the facet truly transmits
     r.F_est_P.z() = F + 0.4 * std::sin(2.0 * M_PI * 2.0 * r.t);
     r.z_P_encoders = Eigen::Vector3d::UnitZ();

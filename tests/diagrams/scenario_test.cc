@@ -30,9 +30,7 @@ std::string LoadError(const std::string& text) {
   std::filesystem::create_directories(testing::TempDir() + "/" + dir);
   try {
     LoadScenario(Write(dir + "/bad.yaml", text));
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
+  } catch (const std::invalid_argument& e) { return e.what(); }
   return "";
 }
 
@@ -63,7 +61,8 @@ TEST(ScenarioTest, FieldsAreRead) {
 }
 
 TEST(ScenarioTest, SimulationAndEstimatorFieldsAreReadAndChecked) {
-  const Scenario s = LoadScenario(Write("fields.yaml", "dynamics_patches: 300\nestimator_frame: P\nforce_window_s: 1.5\n"));
+  const Scenario s =
+      LoadScenario(Write("fields.yaml", "dynamics_patches: 300\nestimator_frame: P\nforce_window_s: 1.5\n"));
   EXPECT_EQ(s.dynamics_patches, 300);
   EXPECT_EQ(s.estimator_frame, "P");
   EXPECT_EQ(s.force_window_s, 1.5);
@@ -150,14 +149,22 @@ TEST(ScenarioTest, ObjectSyntaxIsChecked) {
 // Tolerances, rates, gains and the deadband: YAML's infinities, NaN and absurd magnitudes are refused by each
 // field's range, with the file, line and field.
 TEST(ScenarioTest, NonFiniteAndHugeValuesAreRefused) {
-  const char* cases[][2] = {{"rtol", ".inf"},           {"atol", "nan"},
-                            {"rtol", "1e300"},          {"force_rate_N_per_s", "1e300"},
-                            {"force_rate_N_per_s", ".nan"}, {"servo_deadband_counts", ".inf"},
-                            {"servo_deadband_counts", "1e300"}, {"force_ki", ".inf"},
-                            {"force_ki", "-.inf"},      {"force_window_s", "nan"},
-                            {"servo_step_deg", ".NaN"}, {"control_rate_hz", "1e300"},
-                            {"trace_rate_hz", ".Inf"},  {"align_imbalance", "nan"},
-                            {"target_force_N", "1e300"}, {"max_step", "1e300"}};
+  const char* cases[][2] = {{"rtol", ".inf"},
+                            {"atol", "nan"},
+                            {"rtol", "1e300"},
+                            {"force_rate_N_per_s", "1e300"},
+                            {"force_rate_N_per_s", ".nan"},
+                            {"servo_deadband_counts", ".inf"},
+                            {"servo_deadband_counts", "1e300"},
+                            {"force_ki", ".inf"},
+                            {"force_ki", "-.inf"},
+                            {"force_window_s", "nan"},
+                            {"servo_step_deg", ".NaN"},
+                            {"control_rate_hz", "1e300"},
+                            {"trace_rate_hz", ".Inf"},
+                            {"align_imbalance", "nan"},
+                            {"target_force_N", "1e300"},
+                            {"max_step", "1e300"}};
   for (const auto& c : cases) {
     const std::string e = LoadError(fmt::format("material: aluminum\n{}: {}\n", c[0], c[1]));
     EXPECT_NE(e.find(fmt::format("bad.yaml:2: field '{}': '{}' is ", c[0], c[1])), std::string::npos) << e;
@@ -174,8 +181,7 @@ TEST(ScenarioTest, NonFiniteAndHugeValuesAreRefused) {
 
 TEST(ScenarioTest, OutOfRangeNamesTheLimit) {
   const std::string e = LoadError("hold_s: 1e6\n");
-  EXPECT_NE(e.find("bad.yaml:1: field 'hold_s': '1e6' is out of range (allowed: in [0, 600])"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("bad.yaml:1: field 'hold_s': '1e6' is out of range (allowed: in [0, 600])"), std::string::npos) << e;
   EXPECT_NE(LoadError("force_ki: 1e4\n").find("in [0, 1000]"), std::string::npos);
   EXPECT_NE(LoadError("seed: -5\n").find("field 'seed': '-5' is not a whole number"), std::string::npos);
   EXPECT_NE(LoadError("seed: 99999999999999999999\n").find("is too large"), std::string::npos);

@@ -35,8 +35,7 @@ std::string ValueOf(const std::string& name, int row) {
 // Writes a trace with the given columns in the given order and `rows` rows.
 std::string WriteTrace(const std::string& name, const std::vector<std::string>& columns, int rows = 3,
                        const std::map<std::pair<int, std::string>, std::string>& overrides = {}) {
-  const std::string path =
-      testing::TempDir() + "/sweep_table_test_" + std::to_string(::getpid()) + "_" + name + ".csv";
+  const std::string path = testing::TempDir() + "/sweep_table_test_" + std::to_string(::getpid()) + "_" + name + ".csv";
   std::ofstream out(path);
   out << CsvLine(columns);
   for (int r = 0; r < rows; ++r) {
@@ -75,9 +74,7 @@ void ExpectRowsRead(const std::vector<TraceRow>& rows, int n) {
 std::string ErrorOf(const std::string& path) {
   try {
     ReadTraceCsv(path);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
+  } catch (const std::exception& e) { return e.what(); }
   return "";
 }
 

@@ -29,9 +29,7 @@ std::string Dir(const std::string& name) {
 std::string ErrorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
+  } catch (const std::exception& e) { return e.what(); }
   return "";
 }
 
@@ -209,9 +207,7 @@ TEST(SweepTest, ShardsPartitionTheRunsExactlyOnce) {
       for (std::size_t i = 0; i < shard.size(); ++i) {
         ++seen[shard[i].index];
         EXPECT_EQ(shard[i].index % K, k - 1);
-        if (i > 0) {
-          EXPECT_LT(shard[i - 1].index, shard[i].index);
-        }
+        if (i > 0) { EXPECT_LT(shard[i - 1].index, shard[i].index); }
       }
     }
     for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(seen[i], 1) << "K " << K << " run " << i;
@@ -312,7 +308,7 @@ TEST(SweepTest, AResumeWithoutSweepJsonNeverRelabelsAnotherSpecsPresses) {
   const std::string e = ErrorOf([&] { RunSweep(spec, dir, o); });
   EXPECT_NE(e.find("of another spec"), std::string::npos) << e;
   EXPECT_NE(e.find("run.json"), std::string::npos) << e;
-  EXPECT_EQ(calls.load(), 12);                                // nothing run or deleted
+  EXPECT_EQ(calls.load(), 12);                               // nothing run or deleted
   EXPECT_EQ(Slurp(fs::path(dir) / "results.csv"), results);  // no row labelled 5 N
   EXPECT_FALSE(fs::exists(fs::path(dir) / "sweep.json"));
   // Only rows of 10 N presses, ever.
@@ -465,7 +461,9 @@ TEST(SweepTest, MergedShardsEqualTheUnshardedSweep) {
   EXPECT_EQ(Comparable(ReadSweepTable(merged + "/results.csv")), Comparable(ReadSweepTable(whole + "/results.csv")));
   // Refused: a shard twice, a shard of another sweep, all shards but a run missing.
   EXPECT_NE(ErrorOf([&] { MergeSweepResults({shards[0], shards[0]}, Dir("m2")); }).find("twice"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shards[0], whole}, Dir("m3")); }).find("another sweep"),
+  EXPECT_NE(ErrorOf([&] {
+              MergeSweepResults({shards[0], whole}, Dir("m3"));
+            }).find("another sweep"),
             std::string::npos);
   fs::remove(fs::path(shards[1]) / "results.csv");
   std::ofstream(fs::path(shards[1]) / "results.csv") << fmt::format("{}\n", fmt::join(SweepColumns(), ","));
@@ -505,8 +503,9 @@ TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
   std::string edited = good;
   edited.replace(edited.find(",ok,"), 4, ",ok ,");
   std::ofstream(results) << edited;
-  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); })
-                .find(results.string() + ":2: field 'row_hash'"),
+  EXPECT_NE(ErrorOf([&] {
+              MergeSweepResults({shard}, Dir("merge_bad_out"));
+            }).find(results.string() + ":2: field 'row_hash'"),
             std::string::npos);
   std::ofstream(results) << good;
   EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out")), 6);
@@ -555,8 +554,7 @@ TEST(SweepTest, RealPressesShardedResumedAndMergedEqualTheUnshardedSweep) {
   const auto runs = ExpandSweep(spec);
   const std::string s1 = Dir("real_shard1"), s2 = Dir("real_shard2");
   fs::create_directories(fs::path(s1) / "runs");
-  fs::copy(fs::path(whole) / "runs" / runs[0].id, fs::path(s1) / "runs" / runs[0].id,
-           fs::copy_options::recursive);
+  fs::copy(fs::path(whole) / "runs" / runs[0].id, fs::path(s1) / "runs" / runs[0].id, fs::copy_options::recursive);
   o.shard = {1, 2};
   EXPECT_EQ(RunSweep(spec, s1, o).rebuilt, 1);
   o.shard = {2, 2};

@@ -19,14 +19,12 @@ class Swapper : public LeafSystem {
  public:
   Swapper() {
     DeclareDiscreteState(Eigen::Vector2d(1, 2));
-    DeclarePeriodicDiscreteUpdate(1.0, 0.0, [](const LeafContext& c, State& next) {
-      next.discrete()[0] = c.discrete_state()[1];
-    });
-    DeclarePeriodicDiscreteUpdate(1.0, 0.0, [](const LeafContext& c, State& next) {
-      next.discrete()[1] = c.discrete_state()[0];
-    });
-    DeclareVectorOutputPort("x", 2, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); },
-                            Dependencies::StateOnly());
+    DeclarePeriodicDiscreteUpdate(
+        1.0, 0.0, [](const LeafContext& c, State& next) { next.discrete()[0] = c.discrete_state()[1]; });
+    DeclarePeriodicDiscreteUpdate(
+        1.0, 0.0, [](const LeafContext& c, State& next) { next.discrete()[1] = c.discrete_state()[0]; });
+    DeclareVectorOutputPort(
+        "x", 2, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::StateOnly());
   }
 };
 
@@ -35,11 +33,10 @@ class Sampler : public LeafSystem {  // reads its input into state; output not u
   Sampler() {
     DeclareVectorInputPort("u", 1);
     DeclareDiscreteState(Eigen::VectorXd::Zero(1));
-    DeclarePeriodicDiscreteUpdate(0.01, 0.0, [this](const LeafContext& c, State& next) {
-      next.discrete() = EvalVectorInput(c, 0);
-    });
-    DeclareVectorOutputPort("y", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); },
-                            Dependencies::StateOnly());
+    DeclarePeriodicDiscreteUpdate(
+        0.01, 0.0, [this](const LeafContext& c, State& next) { next.discrete() = EvalVectorInput(c, 0); });
+    DeclareVectorOutputPort(
+        "y", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::StateOnly());
   }
 };
 
@@ -99,9 +96,9 @@ TEST(ContextTest, WitnessHandlerMayResetContinuousState) {
    public:
     Ball() {
       DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
-      DeclareWitness("height", CrossingDirection::kFalling,
-                     [](const LeafContext& c) { return c.continuous_state()[0]; },
-                     [](const LeafContext& c, State& next) { next.continuous()[1] = -c.continuous_state()[1]; });
+      DeclareWitness(
+          "height", CrossingDirection::kFalling, [](const LeafContext& c) { return c.continuous_state()[0]; },
+          [](const LeafContext& c, State& next) { next.continuous()[1] = -c.continuous_state()[1]; });
     }
     void DoCalcTimeDerivatives(const LeafContext& c, VectorRef xdot) const override {
       xdot << c.continuous_state()[1], -9.81;

@@ -58,9 +58,7 @@ class ReadsTheRoot final : public LeafSystem {
 std::string EvalError(const Context& context, int output) {
   try {
     context.EvalVectorOutput(output);
-  } catch (const std::logic_error& e) {
-    return e.what();
-  }
+  } catch (const std::logic_error& e) { return e.what(); }
   return "";
 }
 

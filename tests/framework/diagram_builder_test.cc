@@ -35,9 +35,7 @@ std::string BuildError(const std::function<void(DiagramBuilder&)>& make) {
   try {
     make(b);
     b.Build("d");
-  } catch (const std::logic_error& e) {
-    return e.what();
-  }
+  } catch (const std::logic_error& e) { return e.what(); }
   return "";
 }
 
@@ -85,8 +83,8 @@ TEST(DiagramBuilderTest, QuantityMismatchIsRefused) {
   class Torque : public LeafSystem {
    public:
     Torque() {
-      DeclareVectorOutputPort("tau", 7, [](const LeafContext&, VectorRef y) { y.setZero(); }, Dependencies::None(),
-                              {}, "joint_torque");
+      DeclareVectorOutputPort(
+          "tau", 7, [](const LeafContext&, VectorRef y) { y.setZero(); }, Dependencies::None(), {}, "joint_torque");
     }
   };
   class Angles : public LeafSystem {
@@ -157,8 +155,7 @@ TEST(DiagramBuilderTest, UnknownPortNameListsThePorts) {
     g.input("x");
     FAIL();
   } catch (const std::out_of_range& e) {
-    EXPECT_NE(std::string(e.what()).find("no input port 'x'; its input ports are: u"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("no input port 'x'; its input ports are: u"), std::string::npos) << e.what();
   }
 }
 

@@ -86,8 +86,7 @@ TEST(LeafSystemTest, UpdatesWriteSlotsAndReportTheirStatus) {
     context->RunUpdates(events.data(), 1);  // 10: failed
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("system 'counter': an event failed: past 10"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("system 'counter': an event failed: past 10"), std::string::npos) << e.what();
   }
 }
 
@@ -119,7 +118,8 @@ TEST(LeafSystemTest, BadDeclarationsThrowNamingTheSystem) {
   EXPECT_THROW(s.DeclareVectorInputPort("v", -1), std::logic_error);
   EXPECT_THROW(s.DeclareVectorInputPort("w", 2, {"only_one"}), std::logic_error);
   EXPECT_THROW(s.DeclareVectorOutputPort("y", 1, nullptr), std::logic_error);
-  EXPECT_THROW(s.DeclareVectorOutputPort("z", 1, [](const LeafContext&, VectorRef) {}, Dependencies::Inputs({4})),
+  EXPECT_THROW(s.DeclareVectorOutputPort(
+                   "z", 1, [](const LeafContext&, VectorRef) {}, Dependencies::Inputs({4})),
                std::logic_error);
   s.DeclareDiscreteState("x", 1.0);
   EXPECT_THROW(s.DeclareDiscreteState("x", 2.0), std::logic_error);

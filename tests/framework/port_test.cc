@@ -20,10 +20,10 @@ class Ports final : public LeafSystem {
     set_name("ports");
     u = DeclareVectorInputPort("u", 3, {"a", "b", "c"}, "force");
     pose = DeclareAbstractInputPort<Pose>("pose");
-    y = DeclareVectorOutputPort("y", 2, [](const LeafContext&, VectorRef y) { y.setZero(); },
-                                Dependencies::Inputs({u}));
-    out_pose = DeclareAbstractOutputPort<Pose>("out_pose", Pose{}, [](const LeafContext&, Pose*) {},
-                                               Dependencies::None());
+    y = DeclareVectorOutputPort(
+        "y", 2, [](const LeafContext&, VectorRef y) { y.setZero(); }, Dependencies::Inputs({u}));
+    out_pose = DeclareAbstractOutputPort<Pose>(
+        "out_pose", Pose{}, [](const LeafContext&, Pose*) {}, Dependencies::None());
   }
   VectorInputPort u;
   AbstractInputPort<Pose> pose;

@@ -40,8 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     device.SafeStop("fuzz");
     device.Deactivate();
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   close(fds[1]);
   return 0;
 }

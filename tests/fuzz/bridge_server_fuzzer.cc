@@ -36,8 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)sink;
       }
     }
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   close(fds[1]);
   return 0;
 }

@@ -12,7 +12,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const palpate::ForceCalibration c = palpate::ForceCalibration::Load(path);
     volatile double sink = c.S.sum() + static_cast<double>(c.notes.size());
     (void)sink;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   return 0;
 }

@@ -22,19 +22,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (parts.size() > 2) palpate::fuzz::WriteInput("shard/failures.csv", parts[2]);
   try {
     palpate::ReadJsonFile(json);
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   try {
     const palpate::SweepTable t = palpate::ReadSweepTable(results);
     std::size_t cells = 0;
     for (const auto& row : t.rows) cells += row.size();
     volatile std::size_t sink = cells + static_cast<std::size_t>(t.Column("run_id") + 1);
     (void)sink;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   try {
     palpate::MergeSweepResults({shard.string()}, merged.string());
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   return 0;
 }

@@ -13,7 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& r : rows) sum += r.t + r.q[6] + r.F_est_B.z() + r.frame.electrodes[18];
     volatile double sink = sum;
     (void)sink;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   return 0;
 }

@@ -27,9 +27,21 @@ namespace palpate {
 namespace {
 
 enum class Inject {
-  kNone, kBadCrc, kBadMagic, kBadVersion, kOutOfOrder, kTruncated, kDriverFault,
+  kNone,
+  kBadCrc,
+  kBadMagic,
+  kBadVersion,
+  kOutOfOrder,
+  kTruncated,
+  kDriverFault,
   // Well-formed records carrying values no arm or sensor can have, from iteration 25 on:
-  kNanQ, kInfQdot, kInfTime, kTimeBackwards, kAbsurdQ, kFrameCounts, kFrameNanTime
+  kNanQ,
+  kInfQdot,
+  kInfTime,
+  kTimeBackwards,
+  kAbsurdQ,
+  kFrameCounts,
+  kFrameNanTime
 };
 
 struct ServerResult {
@@ -55,13 +67,29 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
       p.num_joints = 7;
       const std::size_t n = bridge::Encode(bridge::RecordType::kArmState, server.next_sequence(), p, buf);
       switch (inject) {
-        case Inject::kBadCrc: buf[40] ^= 0x04; server.SendRaw(buf, n); break;
-        case Inject::kBadMagic: buf[0] = 'X'; server.SendRaw(buf, n); break;
-        case Inject::kBadVersion: buf[4] = bridge::kBridgeVersion + 1; server.SendRaw(buf, n); break;
-        case Inject::kTruncated: server.SendRaw(buf, n - 7); break;
-        case Inject::kOutOfOrder: server.set_next_sequence(server.next_sequence() - 2); break;
-        case Inject::kDriverFault: server.SendFault("motor 3 overheated"); break;
-        default: break;  // none, or a value fault (below)
+        case Inject::kBadCrc:
+          buf[40] ^= 0x04;
+          server.SendRaw(buf, n);
+          break;
+        case Inject::kBadMagic:
+          buf[0] = 'X';
+          server.SendRaw(buf, n);
+          break;
+        case Inject::kBadVersion:
+          buf[4] = bridge::kBridgeVersion + 1;
+          server.SendRaw(buf, n);
+          break;
+        case Inject::kTruncated:
+          server.SendRaw(buf, n - 7);
+          break;
+        case Inject::kOutOfOrder:
+          server.set_next_sequence(server.next_sequence() - 2);
+          break;
+        case Inject::kDriverFault:
+          server.SendFault("motor 3 overheated");
+          break;
+        default:
+          break;  // none, or a value fault (below)
       }
     }
     Eigen::VectorXd q_sent = q, qdot_sent = qdot;
@@ -69,14 +97,29 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
     BioTacFrame frame_sent = frame;
     if (i >= 25) {
       switch (inject) {
-        case Inject::kNanQ: q_sent[2] = std::nan(""); break;
-        case Inject::kInfQdot: qdot_sent[4] = -std::numeric_limits<double>::infinity(); break;
-        case Inject::kInfTime: t_sent = std::numeric_limits<double>::infinity(); break;
-        case Inject::kTimeBackwards: t_sent = t - 1.0; break;
-        case Inject::kAbsurdQ: q_sent[0] = 1e6; break;
-        case Inject::kFrameCounts: frame_sent.electrodes[9] = 40000; break;
-        case Inject::kFrameNanTime: frame_sent.t = std::nan(""); break;
-        default: break;
+        case Inject::kNanQ:
+          q_sent[2] = std::nan("");
+          break;
+        case Inject::kInfQdot:
+          qdot_sent[4] = -std::numeric_limits<double>::infinity();
+          break;
+        case Inject::kInfTime:
+          t_sent = std::numeric_limits<double>::infinity();
+          break;
+        case Inject::kTimeBackwards:
+          t_sent = t - 1.0;
+          break;
+        case Inject::kAbsurdQ:
+          q_sent[0] = 1e6;
+          break;
+        case Inject::kFrameCounts:
+          frame_sent.electrodes[9] = 40000;
+          break;
+        case Inject::kFrameNanTime:
+          frame_sent.t = std::nan("");
+          break;
+        default:
+          break;
       }
     }
     if (!server.SendArmState(t_sent, q_sent, qdot_sent)) {
@@ -213,13 +256,13 @@ TEST_P(BridgeFaults, BecomeASafeStop) {
   EXPECT_LT(s.ticks, 60);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Records, BridgeFaults,
-    ::testing::Values(FaultCase{Inject::kBadCrc, "CRC mismatch"}, FaultCase{Inject::kBadMagic, "bad magic"},
-                      FaultCase{Inject::kBadVersion, "unsupported protocol version"},
-                      FaultCase{Inject::kTruncated, "length does not match"},
-                      FaultCase{Inject::kOutOfOrder, "out-of-order"},
-                      FaultCase{Inject::kDriverFault, "motor 3 overheated"}));
+INSTANTIATE_TEST_SUITE_P(Records, BridgeFaults,
+                         ::testing::Values(FaultCase{Inject::kBadCrc, "CRC mismatch"},
+                                           FaultCase{Inject::kBadMagic, "bad magic"},
+                                           FaultCase{Inject::kBadVersion, "unsupported protocol version"},
+                                           FaultCase{Inject::kTruncated, "length does not match"},
+                                           FaultCase{Inject::kOutOfOrder, "out-of-order"},
+                                           FaultCase{Inject::kDriverFault, "motor 3 overheated"}));
 
 // Values from the driver are checked before the controller sees them: the stop is a device fault naming the
 // field, at the first tick that read the value (the controller here computes tau = -q + 0.5, so a NaN angle that
@@ -255,14 +298,14 @@ TEST_P(BridgeValueFaults, AreADeviceFaultBeforeTheController) {
   EXPECT_TRUE(r.last_tau.allFinite());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Values, BridgeValueFaults,
-    ::testing::Values(ValueCase{Inject::kNanQ, {"q3", "nan"}}, ValueCase{Inject::kInfQdot, {"qdot5", "inf"}},
-                      ValueCase{Inject::kInfTime, {"time stamp", "inf"}},
-                      ValueCase{Inject::kTimeBackwards, {"time stamp", "behind"}},
-                      ValueCase{Inject::kAbsurdQ, {"q1", "range"}},
-                      ValueCase{Inject::kFrameCounts, {"E10 = 40000", "0..4095"}},
-                      ValueCase{Inject::kFrameNanTime, {"frame", "time stamp"}}));
+INSTANTIATE_TEST_SUITE_P(Values, BridgeValueFaults,
+                         ::testing::Values(ValueCase{Inject::kNanQ, {"q3", "nan"}},
+                                           ValueCase{Inject::kInfQdot, {"qdot5", "inf"}},
+                                           ValueCase{Inject::kInfTime, {"time stamp", "inf"}},
+                                           ValueCase{Inject::kTimeBackwards, {"time stamp", "behind"}},
+                                           ValueCase{Inject::kAbsurdQ, {"q1", "range"}},
+                                           ValueCase{Inject::kFrameCounts, {"E10 = 40000", "0..4095"}},
+                                           ValueCase{Inject::kFrameNanTime, {"frame", "time stamp"}}));
 
 // The driver side refuses a torque command that is not finite (an error, never applied) and clamps finite ones
 // to its torque limits, as the arm's own safety would.
@@ -305,8 +348,7 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
       server->Handshake(2.0);
       ServerResult r;
       ServeLoop(*server, Inject::kNone, 10.0, &r);
-    } catch (...) {
-    }
+    } catch (...) {}
     _exit(0);
   }
   close(p.server);

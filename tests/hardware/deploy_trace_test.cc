@@ -79,8 +79,16 @@ TEST(DeployTrace, WithoutAPhaseTheHoldIsThePlateau) {
 // contact reports +z_W as its normal); a window with no contact at all has no tilt error.
 std::string WriteTruthTrace(const std::string& name, bool any_contact) {
   const std::string path = ::testing::TempDir() + "/" + name;
-  std::vector<std::string> cols{"t_s", "stopping", "force_N", "phase", "true_normal_force_N", "true_normal_W_x",
-                                "true_normal_W_y", "true_normal_W_z", "true_facet_z_W_x", "true_facet_z_W_y",
+  std::vector<std::string> cols{"t_s",
+                                "stopping",
+                                "force_N",
+                                "phase",
+                                "true_normal_force_N",
+                                "true_normal_W_x",
+                                "true_normal_W_y",
+                                "true_normal_W_z",
+                                "true_facet_z_W_x",
+                                "true_facet_z_W_y",
                                 "true_facet_z_W_z"};
   for (int i = 1; i <= 7; ++i) cols.push_back("q" + std::to_string(i));
   {
@@ -88,8 +96,17 @@ std::string WriteTruthTrace(const std::string& name, bool any_contact) {
     for (int k = 0; k < 2000; ++k) {  // 4 s, the hold phase from 1 s
       const double t = 0.002 * k;
       const bool touching = any_contact && k % 2 == 0;
-      std::vector<double> row{t, 0.0, 10.0, t >= 1.0 ? 3.0 : 2.0, touching ? 10.0 : 0.0, 0.0, 0.0, 1.0,
-                              touching ? 0.0 : 1.0, 0.0, touching ? -1.0 : 0.0};
+      std::vector<double> row{t,
+                              0.0,
+                              10.0,
+                              t >= 1.0 ? 3.0 : 2.0,
+                              touching ? 10.0 : 0.0,
+                              0.0,
+                              0.0,
+                              1.0,
+                              touching ? 0.0 : 1.0,
+                              0.0,
+                              touching ? -1.0 : 0.0};
       for (int i = 0; i < 7; ++i) row.push_back(0.1 * i);
       while (!w.Push(row.data())) w.Flush();
     }

@@ -56,8 +56,7 @@ TEST(DeploymentDiagram, ExplorationControllerBetweenTheDeviceBlocks) {
   EXPECT_TRUE(arm.tau_.allFinite());
   EXPECT_GT(arm.tau_.norm(), 0.0);  // it commands something (gravity at least)
   exec.RequestStop();
-  while (exec.Tick()) {
-  }
+  while (exec.Tick()) {}
   const ExecutorStats s = exec.Finish();
   EXPECT_EQ(s.stop_reason, StopReason::kRequested);
 }

@@ -143,7 +143,6 @@ TEST(EmulatedWamBioTac, ServedOverTheBridge) {
   EXPECT_EQ(session.torque_commands, s.ticks_executed);
 }
 
-
 // Synchronised to the commands (the default): a torque command makes the world take its next step at once (the
 // WAM applies a torque when it arrives), so the state read after command k is that of world time (k + 1) T
 // whatever the phase of the caller's loop; without commands the world keeps time with the wall clock. A 50 ms arm
@@ -198,8 +197,7 @@ TEST(EmulatedWamBioTac, WaitPublishedWakesForTheCommandedStateAndTimesOutWithout
     ArmReading next = a;
     // A wake-up may be for a state published before the command: wait until ReadArm shows a newer one.
     const double give_up = now_s() + 5.0;
-    while (device.ReadArm(&next) && next.t == t_before && device.WaitPublished(give_up)) {
-    }
+    while (device.ReadArm(&next) && next.t == t_before && device.WaitPublished(give_up)) {}
     EXPECT_NEAR(next.t, t_before + c.arm_period_s, 1e-9) << "command " << i;
   }
   device.Deactivate();
@@ -220,8 +218,7 @@ TEST(EmulatedWamBioTac, FallingBehindRealTimeIsAFault) {
   ArmReading a = EmptyArmReading();
   // The fault wakes a waiter at once (WaitPublished), with ReadArm then saying why.
   const double until = 1e-9 * static_cast<double>(realtime::MonotonicNs()) + 5.0;
-  while (device.fault() == nullptr && device.WaitPublished(until)) {
-  }
+  while (device.fault() == nullptr && device.WaitPublished(until)) {}
   ASSERT_NE(device.fault(), nullptr);
   EXPECT_NE(std::string(device.fault()).find("fell behind real time"), std::string::npos) << device.fault();
   EXPECT_NE(std::string(device.fault()).find("--lockstep"), std::string::npos) << device.fault();

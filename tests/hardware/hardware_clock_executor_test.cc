@@ -148,8 +148,7 @@ TEST(HardwareClockExecutor, TicksAllocateNothing) {
   // The command reached the arm: zoh(-2 q + 0.1), one tick late.
   EXPECT_NEAR(arm.tau_[6], -2.0 * 0.7 + 0.1, 1e-12);
   exec.RequestStop();
-  while (exec.Tick()) {
-  }
+  while (exec.Tick()) {}
   const ExecutorStats s = exec.Finish();
   EXPECT_EQ(s.stop_reason, StopReason::kRequested);
   EXPECT_EQ(arm.activates, 1);
@@ -276,7 +275,7 @@ TEST(HardwareClockExecutor, SigintStopsCleanly) {
   EXPECT_NE(s.stop_detail.find("SIGINT"), std::string::npos);
   EXPECT_LT(s.run_wall_s, 1.0);
   EXPECT_EQ(s.log_rows_written, s.ticks_executed);  // flushed, up to the last tick
-  EXPECT_EQ(s.ticks_executed, s.ticks + 1);        // the tick that saw the signal ran no diagram
+  EXPECT_EQ(s.ticks_executed, s.ticks + 1);         // the tick that saw the signal ran no diagram
   // The default disposition is back: a handler is no longer installed.
   struct sigaction now {};
   sigaction(SIGINT, nullptr, &now);
@@ -345,8 +344,7 @@ TEST(HardwareClockExecutor, TracesDiagramOutputsWithLabelsAndSourceColumns) {
     EXPECT_EQ(counter.count(), 0);
   }
   exec.RequestStop();
-  while (exec.Tick()) {
-  }
+  while (exec.Tick()) {}
   const ExecutorStats s = exec.Finish();
   const auto rows = ReadCsv(o.trace_csv_path);
   ASSERT_GE(rows.size(), 22u);

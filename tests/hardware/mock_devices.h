@@ -26,10 +26,21 @@ class MockArm final : public ArmDevice {
  public:
   explicit MockArm(int n) : q_(Eigen::VectorXd::Zero(n)), tau_(Eigen::VectorXd::Zero(n)) {}
   std::string name() const override { return "mock_arm"; }
-  void Configure() override { ++configures; set_state(DeviceState::kConfigured); }
-  void Activate() override { ++activates; set_state(DeviceState::kActive); }
-  void Deactivate() override { ++deactivates; set_state(DeviceState::kConfigured); }
-  const char* fault() const noexcept override { return fault_at_read >= 0 && reads > fault_at_read ? "mock fault" : nullptr; }
+  void Configure() override {
+    ++configures;
+    set_state(DeviceState::kConfigured);
+  }
+  void Activate() override {
+    ++activates;
+    set_state(DeviceState::kActive);
+  }
+  void Deactivate() override {
+    ++deactivates;
+    set_state(DeviceState::kConfigured);
+  }
+  const char* fault() const noexcept override {
+    return fault_at_read >= 0 && reads > fault_at_read ? "mock fault" : nullptr;
+  }
   int num_joints() const override { return static_cast<int>(q_.size()); }
   bool ReadArm(ArmReading* out) noexcept override {
     ++reads;
@@ -55,7 +66,10 @@ class MockTactile final : public TactileDevice {
   explicit MockTactile(double period = 0.01, double stop_after_s = -1.0) : period_(period), stop_after_(stop_after_s) {}
   std::string name() const override { return "mock_biotac"; }
   void Configure() override { set_state(DeviceState::kConfigured); }
-  void Activate() override { start_ = MonotonicNow(); set_state(DeviceState::kActive); }
+  void Activate() override {
+    start_ = MonotonicNow();
+    set_state(DeviceState::kActive);
+  }
   void Deactivate() override { set_state(DeviceState::kConfigured); }
   const char* fault() const noexcept override { return nullptr; }
   double frame_period() const override { return period_; }
@@ -63,8 +77,8 @@ class MockTactile final : public TactileDevice {
     double age = MonotonicNow() - start_;
     if (stop_after_ >= 0.0 && age > stop_after_) age = stop_after_;
     // new_each_read: manual ticks run faster than the wall clock, so a wall-clock sensor would look stale.
-    const auto seq = new_each_read ? static_cast<std::uint32_t>(++reads)
-                                   : static_cast<std::uint32_t>(std::floor(age / period_)) + 1;
+    const auto seq =
+        new_each_read ? static_cast<std::uint32_t>(++reads) : static_cast<std::uint32_t>(std::floor(age / period_)) + 1;
     if (!out->valid || out->frame.sequence != seq) {
       out->frame.sequence = seq;
       out->frame.t = (seq - 1) * period_;
@@ -87,8 +101,8 @@ class Counter final : public LeafSystem {
     DeclareDiscreteState(Eigen::VectorXd::Zero(1));
     DeclarePeriodicDiscreteUpdate(period, offset,
                                   [](const LeafContext& c, State& s) { s.discrete()[0] = c.discrete_state()[0] + 1; });
-    DeclareVectorOutputPort("count", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); },
-                            Dependencies::StateOnly());
+    DeclareVectorOutputPort(
+        "count", 1, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::StateOnly());
   }
 };
 
@@ -106,10 +120,12 @@ class TestController final : public LeafSystem {
       const BioTacFrame& f = EvalAbstractInput<BioTacFrame>(c, frame_);
       x.tail(3) << 0.0, 0.0, (static_cast<double>(f.pdc) - 2000.0) * 0.01;
     });
-    DeclareVectorOutputPort("torque", n, [this](const LeafContext& c, VectorRef y) { y = c.discrete_state().head(n_); },
-                            Dependencies::StateOnly());
-    DeclareVectorOutputPort("force", 3, [this](const LeafContext& c, VectorRef y) { y = c.discrete_state().tail(3); },
-                            Dependencies::StateOnly());
+    DeclareVectorOutputPort(
+        "torque", n, [this](const LeafContext& c, VectorRef y) { y = c.discrete_state().head(n_); },
+        Dependencies::StateOnly());
+    DeclareVectorOutputPort(
+        "force", 3, [this](const LeafContext& c, VectorRef y) { y = c.discrete_state().tail(3); },
+        Dependencies::StateOnly());
   }
 
  private:
@@ -129,8 +145,7 @@ class Staller final : public LeafSystem {
           std::this_thread::sleep_for(std::chrono::duration<double>(busy_s));
         } else {
           const double end = MonotonicNow() + busy_s;
-          while (MonotonicNow() < end) {
-          }
+          while (MonotonicNow() < end) {}
         }
       }
     });

@@ -339,16 +339,15 @@ TEST(SafetyInExecutor, NonFiniteArmReadingIsADeviceFaultBeforeTheController) {
     ExecutorOptions o = Options("glitch_trace.csv");
     HardwareClockExecutor exec(*d, {&arm, &biotac, nullptr}, o);
     exec.Start(1.0);
-    while (exec.Tick()) {
-    }
+    while (exec.Tick()) {}
     const ExecutorStats s = exec.Finish();
     EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault) << StopReasonName(s.stop_reason) << ": " << s.stop_detail;
     EXPECT_NE(s.stop_detail.find("glitch_arm"), std::string::npos) << s.stop_detail;
     EXPECT_NE(s.stop_detail.find("q2"), std::string::npos) << s.stop_detail;
-    EXPECT_EQ(s.ticks, 10);         // ticks 0..9 ran the diagram; tick 10 read the glitch and ran none
-    EXPECT_EQ(s.hold_ticks, 0);     // no PD hold on readings that cannot be trusted: the arm's own hold
+    EXPECT_EQ(s.ticks, 10);      // ticks 0..9 ran the diagram; tick 10 read the glitch and ran none
+    EXPECT_EQ(s.hold_ticks, 0);  // no PD hold on readings that cannot be trusted: the arm's own hold
     EXPECT_EQ(arm.safe_stops.load(), 1);
-    EXPECT_EQ(arm.writes, 10);      // nothing written from the faulty tick on
+    EXPECT_EQ(arm.writes, 10);  // nothing written from the faulty tick on
     EXPECT_TRUE(arm.finite);
   }
 }

@@ -88,8 +88,8 @@ std::vector<double> Column(const std::string& path, const std::string& name, lon
 
 std::vector<std::string> EmulatorArgs(const std::string& socket, const std::string& material,
                                       const std::string& truth) {
-  std::vector<std::string> a = {"emulator", "--socket", socket, "--material", material, "--tilt-deg", "5,5",
-                                "--offset-mm", "0,0", "--lockstep", "--max-s", "100"};
+  std::vector<std::string> a = {"emulator", "--socket",    socket, "--material", material,  "--tilt-deg",
+                                "5,5",      "--offset-mm", "0,0",  "--lockstep", "--max-s", "100"};
   if (!truth.empty()) a.insert(a.end(), {"--truth-csv", truth});
   return a;
 }
@@ -99,7 +99,7 @@ std::vector<std::string> DeployArgs(const std::string& socket, const std::string
   // The controller's scenario options as `palpate deploy --device emulated` takes them (target, gains, the sensor
   // calibration); the world itself is the emulator's.
   std::vector<std::string> a = {"deploy", "--device", "bridge:" + socket, "--lockstep", "--duration", "12",
-                                "--out", out, "--material", material, "--tilt-deg", "5,5"};
+                                "--out",  out,        "--material",       material,     "--tilt-deg", "5,5"};
   if (!truth.empty()) a.insert(a.end(), {"--truth", truth});
   return a;
 }
@@ -167,8 +167,8 @@ TEST(BridgeProcess, KilledEmulatorMidPressIsASafeStopWithTheTraceOnDisk) {
   const auto killed = Clock::now();
   const bool emulator_done = emulator.Wait(5.0);
   const bool deploy_done = deploy.Wait(30.0);
-  std::printf("killed the emulator at world t = %.2f s (%.1f N); deploy ended %.2f s later\n--- deploy\n%s",
-              world_t, contact_force, Since(killed), deploy.log().c_str());
+  std::printf("killed the emulator at world t = %.2f s (%.1f N); deploy ended %.2f s later\n--- deploy\n%s", world_t,
+              contact_force, Since(killed), deploy.log().c_str());
   EXPECT_TRUE(emulator_done && emulator.killed_by(SIGKILL));
   ASSERT_TRUE(deploy_done) << "deploy hung after the emulator died";
   EXPECT_TRUE(deploy.exited_with(3)) << "deploy crashed, or did not report the safe stop in its exit code";

@@ -37,8 +37,7 @@ TEST(ExperimentCommand, UnreachableTiltIsRefusedBeforeAnyPress) {
   std::string dir, out;
   const int code = RunExperimentCommand("experiment_unreachable", "--tilt-deg 60,0", &dir, &out);
   EXPECT_EQ(code, 2) << out;
-  EXPECT_NE(out.find("--tilt-deg (value 1 of '60,0'): '60' is out of range (allowed: in [-30, 30])"),
-            std::string::npos)
+  EXPECT_NE(out.find("--tilt-deg (value 1 of '60,0'): '60' is out of range (allowed: in [-30, 30])"), std::string::npos)
       << out;
   EXPECT_FALSE(std::filesystem::exists(dir));  // refused before the first press wrote anything
 }

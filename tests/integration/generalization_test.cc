@@ -50,8 +50,8 @@ TEST(GeneralizationTest, UnseenPoseOffsetAndHardness) {
   const ComplianceClassifier model =
       ComplianceClassifier::Train(train.columns, train.rows, train.material, train.modulus_MPa);
   const ComplianceEvaluation e = EvaluateClassifier(model, test);
-  std::printf("unseen pose and offset: %d of %d classified right; index rank agreement over 6 moduli %.3f\n",
-              e.correct, e.tested, e.index_rank_agreement);
+  std::printf("unseen pose and offset: %d of %d classified right; index rank agreement over 6 moduli %.3f\n", e.correct,
+              e.tested, e.index_rank_agreement);
   EXPECT_EQ(e.tested, 5);  // the 0.41 MPa rubber is no class of the model: it is ranked, not classified
   EXPECT_EQ(e.correct, 5);
   EXPECT_GE(e.index_rank_agreement, 0.95);

@@ -64,8 +64,7 @@ class GnuplotPathsTest : public ::testing::Test {
     f << "run_id,status,material,modulus_MPa";
     for (const auto& n : PressFeatures::Names()) f << "," << n;
     f << "\n";
-    const std::vector<std::pair<std::string, double>> materials = {{"hard", 100.0},
-                                                                   {"so'ft$(touch INJECTED)", 0.1}};
+    const std::vector<std::pair<std::string, double>> materials = {{"hard", 100.0}, {"so'ft$(touch INJECTED)", 0.1}};
     int id = 0;
     for (const auto& [name, modulus] : materials)
       for (int k = 0; k < 4; ++k) {
@@ -118,8 +117,7 @@ TEST_F(GnuplotPathsTest, ExperimentFiguresWithQuotesInOut) {
   EXPECT_TRUE(fs::exists(out / "results.md"));
   EXPECT_TRUE(fs::exists(out / "aluminum" / "trace.csv"));
   for (const char* png : {"fig05_electrodes_and_orientation.png", "fig06_forces.png", "fig07_normal_force.png",
-                          "fig08_indentation.png", "fig09_force_vs_indentation.png", "fig10_pdc.png",
-                          "fig11_e17.png"})
+                          "fig08_indentation.png", "fig09_force_vs_indentation.png", "fig10_pdc.png", "fig11_e17.png"})
     EXPECT_TRUE(fs::exists(out / png)) << png << "\n" << r.output;
   EXPECT_NE(r.output.find("7 figures"), std::string::npos) << r.output;
   ExpectNothingInjected({out});

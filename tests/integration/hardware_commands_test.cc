@@ -9,12 +9,12 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <functional>
-#include <memory>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -96,9 +96,10 @@ TEST(DeployCommand, DurationOutsideItsRangeIsACommandLineError) {
     EXPECT_NE(r.output.find("(0, 3600]"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(tmp.path + "/out")) << bad;  // refused before anything ran
   }
-  for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"--period-ms", "nan"}, {"--max-lag-ms", "nan"}, {"--tilt-deg", "nan,0"},
-        {"--device", "usb"}}) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--period-ms", "nan"},
+                                              {"--max-lag-ms", "nan"},
+                                              {"--tilt-deg", "nan,0"},
+                                              {"--device", "usb"}}) {
     std::vector<std::string> args = {"deploy", "--out", tmp.path + "/out"};
     args.insert(args.end(), bad.begin(), bad.end());
     const SubprocessResult r = Palpate(args);
@@ -109,8 +110,8 @@ TEST(DeployCommand, DurationOutsideItsRangeIsACommandLineError) {
 
 TEST(EmulatorCommand, OptionValuesOutsideTheirRangeAreACommandLineError) {
   TempDir tmp;
-  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--max-s", "-1"}, {"--max-s", "nan"},
-                                              {"--max-lag-ms", "nan"}, {"--accept-s", "0"}}) {
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--max-s", "-1"}, {"--max-s", "nan"}, {"--max-lag-ms", "nan"}, {"--accept-s", "0"}}) {
     std::vector<std::string> args = {"emulator", "--socket", tmp.path + "/s"};
     args.insert(args.end(), bad.begin(), bad.end());
     const SubprocessResult r = Palpate(args);
@@ -129,8 +130,7 @@ TEST(DeployCommand, SigintEndsInASafeStopWithExitCodeThreeAndTheTraceWritten) {
   Child deploy({"deploy", "--device", "emulated", "--lockstep", "--duration", "60", "--out", out},
                tmp.path + "/deploy.log");
   // Running once the trace has rows.
-  ASSERT_TRUE(WaitFor([&] { return fs::exists(out + "/trace.csv") && fs::file_size(out + "/trace.csv") > 4096; },
-                      90.0))
+  ASSERT_TRUE(WaitFor([&] { return fs::exists(out + "/trace.csv") && fs::file_size(out + "/trace.csv") > 4096; }, 90.0))
       << deploy.log();
   deploy.Signal(SIGINT);
   ASSERT_TRUE(deploy.Wait(60.0)) << deploy.log();
@@ -307,8 +307,7 @@ TEST(EmulatorCommand, AMalformedClientRecordEndsTheSessionWithAnError) {
   ASSERT_TRUE(emulator.Wait(30.0)) << emulator.log();
   close(fd);
   EXPECT_EQ(emulator.exit_code(), 1) << emulator.log();
-  EXPECT_NE(emulator.log().find("client error: malformed record: CRC mismatch"), std::string::npos)
-      << emulator.log();
+  EXPECT_NE(emulator.log().find("client error: malformed record: CRC mismatch"), std::string::npos) << emulator.log();
 }
 
 // The commands other than deploy and emulator: SIGINT and SIGTERM end them with 130 and 143 and a message, after
@@ -317,8 +316,7 @@ TEST(ProgramSignals, InterruptedCommandsExitWith130Or143) {
   for (int sig : {SIGINT, SIGTERM}) {
     TempDir tmp;
     Child press({"press", "--material", "aluminum", "--out", tmp.path + "/p"}, tmp.path + "/press.log");
-    ASSERT_TRUE(WaitFor([&] { return press.log().find("palpate press:") != std::string::npos; }, 120.0))
-        << press.log();
+    ASSERT_TRUE(WaitFor([&] { return press.log().find("palpate press:") != std::string::npos; }, 120.0)) << press.log();
     press.Signal(sig);
     ASSERT_TRUE(press.Wait(30.0)) << press.log();
     EXPECT_EQ(press.exit_code(), 128 + sig) << press.log();

@@ -26,11 +26,12 @@ TEST(IntegratorAgreementTest, CvodeBdfAndArkodeGiveTheSameHoldForces) {
   t.join();
   const PressSummary::Hold& ha = a.summary.hold;
   const PressSummary::Hold& hb = b.summary.hold;
-  std::printf("hold, cvode-bdf vs arkode-erk (rtol 1e-7): estimated normal %.4f vs %.4f N, true normal %.4f vs %.4f N, "
-              "lateral %.4f vs %.4f N; steps %ld vs %ld, rhs %ld vs %ld\n",
-              ha.normal_force_est_N, hb.normal_force_est_N, ha.normal_force_true_N, hb.normal_force_true_N,
-              ha.lateral_force_true_N, hb.lateral_force_true_N, a.summary.sim.steps, b.summary.sim.steps,
-              a.summary.sim.rhs_evals, b.summary.sim.rhs_evals);
+  std::printf(
+      "hold, cvode-bdf vs arkode-erk (rtol 1e-7): estimated normal %.4f vs %.4f N, true normal %.4f vs %.4f N, "
+      "lateral %.4f vs %.4f N; steps %ld vs %ld, rhs %ld vs %ld\n",
+      ha.normal_force_est_N, hb.normal_force_est_N, ha.normal_force_true_N, hb.normal_force_true_N,
+      ha.lateral_force_true_N, hb.lateral_force_true_N, a.summary.sim.steps, b.summary.sim.steps,
+      a.summary.sim.rhs_evals, b.summary.sim.rhs_evals);
   ASSERT_TRUE(a.summary.reached_target || a.summary.hold.duration_s > 0.5);
   ASSERT_GT(ha.duration_s, 0.5);
   ASSERT_GT(hb.duration_s, 0.5);

@@ -26,8 +26,7 @@ namespace {
 struct Pose {
   double a, b;
 };
-constexpr Pose kPoseGrid[] = {{0, 0},   {10, 0},  {-10, 0}, {0, 10}, {0, -10},
-                              {20, 0},  {-20, 0}, {0, 20},  {0, -20}};
+constexpr Pose kPoseGrid[] = {{0, 0}, {10, 0}, {-10, 0}, {0, 10}, {0, -10}, {20, 0}, {-20, 0}, {0, 20}, {0, -20}};
 constexpr double kOffsetMm[2] = {7.0, -7.0};
 const char* const kMaterials[] = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
                                   "polyurethane_30oo"};
@@ -54,9 +53,7 @@ TEST(PoseGridTest, EveryMaterialHoldsTenNewtonsAlignedFromNinePoses) {
       s.offset_mm[1] = kOffsetMm[1];
       try {
         runs[i].summary = RunPress(s, "").summary;
-      } catch (const std::exception& e) {
-        runs[i].error = e.what();
-      }
+      } catch (const std::exception& e) { runs[i].error = e.what(); }
     }
   };
   std::thread other(worker);

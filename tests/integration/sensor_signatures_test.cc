@@ -77,7 +77,8 @@ class Press {
   Reading rest_;
 };
 
-std::unique_ptr<CompliantObject> Slab(const std::string& material, const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity()) {
+std::unique_ptr<CompliantObject> Slab(const std::string& material,
+                                      const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity()) {
   if (material == "aluminum") return std::make_unique<AluminumPlate>(X);
   return std::make_unique<CompliantSlab>(MaterialByName(material), X);
 }
@@ -88,8 +89,8 @@ TEST(SensorSignaturesTest, PdcPlateausOnHardAndKeepsRisingOnSoft) {
   auto soft = Slab("polyurethane_30oo");
   const double h3 = press.PdcRise(press.AtForce(*hard, 3.0)), h10 = press.PdcRise(press.AtForce(*hard, 10.0));
   const double s3 = press.PdcRise(press.AtForce(*soft, 3.0)), s10 = press.PdcRise(press.AtForce(*soft, 10.0));
-  std::printf("PDC rise (counts): aluminium %.0f at 3 N, %.0f at 10 N; 30 00 %.0f at 3 N, %.0f at 10 N\n", h3, h10,
-              s3, s10);
+  std::printf("PDC rise (counts): aluminium %.0f at 3 N, %.0f at 10 N; 30 00 %.0f at 3 N, %.0f at 10 N\n", h3, h10, s3,
+              s10);
   EXPECT_LT(h10 - h3, 0.5 * h3);          // aluminium: most of the rise is over by 3 N (the plateau)
   EXPECT_GT(s10 - s3, 2.0 * (h10 - h3));  // 30 00 keeps rising after 3 N
   EXPECT_GT(s10, 1.3 * h10);              // and saturates higher
@@ -144,8 +145,8 @@ TEST(SensorSignaturesTest, TiltsMakeThePairsDifferWithTheSignsTable1Corrects) {
   Press press;
   const double angle = 4.0 * kPi / 180.0;
   struct Case {
-    int axis;       // tilt about x_P (E7/E10 differ) or y_P (E8/E9 differ)
-    double sign;    // direction of the tilt
+    int axis;     // tilt about x_P (E7/E10 differ) or y_P (E8/E9 differ)
+    double sign;  // direction of the tilt
   };
   for (const Case c : {Case{0, +1}, Case{0, -1}, Case{1, +1}, Case{1, -1}}) {
     Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -161,7 +162,8 @@ TEST(SensorSignaturesTest, TiltsMakeThePairsDifferWithTheSignsTable1Corrects) {
     const int other = c.axis == 0 ? (c.sign > 0 ? 7 : 10) : (c.sign > 0 ? 8 : 9);
     // The tilt moves the pair's difference toward the deeper side by more than 10 counts (relative to the flat
     // press, which already has E7 and E10 a few counts apart).
-    const double shift = (press.Drop(r, deeper) - press.Drop(r, other)) - (press.Drop(flat, deeper) - press.Drop(flat, other));
+    const double shift =
+        (press.Drop(r, deeper) - press.Drop(r, other)) - (press.Drop(flat, deeper) - press.Drop(flat, other));
     EXPECT_GT(shift, 10.0) << "axis " << c.axis << " sign " << c.sign << ": E" << deeper << " " << press.Drop(r, deeper)
                            << " vs E" << other << " " << press.Drop(r, other);
     // With raw counts (which fall under compression), the deeper side reads lower: Table 1 then steps the angle

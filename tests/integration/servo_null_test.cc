@@ -62,8 +62,7 @@ class TiltedPress {
       contact_.Evaluate(pose(mid), Vector6d::Zero(), object, Eigen::Vector3d::Zero(), &ws_, &skin_, &result_);
       (result_.normal_force < kForce ? lo : hi) = mid;
     }
-    contact_.Evaluate(pose(0.5 * (lo + hi)), Vector6d::Zero(), object, Eigen::Vector3d::Zero(), &ws_, &skin_,
-                      &result_);
+    contact_.Evaluate(pose(0.5 * (lo + hi)), Vector6d::Zero(), object, Eigen::Vector3d::Zero(), &ws_, &skin_, &result_);
     EXPECT_NEAR(result_.normal_force, kForce, 0.01);
     std::array<double, 19> E;
     sensor_.ElectrodeValues(skin_, &E);
@@ -129,8 +128,7 @@ TEST(ServoNullTest, NormalizedBalancedPairsBalanceWithin1p5DegreesOfFlatOnAllFiv
   raw_config.roll_balance = 1.0;
   OrientationServo raw(raw_config, robot);
   double worst_raw_roll = 0.0;
-  for (const char* name :
-       {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo", "polyurethane_30oo"}) {
+  for (const char* name : {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo", "polyurethane_30oo"}) {
     const auto slab = MakeSlab(name);
     const Nulls n = FindNulls(press, *slab, servo);
     const Nulls r = FindNulls(press, *slab, raw);

@@ -44,8 +44,8 @@ TEST(ComplianceClassifierTest, SeparatesSyntheticClustersAndRegressesModulus) {
   const ComplianceClassifier model =
       ComplianceClassifier::Train(train.columns, train.rows, train.labels, train.modulus);
   EXPECT_EQ(model.classes(), (std::vector<std::string>{"hard", "medium", "soft"}));
-  EXPECT_LT(model.weights()[2], 0.05);    // the noise feature barely counts
-  EXPECT_EQ(model.weights()[3], 0.0);     // all NaN: unusable
+  EXPECT_LT(model.weights()[2], 0.05);  // the noise feature barely counts
+  EXPECT_EQ(model.weights()[3], 0.0);   // all NaN: unusable
   EXPECT_EQ(model.coefficients()[3], 0.0);
   int correct = 0;
   double se = 0;
@@ -93,15 +93,12 @@ TEST(ComplianceClassifierTest, RefusesGroundTruthAndBadInput) {
 // training set whose features are all missing (it would predict the mean modulus for every press).
 TEST(ComplianceClassifierTest, RefusesNonFiniteInputAndAllMissingFeatures) {
   const Clusters c(5, 3);
-  auto error = [&](const std::vector<std::vector<double>>& rows, const std::vector<double>& modulus,
-                   double ridge) {
+  auto error = [&](const std::vector<std::vector<double>>& rows, const std::vector<double>& modulus, double ridge) {
     ComplianceClassifierOptions o;
     o.ridge = ridge;
     try {
       ComplianceClassifier::Train(c.columns, rows, c.labels, modulus, o);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
+    } catch (const std::invalid_argument& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   std::vector<std::vector<double>> rows = c.rows;

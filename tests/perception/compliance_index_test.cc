@@ -80,9 +80,7 @@ TEST(ComplianceIndexTest, OrdersTheFiveSimulatedMaterials) {
     ASSERT_EQ(f.index_form, static_cast<int>(ComplianceIndexForm::kFull)) << name;
     EXPECT_GT(f.pdc_per_N, 10.0) << name;
     EXPECT_GT(f.indentation_per_N_mm, 0.5) << name;
-    if (!index.empty()) {
-      EXPECT_GT(f.compliance_index, index.back()) << name << " not softer than the one before";
-    }
+    if (!index.empty()) { EXPECT_GT(f.compliance_index, index.back()) << name << " not softer than the one before"; }
     index.push_back(f.compliance_index);
     modulus.push_back(E);
   }

@@ -41,8 +41,7 @@ class FeatureTableTest : public ::testing::Test {
 
 TEST_F(FeatureTableTest, ReadsOkRowsAndFeatureColumnsOnly) {
   const std::string path = Write({"\"a,1\",ok,aluminum,68900,10.5" + Features(1.5),
-                                  "b,failed,cork,20,0" + Features(9.0),
-                                  "c,ok,,0.41,12" + Features(0.25)});
+                                  "b,failed,cork,20,0" + Features(9.0), "c,ok,,0.41,12" + Features(0.25)});
   const FeatureTable t = ReadFeatureTable(path);
   ASSERT_EQ(t.size(), 2);  // the failed run is skipped
   EXPECT_EQ(t.columns, PressFeatures::Names());
@@ -63,7 +62,8 @@ TEST_F(FeatureTableTest, ReadsTheObjectColumnAndItsShape) {
   for (const auto& n : PressFeatures::Names()) header += "," + n;
   {
     std::ofstream f(dir_ / "results.csv");
-    f << header << "\n" << "a,ok,aluminum,68900,sphere:20" << Features(1.0) << "\n"
+    f << header << "\n"
+      << "a,ok,aluminum,68900,sphere:20" << Features(1.0) << "\n"
       << "b,ok,cork,20,cylinder:35" << Features(2.0) << "\n";
   }
   const FeatureTable t = ReadFeatureTable(path);
@@ -77,9 +77,7 @@ TEST_F(FeatureTableTest, ErrorsNameFileLineAndColumn) {
   auto message = [](const std::string& path) {
     try {
       ReadFeatureTable(path);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
+    } catch (const std::runtime_error& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   EXPECT_NE(message((dir_ / "missing.csv").string()).find("missing.csv"), std::string::npos);
@@ -101,9 +99,7 @@ TEST_F(FeatureTableTest, InfiniteOrMalformedValuesAndAllEmptyFeaturesAreRefused)
   auto message = [](const std::string& path) {
     try {
       ReadFeatureTable(path);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
+    } catch (const std::runtime_error& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   const std::string first = PressFeatures::Names()[0];

@@ -34,8 +34,8 @@ TEST(PressFeaturesTest, KnownSlopeHysteresisAndPdc) {
   ASSERT_TRUE(f.contact);
   EXPECT_NEAR(f.t_contact_s, 1.0, 1e-9);
   EXPECT_NEAR(f.slope_N_per_mm, 2.0, 1e-9);
-  EXPECT_NEAR(f.indentation_per_N_mm, 0.5, 1e-9);   // 2.5 mm at 5 N
-  EXPECT_NEAR(f.force_exponent, 1.0, 1e-9);          // linear
+  EXPECT_NEAR(f.indentation_per_N_mm, 0.5, 1e-9);  // 2.5 mm at 5 N
+  EXPECT_NEAR(f.force_exponent, 1.0, 1e-9);        // linear
   // Loop work / loading work = d1 / D = 0.3 (the last 0.5 N of the unloading is not integrated: +0.002).
   EXPECT_NEAR(f.hysteresis, 0.3, 0.005);
   EXPECT_NEAR(f.pdc_per_N, 20.0, 1e-9);
@@ -70,7 +70,7 @@ TEST(PressFeaturesTest, WithoutPhasesFromThresholds) {
   EXPECT_NEAR(f.pdc_per_N, 20.0, 1e-9);
   EXPECT_NEAR(f.time_to_target_s, 2.31, 1e-6);
   EXPECT_NEAR(f.indentation_per_N_mm, (2.5 - 0.14) / 5.0, 1e-9);  // indentation counted from the onset
-  EXPECT_GT(f.pdc_saturation_counts, 190.0);  // the hold spans 9..10 N here
+  EXPECT_GT(f.pdc_saturation_counts, 190.0);                      // the hold spans 9..10 N here
   EXPECT_LE(f.pdc_saturation_counts, 200.0);
 }
 
@@ -159,7 +159,7 @@ TEST(PressFeaturesTest, ElectrodeSpreadGrowsWithOffFacetDeformation) {
   const double flat = ComputePressFeatures(p.Samples(), 10.0).electrode_spread_mm;
   p.e17_per_N = 20;
   const double wide = ComputePressFeatures(p.Samples(), 10.0).electrode_spread_mm;
-  EXPECT_GT(flat, 1.0);   // E7-E10 alone span a few mm
+  EXPECT_GT(flat, 1.0);  // E7-E10 alone span a few mm
   EXPECT_LT(flat, 10.0);
   EXPECT_GT(wide, flat + 0.5);
 }

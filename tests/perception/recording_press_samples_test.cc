@@ -18,7 +18,8 @@ BioTacRecording TraceLike() {
     r.E.fill(3000 + i);
     r.F_ref = Eigen::Vector3d(0, 0, 99);  // truth: never read
     rec.rows.push_back(r);
-    for (const std::string& v : {std::to_string(i), std::to_string(2.5 * i), std::to_string(0.5 * i), std::string("99")})
+    for (const std::string& v :
+         {std::to_string(i), std::to_string(2.5 * i), std::to_string(0.5 * i), std::string("99")})
       rec.extra_values.push_back(v);
   }
   return rec;

@@ -13,8 +13,8 @@ namespace palpate::test {
 
 struct SyntheticPress {
   double dt = 0.01, approach_s = 1.0, target_N = 10.0, rate_N_per_s = 4.0, hold_s = 3.0, after_s = 1.0;
-  double k_N_per_mm = 2.0;        ///< loading slope
-  double residual_fraction = 0.3; ///< d1 / D
+  double k_N_per_mm = 2.0;         ///< loading slope
+  double residual_fraction = 0.3;  ///< d1 / D
   double pdc_rest = 850, pdc_per_N = 20;
   double facet_per_N = 30, e17_per_N = 6;
   double e_rest = 3300;

@@ -67,8 +67,8 @@ TEST_P(ArticulatedBodyDynamicsTest, MatchesSimbodyAtRandomStates) {
       state.updU()[j] = s.u[j];
     }
     for (int j = 0; j < 7; ++j) model.applied_forces().mobility[j] = s.tau[j];
-    model.applied_forces().biotac = SimTK::SpatialVec(SimTK::Vec3(s.F[0], s.F[1], s.F[2]),
-                                                      SimTK::Vec3(s.F[3], s.F[4], s.F[5]));
+    model.applied_forces().biotac =
+        SimTK::SpatialVec(SimTK::Vec3(s.F[0], s.F[1], s.F[2]), SimTK::Vec3(s.F[3], s.F[4], s.F[5]));
     model.system().realize(state, SimTK::Stage::Acceleration);
     abd.SetState(s.q.data(), s.u.data());
 
@@ -140,10 +140,11 @@ TEST_P(ArticulatedBodyDynamicsTest, MatchesSimbodyAtRandomStates) {
     worst_energy =
         std::max(worst_energy, std::abs(abd.CalcGravityPotentialEnergy() - pe) / std::max(1.0, std::abs(pe)));
   }
-  std::printf("%s, 50 random states, max relative difference from Simbody: M %.1e, h %.1e, udot(ABA) %.1e, "
-              "udot(CRB) %.1e, frame poses %.1e, Jacobians %.1e, frame velocities %.1e, energies %.1e\n",
-              c.include_hand ? "arm + hand + BioTac" : "bare arm", worst_M, worst_h, worst_aba, worst_crb, worst_pose,
-              worst_J, worst_V, worst_energy);
+  std::printf(
+      "%s, 50 random states, max relative difference from Simbody: M %.1e, h %.1e, udot(ABA) %.1e, "
+      "udot(CRB) %.1e, frame poses %.1e, Jacobians %.1e, frame velocities %.1e, energies %.1e\n",
+      c.include_hand ? "arm + hand + BioTac" : "bare arm", worst_M, worst_h, worst_aba, worst_crb, worst_pose, worst_J,
+      worst_V, worst_energy);
   EXPECT_LT(worst_M, 1e-9);
   EXPECT_LT(worst_h, 1e-9);
   EXPECT_LT(worst_aba, 1e-9);

@@ -8,18 +8,28 @@ namespace palpate {
 namespace {
 
 // Electrodes of ../shared/data/biotac/electrodes.csv (rows 1-19, mm): position and normal.
-struct Electrode { double x, y, z, nx, ny, nz; };
-const Electrode kElectrodes[19] = {
-    {0.993, -4.855, -1.116, 0.196, -0.956, -0.22}, {-2.7, -3.513, -3.67, 0, -0.692, -0.722},
-    {-6.2, -3.513, -3.67, 0, -0.692, -0.722},     {-8.0, -4.956, -1.116, 0, -0.976, -0.22},
-    {-10.5, -3.513, -3.67, 0, -0.692, -0.722},    {-13.4, -4.956, -1.116, 0, -0.976, -0.22},
-    {4.763, 0.0, -2.33, 0.5, 0, -0.866},          {3.031, -1.95, -3.33, 0.5, 0, -0.866},
-    {3.031, 1.95, -3.33, 0.5, 0, -0.866},         {1.299, 0.0, -4.33, 0.5, 0, -0.866},
-    {0.993, 4.855, -1.116, 0.196, 0.956, -0.22},  {-2.7, 3.513, -3.67, 0, 0.692, -0.722},
-    {-6.2, 3.513, -3.67, 0, 0.692, -0.722},       {-8.0, 4.956, -1.116, 0, 0.976, -0.22},
-    {-10.5, 3.513, -3.67, 0, 0.692, -0.722},      {-13.4, 4.956, -1.116, 0, 0.976, -0.22},
-    {-2.8, 0.0, -5.08, 0, 0, -1},                 {-9.8, 0.0, -5.08, 0, 0, -1},
-    {-13.6, 0.0, -5.08, 0, 0, -1}};
+struct Electrode {
+  double x, y, z, nx, ny, nz;
+};
+const Electrode kElectrodes[19] = {{0.993, -4.855, -1.116, 0.196, -0.956, -0.22},
+                                   {-2.7, -3.513, -3.67, 0, -0.692, -0.722},
+                                   {-6.2, -3.513, -3.67, 0, -0.692, -0.722},
+                                   {-8.0, -4.956, -1.116, 0, -0.976, -0.22},
+                                   {-10.5, -3.513, -3.67, 0, -0.692, -0.722},
+                                   {-13.4, -4.956, -1.116, 0, -0.976, -0.22},
+                                   {4.763, 0.0, -2.33, 0.5, 0, -0.866},
+                                   {3.031, -1.95, -3.33, 0.5, 0, -0.866},
+                                   {3.031, 1.95, -3.33, 0.5, 0, -0.866},
+                                   {1.299, 0.0, -4.33, 0.5, 0, -0.866},
+                                   {0.993, 4.855, -1.116, 0.196, 0.956, -0.22},
+                                   {-2.7, 3.513, -3.67, 0, 0.692, -0.722},
+                                   {-6.2, 3.513, -3.67, 0, 0.692, -0.722},
+                                   {-8.0, 4.956, -1.116, 0, 0.976, -0.22},
+                                   {-10.5, 3.513, -3.67, 0, 0.692, -0.722},
+                                   {-13.4, 4.956, -1.116, 0, 0.976, -0.22},
+                                   {-2.8, 0.0, -5.08, 0, 0, -1},
+                                   {-9.8, 0.0, -5.08, 0, 0, -1},
+                                   {-13.6, 0.0, -5.08, 0, 0, -1}};
 
 TEST(BioTacCoreGeometryTest, EveryElectrodeLiesOnTheCoreWithItsNormal) {
   const BioTacCoreGeometry core;
@@ -54,8 +64,8 @@ TEST(BioTacCoreGeometryTest, FacetIsFlatOverAllOfE7ToE10) {
 
 TEST(BioTacCoreGeometryTest, ClosestPointIsOnTheSurfaceAlongTheNormal) {
   const BioTacCoreGeometry core;
-  const Eigen::Vector3d queries[] = {{0.008, 0.001, 0.002}, {-0.005, 0.0, -0.0075}, {0.003, 0.0, -0.006},
-                                     {-0.012, 0.004, 0.004}, {0.0, 0.0, -0.004}};
+  const Eigen::Vector3d queries[] = {
+      {0.008, 0.001, 0.002}, {-0.005, 0.0, -0.0075}, {0.003, 0.0, -0.006}, {-0.012, 0.004, 0.004}, {0.0, 0.0, -0.004}};
   for (const Eigen::Vector3d& q : queries) {
     Eigen::Vector3d n;
     const Eigen::Vector3d s = core.ClosestPoint(q, &n);
@@ -102,9 +112,7 @@ TEST(BioTacCoreGeometryTest, BadParametersThrowWithTheirName) {
   try {
     BioTacCoreGeometry g(p);
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("core_radius"), std::string::npos);
-  }
+  } catch (const std::invalid_argument& e) { EXPECT_NE(std::string(e.what()).find("core_radius"), std::string::npos); }
   SkinMeshOptions o;
   o.num_patches = 3;
   EXPECT_THROW(BioTacCoreGeometry().MakeSkinMesh(o), std::invalid_argument);

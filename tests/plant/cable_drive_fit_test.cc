@@ -2,8 +2,8 @@
 // independently through the Simbody plant (WamMultibody) agrees.
 #include "plant/cable_drive_fit.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "plant/wam_multibody.h"
 #include "systems/robot/dh_robot_model.h"

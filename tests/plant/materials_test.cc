@@ -10,9 +10,14 @@ namespace {
 
 TEST(MaterialsTest, TheFivePaperMaterialsFromTheCsv) {
   // ../shared/data/materials/materials.csv, column E_MPa_suggested, poisson, friction_static, friction_dynamic.
-  struct Row { const char* name; double E_MPa, nu, mu_s, mu_d; };
-  const Row rows[] = {{"aluminum", 68900, 0.33, 0.7, 0.6},          {"neoprene_50a", 2.5, 0.49, 1.0, 0.8},
-                      {"polyurethane_30a", 0.9, 0.49, 1.0, 0.8},    {"polyurethane_50oo", 0.15, 0.49, 1.0, 0.8},
+  struct Row {
+    const char* name;
+    double E_MPa, nu, mu_s, mu_d;
+  };
+  const Row rows[] = {{"aluminum", 68900, 0.33, 0.7, 0.6},
+                      {"neoprene_50a", 2.5, 0.49, 1.0, 0.8},
+                      {"polyurethane_30a", 0.9, 0.49, 1.0, 0.8},
+                      {"polyurethane_50oo", 0.15, 0.49, 1.0, 0.8},
                       {"polyurethane_30oo", 0.08, 0.49, 1.0, 0.8}};
   ASSERT_EQ(PaperMaterials().size(), 5u);
   for (const Row& r : rows) {

@@ -57,8 +57,7 @@ double Interp(const std::vector<PressSample>& s, double F, double PressSample::*
   return NAN;
 }
 
-PressSummary Press(const SkinContact& contact, const CompliantObject& object, double F_max = 10.0,
-                   double tilt = 0.0) {
+PressSummary Press(const SkinContact& contact, const CompliantObject& object, double F_max = 10.0, double tilt = 0.0) {
   const SkinMesh& mesh = contact.mesh();
   const Eigen::Vector3d c_B(3.031e-3, 0, -3.330e-3), e17_B(-2.8e-3, 0, -5.08e-3);
   const int i_facet = Nearest(mesh, c_B);
@@ -125,13 +124,14 @@ std::vector<PressSummary> PressAll(int num_patches) {
   std::vector<PressSummary> out;
   for (const Material& m : PaperMaterials()) out.push_back(Press(contact, CompliantSlab(m, X_WO)));
   std::printf("\nPress to 10 N, facet normal to the slab, %d patches:\n", contact.mesh().num_patches());
-  std::printf("%-18s %8s %8s %9s %9s %8s %9s %8s %9s\n", "material", "F_90%g0", "V10", "V/V_alu", "P10",
-              "w_max10", "area10", "share3", "s_E17_10");
+  std::printf("%-18s %8s %8s %9s %9s %8s %9s %8s %9s\n", "material", "F_90%g0", "V10", "V/V_alu", "P10", "w_max10",
+              "area10", "share3", "s_E17_10");
   std::printf("%-18s %8s %8s %9s %9s %8s %9s %8s %9s\n", "", "N", "mm^3", "", "kPa", "mm", "mm^2", "", "mm");
   for (const PressSummary& p : out)
-    std::printf("%-18s %8.2f %8.1f %9.2f %9.2f %8.3f %9.1f %8.2f %9.3f   dV/dF after 3 N / initial %.3f, V knee at %.2f N\n",
-                p.material.c_str(), p.F_bottom, p.V10 * 1e9, p.V10 / out[0].V10, p.P10 * 1e-3, p.w10 * 1e3,
-                p.area10 * 1e6, p.share10, p.e17_10 * 1e3, p.slope_ratio, p.F_knee);
+    std::printf(
+        "%-18s %8.2f %8.1f %9.2f %9.2f %8.3f %9.1f %8.2f %9.3f   dV/dF after 3 N / initial %.3f, V knee at %.2f N\n",
+        p.material.c_str(), p.F_bottom, p.V10 * 1e9, p.V10 / out[0].V10, p.P10 * 1e-3, p.w10 * 1e3, p.area10 * 1e6,
+        p.share10, p.e17_10 * 1e3, p.slope_ratio, p.F_knee);
   return out;
 }
 
@@ -249,7 +249,8 @@ TEST(SkinContactPressTest, TiltedPressCompressesTheDeeperSideMore) {
 
 TEST(SkinContactPressTest, SlidingWhilePressedSticksThenSlipsAtMuN) {
   const SkinContact contact(BioTacCoreGeometry().MakeSkinMesh());
-  const CompliantSlab slab(MaterialByName("neoprene_50a"), Eigen::Isometry3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX())));
+  const CompliantSlab slab(MaterialByName("neoprene_50a"),
+                           Eigen::Isometry3d(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX())));
   SkinState skin;
   skin.Resize(contact.shared_mesh());
   SkinContactWorkspace ws = contact.MakeWorkspace();
@@ -282,9 +283,10 @@ TEST(SkinContactPressTest, SlidingWhilePressedSticksThenSlipsAtMuN) {
     xi_B += dt * r.shear_rate_B;
   }
   const double F_t = -r.tangential_force_W.dot(x_W), mu = slab.material().friction_dynamic;
-  std::printf("sliding on neoprene at N = %.3f N: F_t at 0.2 mm %.3f N (k_t x + c_t v = %.3f N), at 3 mm %.4f N, "
-              "mu N = %.4f N\n", r.normal_force, F_early, k_t * x_early + contact.options().shear_damping * v, F_t,
-              mu * r.normal_force);
+  std::printf(
+      "sliding on neoprene at N = %.3f N: F_t at 0.2 mm %.3f N (k_t x + c_t v = %.3f N), at 3 mm %.4f N, "
+      "mu N = %.4f N\n",
+      r.normal_force, F_early, k_t * x_early + contact.options().shear_damping * v, F_t, mu * r.normal_force);
   EXPECT_TRUE(stuck_early);
   EXPECT_NEAR(F_early, k_t * x_early + contact.options().shear_damping * v, 0.03 * F_early);
   EXPECT_FALSE(skin.sticking);

@@ -34,7 +34,8 @@ std::shared_ptr<SkinMesh> FlatPunchMesh(int nx, double side) {
   const double H = m->fluid_gap + m->skin_thickness;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < nx; ++j) {
-      m->position.col(i * nx + j) = Eigen::Vector3d((i + 0.5) * side / nx - side / 2, (j + 0.5) * side / nx - side / 2, H);
+      m->position.col(i * nx + j) =
+          Eigen::Vector3d((i + 0.5) * side / nx - side / 2, (j + 0.5) * side / nx - side / 2, H);
       m->normal.col(i * nx + j) = -Eigen::Vector3d::UnitZ();
     }
   return m;
@@ -84,8 +85,8 @@ TEST(SkinContactTest, RigidFlatPunchOnFoundationGivesKAdelta) {
     EXPECT_NEAR(r.max_indentation, delta, 1e-12);
     // Uniform pressure about the punch centre: no moment about it.
     const Eigen::Vector3d p_center = slab.X_WO() * X_OB * Eigen::Vector3d::Zero();
-    const Eigen::Vector3d M_center = r.F_B_W.head<3>() - (p_center - (slab.X_WO() * X_OB).translation()).cross(
-                                                             r.F_B_W.tail<3>());
+    const Eigen::Vector3d M_center =
+        r.F_B_W.head<3>() - (p_center - (slab.X_WO() * X_OB).translation()).cross(r.F_B_W.tail<3>());
     EXPECT_LT(M_center.norm(), 1e-9 * F);
     // The object gets the opposite wrench (about its own origin).
     const Eigen::Vector3d r_OB = (slab.X_WO() * X_OB).translation() - slab.X_WO().translation();
@@ -107,7 +108,7 @@ TEST(SkinContactTest, RigidSphereOnFoundationGivesPiKRdeltaSquared) {
     Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
     X_OB.translation() = Eigen::Vector3d(0, 0, Rout - delta);
     contact.Evaluate(slab.X_WO() * X_OB, Vector6d::Zero(), slab, Eigen::Vector3d::Zero(), &skin, &r);
-    const double F_small = kPi * k * Rout * delta * delta;  // the small-depth closed form
+    const double F_small = kPi * k * Rout * delta * delta;                                // the small-depth closed form
     const double F_exact = kPi * k * (Rout * delta * delta - delta * delta * delta / 3);  // Winkler, any depth
     std::printf("sphere on foundation: delta %.2f mm  F %.5f N  piKRd^2 %.5f N (%.2f%%)  exact %.5f N (%.2f%%)\n",
                 delta * 1e3, r.normal_force, F_small, 100 * (r.normal_force / F_small - 1), F_exact,
@@ -271,8 +272,8 @@ TEST(SkinContactTest, JointNewtonAgreesWithTheNestedSolveAlongAPress) {
       nested_iterations += rb.inner_iterations;
       F_max = rb.normal_force;
     }
-    std::printf("%-18s up to %.1f N: worst relative difference %.2e; column evaluations joint %ld, nested %ld\n",
-                name, F_max, worst, joint_iterations, nested_iterations);
+    std::printf("%-18s up to %.1f N: worst relative difference %.2e; column evaluations joint %ld, nested %ld\n", name,
+                F_max, worst, joint_iterations, nested_iterations);
     EXPECT_GT(F_max, 10.0) << name;
     EXPECT_LT(worst, 1e-6) << name;
   }
@@ -328,7 +329,8 @@ TEST(SkinContactTest, FluidPressureRateMatchesTheChangeOfPressure) {
 TEST(SkinContactTest, ObjectDampingFadesInFromFirstTouch) {
   const auto mesh = FlatPunchMesh(10, 8e-3);
   SkinContactOptions faded = RigidSkinNoFluid(), full = RigidSkinNoFluid();
-  faded.damping_reference_frequency = full.damping_reference_frequency = SkinContactOptions{}.damping_reference_frequency;
+  faded.damping_reference_frequency = full.damping_reference_frequency =
+      SkinContactOptions{}.damping_reference_frequency;
   full.damping_onset_pressure = 0.0;
   const SkinContact a(mesh, faded), b(mesh, full);
   const CompliantSlab slab(MaterialByName("neoprene_50a"));
@@ -347,7 +349,7 @@ TEST(SkinContactTest, ObjectDampingFadesInFromFirstTouch) {
   const double elastic_touch = force(b, touch, Vector6d::Zero());
   const double damping_full_touch = force(b, touch, V) - elastic_touch;
   const double damping_faded_touch = force(a, touch, V) - elastic_touch;
-  EXPECT_GT(damping_full_touch, 1.0);                      // N: the jump the fade removes
+  EXPECT_GT(damping_full_touch, 1.0);  // N: the jump the fade removes
   EXPECT_LT(damping_faded_touch, 0.01 * damping_full_touch);
   const double damping_full_deep = force(b, deep, V) - force(b, deep, Vector6d::Zero());
   const double damping_faded_deep = force(a, deep, V) - force(a, deep, Vector6d::Zero());
@@ -370,8 +372,9 @@ TEST(SkinContactTest, BoundingTestKeepsThePatchThatJustTouches) {
   const double H = mesh->fluid_gap + mesh->skin_thickness;
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    X_WB.linear() = Eigen::AngleAxisd(0.37 * trial, Eigen::Vector3d(std::sin(trial), std::cos(1.3 * trial), 0.4)
-                                                        .normalized()).toRotationMatrix();
+    X_WB.linear() =
+        Eigen::AngleAxisd(0.37 * trial, Eigen::Vector3d(std::sin(trial), std::cos(1.3 * trial), 0.4).normalized())
+            .toRotationMatrix();
     X_WB.translation() = Eigen::Vector3d(0.01 * trial, -0.02, 0.3);
     double z_min = std::numeric_limits<double>::infinity();
     for (int i = 0; i < mesh->num_patches(); ++i)

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include <gtest/gtest.h>
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "systems/analysis/integrator.h"
 #include "systems/robot/dh_robot_model.h"
@@ -53,7 +53,8 @@ TEST(WamMultibodyTest, LinkAndDriveAccelerationsMatchDhRobotModel) {
     Eigen::VectorXd gen = J.transpose() * F - h, rotor(7);
     for (int j = 0; j < 7; ++j) {
       const double cable = plant.stiffness()[j] * (x[14 + j] - x[j]) + plant.damping()[j] * (x[21 + j] - x[7 + j]);
-      gen[j] += cable - c.viscous_friction[j] * u[j] - c.coulomb_friction[j] * std::tanh(u[j] / c.coulomb_velocity_scale);
+      gen[j] +=
+          cable - c.viscous_friction[j] * u[j] - c.coulomb_friction[j] * std::tanh(u[j] / c.coulomb_velocity_scale);
       rotor[j] = (tau[j] - cable) / c.reflected_inertia[j];
     }
     const Eigen::VectorXd udot = M.ldlt().solve(gen);
@@ -139,7 +140,8 @@ TEST(WamMultibodyTest, FastestEigenvalueOfTheDriveModes) {
     }
     const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::Matrix<double, 28, 28>>(A).eigenvalues();
     int fastest = 0;
-    for (int k = 1; k < 28; ++k) if (std::abs(ev[k]) > std::abs(ev[fastest])) fastest = k;
+    for (int k = 1; k < 28; ++k)
+      if (std::abs(ev[k]) > std::abs(ev[fastest])) fastest = k;
     // Under CONSTANT drive torques (no controller) the arm's rest pose is open-loop unstable where gravity's
     // stiffness is negative: a few slow real eigenvalues of a few 1/s may be positive. The fast modes (the drives
     // against the links, |lambda| > 20 1/s) must all be damped.
@@ -148,10 +150,11 @@ TEST(WamMultibodyTest, FastestEigenvalueOfTheDriveModes) {
       max_real = std::max(max_real, ev[k].real());
       if (std::abs(ev[k]) > 20.0) max_real_fast = std::max(max_real_fast, ev[k].real());
     }
-    std::printf("EIGENVALUE (friction %s): fastest %.1f %+.1fi 1/s (|.| = %.1f); largest real part %.3g (open-loop "
-                "gravity), of the modes above 20 1/s %.3g\n",
-                friction ? "on" : "off", ev[fastest].real(), ev[fastest].imag(), std::abs(ev[fastest]), max_real,
-                max_real_fast);
+    std::printf(
+        "EIGENVALUE (friction %s): fastest %.1f %+.1fi 1/s (|.| = %.1f); largest real part %.3g (open-loop "
+        "gravity), of the modes above 20 1/s %.3g\n",
+        friction ? "on" : "off", ev[fastest].real(), ev[fastest].imag(), std::abs(ev[fastest]), max_real,
+        max_real_fast);
     EXPECT_LT(max_real_fast, 0.0);
     EXPECT_LT(max_real, 5.0);
     EXPECT_GT(std::abs(ev[fastest]), 100.0);
@@ -200,10 +203,11 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
     ASSERT_EQ(r.status, AdvanceStatus::kReachedTime) << integrator->error_message();
     worst = std::max(worst, std::abs(energy(x) - E0));
   }
-  std::printf("energy over 10 s (arkode-erk, rtol 1e-10): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
-              "%.3e J = %.2e of |E0|, %.2e of the kinetic energy; %lld steps, %lld rhs\n",
-              E0, ke0, worst, worst / std::abs(E0), worst / ke0,
-              static_cast<long long>(integrator->stats().steps), static_cast<long long>(integrator->stats().rhs_evals));
+  std::printf(
+      "energy over 10 s (arkode-erk, rtol 1e-10): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
+      "%.3e J = %.2e of |E0|, %.2e of the kinetic energy; %lld steps, %lld rhs\n",
+      E0, ke0, worst, worst / std::abs(E0), worst / ke0, static_cast<long long>(integrator->stats().steps),
+      static_cast<long long>(integrator->stats().rhs_evals));
   // Relative to the total energy (gravity potential referred to z_W = 0, springs, kinetic, -tau . theta_m), and,
   // stricter, to the kinetic energy that sloshes between the modes.
   EXPECT_LT(worst / std::abs(E0), 1e-6);

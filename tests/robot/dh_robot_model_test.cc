@@ -60,12 +60,14 @@ TEST(DhRobotModelTest, AgreesWithKdlAt100RandomConfigurations) {
   const auto tool = WamToolFrames(c);
   for (const auto& name : frames) {
     Eigen::Isometry3d X_7F = Eigen::Isometry3d::Identity();
-    for (const auto& f : tool) if (f.name == name) X_7F = f.X_LF;
+    for (const auto& f : tool)
+      if (f.name == name) X_7F = f.X_LF;
     if (name == "link1" || name == "link4") {
       KDL::Chain arm;
       const int n = name == "link1" ? 1 : 4;
       for (int j = 0; j < n; ++j)
-        arm.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(c.dh[j].a, c.dh[j].alpha, c.dh[j].d, 0)));
+        arm.addSegment(
+            KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(c.dh[j].a, c.dh[j].alpha, c.dh[j].d, 0)));
       chains.push_back(arm);
     } else {
       chains.push_back(MakeKdlChain(c, &X_7F));
@@ -103,13 +105,16 @@ TEST(DhRobotModelTest, AgreesWithKdlAt100RandomConfigurations) {
         for (int r = 0; r < 3; ++r) {
           const double lin = j < static_cast<int>(chain.getNrOfJoints()) ? Jk(r, j) : 0.0;
           const double ang = j < static_cast<int>(chain.getNrOfJoints()) ? Jk(r + 3, j) : 0.0;
-          err_J = std::max(err_J, std::abs(J(r, j) - ang));       // ours [angular; linear], KDL [linear; angular]
+          err_J = std::max(err_J, std::abs(J(r, j) - ang));  // ours [angular; linear], KDL [linear; angular]
           err_J = std::max(err_J, std::abs(J(r + 3, j) - lin));
         }
       }
     }
     KDL::JntArray qk(7), vk(7), gk(7), ck(7);
-    for (int j = 0; j < 7; ++j) { qk(j) = q[j]; vk(j) = v[j]; }
+    for (int j = 0; j < 7; ++j) {
+      qk(j) = q[j];
+      vk(j) = v[j];
+    }
     KDL::JntSpaceInertiaMatrix Mk(7);
     dyn.JntToMass(qk, Mk);
     dyn.JntToGravity(qk, gk);
@@ -210,13 +215,11 @@ TEST(DhRobotModelTest, BareArmGravityAgainstLibbarrettCalibration) {
   Eigen::VectorXd g(7);
   model.CalcGravityTorques(g);
 
-  const double mu[7][3] = {{-0.4619813284, -8.777142616e-19, -0.0001650712715},
-                           {0.09324682625, -0.1429915845, 2.3827622},
-                           {0.09102604107, 0.1774000857, 0.1094180014},
-                           {-0.1263857613, -0.05701896802, 0.5415280943},
-                           {0.002226522425, 0.01362529161, -0.00101195702},
-                           {-0.0008998072939, -0.00499246526, 0.02592270061},
-                           {-3.960032732e-05, -7.543236065e-05, 1.303052607e-05}};
+  const double mu[7][3] = {
+      {-0.4619813284, -8.777142616e-19, -0.0001650712715},  {0.09324682625, -0.1429915845, 2.3827622},
+      {0.09102604107, 0.1774000857, 0.1094180014},          {-0.1263857613, -0.05701896802, 0.5415280943},
+      {0.002226522425, 0.01362529161, -0.00101195702},      {-0.0008998072939, -0.00499246526, 0.02592270061},
+      {-3.960032732e-05, -7.543236065e-05, 1.303052607e-05}};
   std::vector<Eigen::Matrix3d> R(8);
   R[0] = Eigen::Matrix3d::Identity();
   for (int j = 0; j < 7; ++j) R[j + 1] = model.CalcFramePose(j + 1).linear();
@@ -225,8 +228,8 @@ TEST(DhRobotModelTest, BareArmGravityAgainstLibbarrettCalibration) {
   for (int j = 6; j >= 0; --j) {
     const Eigen::Matrix3d& R_Wj = R[j + 1];
     const Eigen::Vector3d g_j = R_Wj.transpose() * Eigen::Vector3d(0, 0, -c.gravity);
-    const Eigen::Matrix3d R_next_to_j = (j < 6) ? Eigen::Matrix3d(R_Wj.transpose() * R[j + 2])
-                                                : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d R_next_to_j =
+        (j < 6) ? Eigen::Matrix3d(R_Wj.transpose() * R[j + 2]) : Eigen::Matrix3d::Identity();
     t = g_j.cross(Eigen::Vector3d(mu[j][0], mu[j][1], mu[j][2])) + R_next_to_j * t;
     tau_cal[j] = (R[j].transpose() * R_Wj * t).z();  // moved into the previous frame: about joint j's axis
   }

@@ -1,8 +1,8 @@
 // The WAM/BH8-280/BioTac parameters: sign convention of the inertia tensors, masses, and the tool frames.
 #include "systems/robot/wam_parameters.h"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 namespace palpate {
 namespace {

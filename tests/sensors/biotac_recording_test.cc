@@ -38,15 +38,13 @@ class RecordingFileTest : public ::testing::Test {
   static std::string Error(const std::string& path) {
     try {
       BioTacRecording::Read(path);
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
+    } catch (const std::runtime_error& e) { return e.what(); }
     return "(accepted)";
   }
   static void ExpectRefused(const std::string& path, int line, int column, const std::string& words) {
     const std::string e = Error(path);
-    const std::string where = "recording '" + path + "', line " + std::to_string(line) + ", column " +
-                              std::to_string(column) + ":";
+    const std::string where =
+        "recording '" + path + "', line " + std::to_string(line) + ", column " + std::to_string(column) + ":";
     EXPECT_NE(e.find(where), std::string::npos) << "expected '" << where << "' in: " << e;
     EXPECT_NE(e.find(words), std::string::npos) << "expected '" << words << "' in: " << e;
   }
@@ -54,8 +52,7 @@ class RecordingFileTest : public ::testing::Test {
 };
 
 TEST_F(RecordingFileTest, ReadsAPlainFile) {
-  const std::string p =
-      Write("ok.csv", std::string(kHeader) + "\n" + Row(0.0) + "\n" + Row(0.01, 3270) + "\r\n\n");
+  const std::string p = Write("ok.csv", std::string(kHeader) + "\n" + Row(0.0) + "\n" + Row(0.01, 3270) + "\r\n\n");
   const BioTacRecording r = BioTacRecording::Read(p);
   ASSERT_EQ(r.size(), 2);
   EXPECT_FALSE(r.has_force_ref);

@@ -36,8 +36,8 @@ void Compress(const SyntheticSkin& skin, const std::vector<int>& patches, double
 double QuantizedSigma(double sigma) {
   double var = 0.0;
   for (int k = 1; k < 60; ++k) {
-    const double p = 0.5 * (std::erfc((k - 0.5) / (sigma * std::sqrt(2.0))) -
-                            std::erfc((k + 0.5) / (sigma * std::sqrt(2.0))));
+    const double p =
+        0.5 * (std::erfc((k - 0.5) / (sigma * std::sqrt(2.0))) - std::erfc((k + 0.5) / (sigma * std::sqrt(2.0))));
     var += 2.0 * k * k * p;
   }
   return std::sqrt(var);
@@ -113,7 +113,7 @@ TEST(BioTacSensorModelTest, ShearRaisesTheLeadingSideAndLowersTheTrailingSide) {
   const int E2 = BioTacGeometry::Index(2), E12 = BioTacGeometry::Index(12);
   EXPECT_GT(sheared[E11], base[E11] + 8.0);  // +y side (normals lean to +y) reads more
   EXPECT_GT(sheared[E12], base[E12] + 8.0);
-  EXPECT_LT(sheared[E1], base[E1] - 8.0);    // -y side reads less
+  EXPECT_LT(sheared[E1], base[E1] - 8.0);  // -y side reads less
   EXPECT_LT(sheared[E2], base[E2] - 8.0);
   EXPECT_NEAR(sheared[kE17], base[kE17], 1e-9);  // normal (0,0,-1) has no y part
 
@@ -201,7 +201,7 @@ TEST(BioTacSensorModelTest, PacIsAnInvertedHighPassOfPressure) {
   model.SamplePressure(k++ * dt, state);
   model.SamplePressure(k++ * dt, state);
   model.MakeFrame(k * dt, state, &frame);
-  EXPECT_LT(frame.pac[21], model.pac_rest() - 150.0);  // inverted: a rise reads below mid-scale
+  EXPECT_LT(frame.pac[21], model.pac_rest() - 150.0);                   // inverted: a rise reads below mid-scale
   for (int m = 0; m < 440; ++m) model.SamplePressure(k++ * dt, state);  // 0.2 s >> 1 / (2 pi 20 Hz)
   model.MakeFrame(k * dt, state, &frame);
   EXPECT_NEAR(frame.pac[21], model.pac_rest(), 1.0);
@@ -230,10 +230,11 @@ TEST(BioTacSensorModelTest, NoiseSigmasMatchTheSpecifiedOnes) {
   const auto sd = [n](double s, double s2) { return std::sqrt(s2 / n - (s / n) * (s / n)); };
   double e_sigma = 0.0;
   for (int i = 0; i < 19; ++i) e_sigma += sd(e_sum[i], e_sum2[i]) / 19.0;
-  std::printf("measured sigma (quantized): electrodes %.3f (expect %.3f), PDC %.3f (%.3f), PAC %.3f (%.3f), TAC %.3f "
-              "(%.3f)\n",
-              e_sigma, QuantizedSigma(c.electrode_sigma), sd(pdc, pdc2), QuantizedSigma(c.pdc_sigma), sd(pac, pac2),
-              QuantizedSigma(c.pac_sigma), sd(tac, tac2), QuantizedSigma(c.tac_sigma));
+  std::printf(
+      "measured sigma (quantized): electrodes %.3f (expect %.3f), PDC %.3f (%.3f), PAC %.3f (%.3f), TAC %.3f "
+      "(%.3f)\n",
+      e_sigma, QuantizedSigma(c.electrode_sigma), sd(pdc, pdc2), QuantizedSigma(c.pdc_sigma), sd(pac, pac2),
+      QuantizedSigma(c.pac_sigma), sd(tac, tac2), QuantizedSigma(c.tac_sigma));
   EXPECT_NEAR(e_sigma, QuantizedSigma(c.electrode_sigma), 0.05 * QuantizedSigma(c.electrode_sigma));
   EXPECT_NEAR(sd(pdc, pdc2), QuantizedSigma(c.pdc_sigma), 0.25 * QuantizedSigma(c.pdc_sigma));
   EXPECT_NEAR(sd(pac, pac2), QuantizedSigma(c.pac_sigma), 0.06 * QuantizedSigma(c.pac_sigma));
@@ -347,9 +348,7 @@ std::pair<double, double> ThermalResponse(double effusivity) {
       state.object_temperature_K = 295.15;
     }
     model.MakeFrame(0.01 * k, state, &f);
-    if (k < 100) {
-      EXPECT_NEAR(f.tac, model.tac_rest(), 0.5);
-    }
+    if (k < 100) { EXPECT_NEAR(f.tac, model.tac_rest(), 0.5); }
     tac_peak = std::max(tac_peak, std::abs(f.tac - model.tac_rest()));
     tdc_end = f.tdc;
   }

@@ -235,8 +235,9 @@ TEST(BioTacSensorTest, PressureKnotsReproduceThePacSamples) {
     }
   }
   const double amplitude_counts = 2.7 * A;  // pac_counts_per_pa times the oscillation, before the filters
-  std::printf("PAC counts: oscillation %.0f, knots differ by at most %.0f (mean %.2f), knots without the rate by %.0f\n",
-              amplitude_counts, worst, sum / compared, worst_no_rate);
+  std::printf(
+      "PAC counts: oscillation %.0f, knots differ by at most %.0f (mean %.2f), knots without the rate by %.0f\n",
+      amplitude_counts, worst, sum / compared, worst_no_rate);
   EXPECT_GT(compared, 2000);
   EXPECT_LE(worst, 0.05 * amplitude_counts);
   EXPECT_GT(worst_no_rate, 3 * worst);

@@ -45,9 +45,7 @@ TEST(ForceEstimatorSystemTest, TaresOnDistinctFramesAndFeedsThrough) {
     context->SetTime(0.005 * k);
     context->RunUpdates(events.data(), static_cast<int>(events.size()));
     if (k % 2 == 1) ++seq;
-    if (k < 9) {
-      EXPECT_EQ(Eigen::Vector3d(context->EvalVectorOutput(1)), Eigen::Vector3d::Zero());
-    }
+    if (k < 9) { EXPECT_EQ(Eigen::Vector3d(context->EvalVectorOutput(1)), Eigen::Vector3d::Zero()); }
   }
   const auto& state = context->get_mutable_abstract_state<ForceEstimatorSystem::EstimatorState>(sys, 0);
   EXPECT_TRUE(state.estimator.tared());

@@ -136,9 +136,7 @@ TEST(ForceEstimatorTest, RefusesToRunWithoutCalibration) {
   try {
     ForceEstimator est(c);
     FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("calibration"), std::string::npos);
-  }
+  } catch (const std::invalid_argument& e) { EXPECT_NE(std::string(e.what()).find("calibration"), std::string::npos); }
 }
 
 class CalibrationFileTest : public ::testing::Test {
@@ -156,9 +154,7 @@ class CalibrationFileTest : public ::testing::Test {
   std::string LoadError(const std::string& path) {
     try {
       ForceCalibration::Load(path);
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
+    } catch (const std::runtime_error& e) { return e.what(); }
     return "(no error)";
   }
   fs::path dir_;

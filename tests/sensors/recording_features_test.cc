@@ -140,8 +140,9 @@ TEST_F(PennBoltTest, E17RatioRanksFoamAboveCorkAboveMetalOnFinger0) {
         r.push_back(ft.e17_ratio);
         rise.push_back(ft.pdc_rise);
       }
-      std::printf("finger_%d %-12s E17/E7-E10 drop ratio at PDC max: median %.2f over %zu runs (PDC rise median %.0f)\n",
-                  f, object.c_str(), Median(r), r.size(), Median(rise));
+      std::printf(
+          "finger_%d %-12s E17/E7-E10 drop ratio at PDC max: median %.2f over %zu runs (PDC rise median %.0f)\n", f,
+          object.c_str(), Median(r), r.size(), Median(rise));
       if (f == 0) ratio[object] = Median(r);
     }
   }
@@ -169,8 +170,8 @@ TEST_F(PennBoltTest, ReportsContactCentroidsOfBothFingers) {
         all += ft.centroid_P;
         ++n_all;
       }
-      std::printf("finger_%d %-12s contact centroid, facet frame P (mm), median over runs: x %.2f  y %.2f  z %.2f\n",
-                  f, object.c_str(), Median(x), Median(y), Median(z));
+      std::printf("finger_%d %-12s contact centroid, facet frame P (mm), median over runs: x %.2f  y %.2f  z %.2f\n", f,
+                  object.c_str(), Median(x), Median(y), Median(z));
     }
     mean_P[f] = all / n_all;
   }

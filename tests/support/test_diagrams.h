@@ -35,7 +35,8 @@ inline std::unique_ptr<Diagram> MakeGainChain(int n, int width = 1) {
 inline std::unique_ptr<Diagram> MakeMixedDiagram() {
   DiagramBuilder inner;
   auto& ig = inner.AddSystem<Gain>("gain", 3, 0.5);
-  auto& isat = inner.AddSystem<Saturation>("sat", Eigen::VectorXd::Constant(3, -1.0), Eigen::VectorXd::Constant(3, 1.0));
+  auto& isat =
+      inner.AddSystem<Saturation>("sat", Eigen::VectorXd::Constant(3, -1.0), Eigen::VectorXd::Constant(3, 1.0));
   inner.Connect(ig.output("y"), isat.input("u"));
   inner.ExportInput(ig.input("u"), "u");
   inner.ExportOutput(isat.output("y"), "y");

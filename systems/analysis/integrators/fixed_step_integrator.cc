@@ -20,13 +20,14 @@ void FixedStepIntegrator::Initialize(OdeSystem* ode, double t0, double* x, const
   if (n < 0 || nw < 0) throw std::invalid_argument(name_ + ": OdeSystem reports a negative size");
   if (n > 0 && x == nullptr) throw std::invalid_argument(name_ + ": Initialize got a null state pointer");
   if (static_cast<int>(witness_directions.size()) != nw) {
-    throw std::invalid_argument(fmt::format("{}: Initialize got {} witness directions for {} witnesses; pass one "
-                                            "CrossingDirection per witness",
-                                            name_, witness_directions.size(), nw));
+    throw std::invalid_argument(
+        fmt::format("{}: Initialize got {} witness directions for {} witnesses; pass one "
+                    "CrossingDirection per witness",
+                    name_, witness_directions.size(), nw));
   }
   if (!(settings.fixed_step > 0.0) || !std::isfinite(settings.fixed_step)) {
-    throw std::invalid_argument(
-        fmt::format("{}: IntegratorSettings::fixed_step = {} must be a positive step in s", name_, settings.fixed_step));
+    throw std::invalid_argument(fmt::format("{}: IntegratorSettings::fixed_step = {} must be a positive step in s",
+                                            name_, settings.fixed_step));
   }
   ode_ = ode;
   x_ = x;
@@ -118,18 +119,19 @@ void FixedStepIntegrator::Interpolate(double t, double* out) const {
   const double s2 = s * s, s3 = s2 * s;
   const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
   const double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
-  for (int i = 0; i < n_; ++i) {
-    out[i] = h00 * xa_[i] + h10 * h * fa_[i] + h01 * xb_[i] + h11 * h * fb_[i];
-  }
+  for (int i = 0; i < n_; ++i) { out[i] = h00 * xa_[i] + h10 * h * fa_[i] + h01 * xb_[i] + h11 * h * fb_[i]; }
 }
 
 bool FixedStepIntegrator::Counts(int i, double g_before, double g_after) const {
   const bool falling = g_before > 0.0 && g_after <= 0.0;
   const bool rising = g_before < 0.0 && g_after >= 0.0;
   switch (directions_[i]) {
-    case CrossingDirection::kFalling: return falling;
-    case CrossingDirection::kRising: return rising;
-    case CrossingDirection::kEither: return falling || rising;
+    case CrossingDirection::kFalling:
+      return falling;
+    case CrossingDirection::kRising:
+      return rising;
+    case CrossingDirection::kEither:
+      return falling || rising;
   }
   return false;
 }

@@ -11,8 +11,8 @@
 namespace palpate {
 
 const std::vector<std::string>& IntegratorNames() {
-  static const std::vector<std::string> names = {"cvode-bdf", "cvode-adams", "arkode-erk",
-                                                 "arkode-dirk", "euler", "rk4"};
+  static const std::vector<std::string> names = {"cvode-bdf",   "cvode-adams", "arkode-erk",
+                                                 "arkode-dirk", "euler",       "rk4"};
   return names;
 }
 

@@ -46,9 +46,10 @@ void SundialsIntegrator::Initialize(OdeSystem* ode, double t0, double* x, const 
   if (n < 0 || nw < 0) throw std::invalid_argument(name_ + ": OdeSystem reports a negative size");
   if (n > 0 && x == nullptr) throw std::invalid_argument(name_ + ": Initialize got a null state pointer");
   if (static_cast<int>(witness_directions.size()) != nw) {
-    throw std::invalid_argument(fmt::format("{}: Initialize got {} witness directions for {} witnesses; pass one "
-                                            "CrossingDirection per witness",
-                                            name_, witness_directions.size(), nw));
+    throw std::invalid_argument(
+        fmt::format("{}: Initialize got {} witness directions for {} witnesses; pass one "
+                    "CrossingDirection per witness",
+                    name_, witness_directions.size(), nw));
   }
   if (!(settings.rtol > 0.0)) {
     throw std::invalid_argument(fmt::format("{}: IntegratorSettings::rtol = {} must be > 0", name_, settings.rtol));
@@ -148,7 +149,8 @@ AdvanceResult SundialsIntegrator::Advance(double tout, double tstop) {
     return r;
   }
   if (!(tout >= t_last_)) {
-    return Fail(t_last_, fmt::format("Advance to tout = {:.17g} is behind the current time t = {:.17g}", tout, t_last_));
+    return Fail(t_last_,
+                fmt::format("Advance to tout = {:.17g} is behind the current time t = {:.17g}", tout, t_last_));
   }
   if (tstop < tout) tstop = tout;
   std::fill(roots_found_.begin(), roots_found_.end(), 0);
@@ -195,10 +197,10 @@ AdvanceResult SundialsIntegrator::Advance(double tout, double tstop) {
     switch (outcome) {
       case StepOutcome::kError: {
         const double t_fail = InternalTime();
-        std::string what = ode_failure_.empty()
-                               ? fmt::format("the solver failed at t = {:.17g} with {} ({})", t_fail, FlagName(flag), flag)
-                               : fmt::format("{} (solver stopped at t = {:.17g} with {})", ode_failure_, t_fail,
-                                             FlagName(flag));
+        std::string what =
+            ode_failure_.empty()
+                ? fmt::format("the solver failed at t = {:.17g} with {} ({})", t_fail, FlagName(flag), flag)
+                : fmt::format("{} (solver stopped at t = {:.17g} with {})", ode_failure_, t_fail, FlagName(flag));
         if (!solver_message_.empty()) what += ": " + solver_message_;
         return Fail(t_fail, what);
       }

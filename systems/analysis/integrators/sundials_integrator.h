@@ -100,10 +100,10 @@ class SundialsIntegrator : public Integrator {
   bool failed_ = false;
   bool pending_root_ = false;  ///< the solver reported a root beyond the last tout
   double t_pending_ = 0.0;
-  bool after_root_ = false;    ///< a root was returned: the rest of the last step is still to be searched
-  double t_last_ = 0.0;        ///< the time x refers to
+  bool after_root_ = false;  ///< a root was returned: the rest of the last step is still to be searched
+  double t_last_ = 0.0;      ///< the time x refers to
   IntegratorStats stats_;
-  IntegratorStats folded_;     ///< solver counters of earlier (re-)initializations
+  IntegratorStats folded_;  ///< solver counters of earlier (re-)initializations
   std::int64_t rhs_evals_ = 0;
   std::int64_t root_evals_ = 0;
   std::int64_t restarts_ = 0;

@@ -30,8 +30,8 @@ struct Pendulum {
   Pendulum() {
     // 1 kg, 1 m below a pin about z; a small rotational inertia about its centre.
     SimTK::Body::Rigid body(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::Inertia(0.01)));
-    link = SimTK::MobilizedBody::Pin(matter.Ground(), SimTK::Transform(), body,
-                                     SimTK::Transform(SimTK::Vec3(0, 1.0, 0)));
+    link =
+        SimTK::MobilizedBody::Pin(matter.Ground(), SimTK::Transform(), body, SimTK::Transform(SimTK::Vec3(0, 1.0, 0)));
     system.realizeTopology();
     state = system.getDefaultState();
     link.setOneQ(state, 0, 1.2);  // rad, well into the nonlinear range
@@ -109,8 +109,8 @@ TEST(SimbodyPendulumTest, PalpateIntegratorsAgreeWithSimbodysOwnIncludingCPodes)
     worst[1] = std::max(worst[1], std::abs(erk[k] - merson[k]));
     worst[2] = std::max(worst[2], std::abs(cp[k] - merson[k]));
   }
-  std::printf("max |q - q_RKMerson| over 10 s: cvode-bdf %.3e, arkode-erk %.3e, CPodes %.3e rad\n", worst[0],
-              worst[1], worst[2]);
+  std::printf("max |q - q_RKMerson| over 10 s: cvode-bdf %.3e, arkode-erk %.3e, CPodes %.3e rad\n", worst[0], worst[1],
+              worst[2]);
   EXPECT_LT(worst[0], 1e-7);
   EXPECT_LT(worst[1], 1e-7);
   EXPECT_LT(worst[2], 1e-7);

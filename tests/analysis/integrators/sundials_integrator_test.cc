@@ -51,11 +51,12 @@ TEST(SundialsIntegratorTest, ErrorFollowsToleranceOnDecayAndOscillator) {
         IntegratorStats st;
         if (problem == 0) {
           test::ExponentialDecay ode(1.0);
-          errs[k] = GlobalError(name, &ode, {1.0}, rtols[k], [&](double t, double* xe) { xe[0] = ode.Exact(1.0, t); },
-                                &st);
+          errs[k] = GlobalError(
+              name, &ode, {1.0}, rtols[k], [&](double t, double* xe) { xe[0] = ode.Exact(1.0, t); }, &st);
         } else {
           test::HarmonicOscillator ode(M_PI);
-          errs[k] = GlobalError(name, &ode, {1.0, 0.0}, rtols[k], [&](double t, double* xe) { ode.Exact(t, xe); }, &st);
+          errs[k] = GlobalError(
+              name, &ode, {1.0, 0.0}, rtols[k], [&](double t, double* xe) { ode.Exact(t, xe); }, &st);
         }
         std::printf("%-12s %-11s rtol %.0e: global error %.3e  steps %ld  rhs %ld  jac %ld  rejected %ld\n",
                     name.c_str(), problem == 0 ? "decay" : "oscillator", rtols[k], errs[k], (long)st.steps,
@@ -250,8 +251,7 @@ TEST(SundialsIntegratorTest, HonoursMaxStepInitialStepAndMaxSteps) {
     x = {1.0};
     integrator->Initialize(&ode, 0.0, x.data(), s, {});
     EXPECT_EQ(integrator->Advance(1e3, 1e3).status, AdvanceStatus::kFailure) << name;
-    EXPECT_NE(integrator->error_message().find("more than 10 steps"), std::string::npos)
-        << integrator->error_message();
+    EXPECT_NE(integrator->error_message().find("more than 10 steps"), std::string::npos) << integrator->error_message();
   }
 }
 
