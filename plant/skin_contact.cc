@@ -236,8 +236,10 @@ SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k
 // x86-64-v3 (AVX2 and FMA: the skin law and the bordered sweeps over four columns per instruction) and the baseline
 // one. tests/benchmarks/skin_contact_benchmark, 200 patches pressed into 30 00 at 10 N (702 columns): 55 us with the
 // baseline build alone, 43 us with the clone, the fastest of six runs each, side by side. Other compilers and other
-// CPUs (an ARM robot computer) build the one baseline function.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+// CPUs (an ARM robot computer) build the one baseline function. So does a ThreadSanitizer build: the ifunc's
+// resolver runs while the program is relocated, before TSan's runtime is up, and TSan's instrumented resolver crashes.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(__SANITIZE_THREAD__)
 #define PALPATE_SKIN_SOLVE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define PALPATE_SKIN_SOLVE_CLONES
