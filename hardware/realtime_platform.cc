@@ -33,7 +33,8 @@ extern "C" void OnStopSignal(int sig) { g_signal.store(sig); }
 
 struct sigaction g_old_int {
 }, g_old_term{};
-int g_depth = 0;  // Install() calls not yet matched by Restore()
+// Install() calls not yet matched by Restore(); atomic, as Installed() may be asked from another thread.
+std::atomic<int> g_depth{0};
 
 }  // namespace
 

@@ -51,17 +51,22 @@ struct ServerResult {
   bool closed = false;
 };
 
-// A driver stand-in: a still arm at q, a frame every 10 ms, commands polled every 2 ms. Injects one fault at
-// iteration 25 (50 ms).
-void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* out) {
+// A driver stand-in: a still arm at q, a frame every 10 ms, commands polled every 2 ms. Injects one fault once it
+// has served 25 iterations (50 ms) and taken 15 torque commands: counted by the executor's progress, not by the
+// driver's clock alone, so a slow start of the executor (a loaded host, a sanitizer) still sees good values first.
+// After kill_after_commands commands (if > 0) the driver process dies as a crashed driver would (SIGKILL).
+void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* out, long kill_after_commands = 0) {
   Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7), qdot = Eigen::VectorXd::Zero(7);
   BioTacFrame frame;
   frame.pdc = 2100;
   const double t0 = test::MonotonicNow();
+  bool faulty = false;  // from the injection on, the value faults are sent in every record
   for (long i = 0;; ++i) {
     const double t = test::MonotonicNow() - t0;
     if (t > run_s) break;
-    if (i == 25 && inject != Inject::kNone) {
+    if (kill_after_commands > 0 && out->torque_commands >= kill_after_commands) ::raise(SIGKILL);
+    if (!faulty && i >= 25 && out->torque_commands >= 15 && inject != Inject::kNone) {
+      faulty = true;
       std::uint8_t buf[bridge::kMaxRecordBytes];
       bridge::ArmStatePayload p{};
       p.num_joints = 7;
@@ -95,7 +100,7 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
     Eigen::VectorXd q_sent = q, qdot_sent = qdot;
     double t_sent = t;
     BioTacFrame frame_sent = frame;
-    if (i >= 25) {
+    if (faulty) {
       switch (inject) {
         case Inject::kNanQ:
           q_sent[2] = std::nan("");
@@ -130,7 +135,7 @@ void ServeLoop(BridgeServer& server, Inject inject, double run_s, ServerResult* 
       frame.sequence = static_cast<std::uint32_t>(i / 5 + 1);
       frame.t = t;
       frame_sent.sequence = frame.sequence;
-      if (inject != Inject::kFrameNanTime || i < 25) frame_sent.t = t;
+      if (inject != Inject::kFrameNanTime || !faulty) frame_sent.t = t;
       server.SendFrame(frame_sent);
     }
     const BridgeServer::Command c = server.Poll(0.002);
@@ -251,7 +256,7 @@ TEST_P(BridgeFaults, BecomeASafeStop) {
   const ExecutorStats s = RunAgainstThreadServer(GetParam().inject, 1.0, &r);
   EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
   EXPECT_NE(s.stop_detail.find(GetParam().expected), std::string::npos) << s.stop_detail;
-  // The fault came at about 50 ms of the driver's time.
+  // The fault came after 15 commands and 50 ms of the driver's time.
   EXPECT_GT(s.ticks, 10);
   EXPECT_LT(s.ticks, 60);
 }
@@ -347,7 +352,7 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
     try {
       server->Handshake(2.0);
       ServerResult r;
-      ServeLoop(*server, Inject::kNone, 10.0, &r);
+      ServeLoop(*server, Inject::kNone, 10.0, &r, /*kill_after_commands=*/75);  // about 150 ms at 2 ms
     } catch (...) {}
     _exit(0);
   }
@@ -359,12 +364,7 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   const std::string trace = ::testing::TempDir() + "/killed_trace.csv";
   ExecutorOptions o = Options("killed_trace.csv");
   HardwareClockExecutor exec(*d, {&device, &device, nullptr}, o);
-  std::thread killer([child] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    kill(child, SIGKILL);
-  });
   const ExecutorStats s = exec.Run(5.0);
-  killer.join();
   int status = 0;
   waitpid(child, &status, 0);
   EXPECT_TRUE(WIFSIGNALED(status));
@@ -375,8 +375,11 @@ TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   const std::vector<double>* t_s = killed.get("t_s");
   ASSERT_NE(t_s, nullptr);
   EXPECT_EQ(static_cast<long>(killed.rows), s.ticks_executed);
-  ASSERT_GT(killed.rows, 40u);           // about 150 ms at 2 ms
-  EXPECT_NEAR(t_s->back(), 0.15, 0.06);  // the trace runs up to the fault
+  // The trace runs up to the fault: the 75 commands the driver took (about 150 ms at 2 ms), and the ticks that
+  // ran until the closed socket was seen.
+  ASSERT_GE(killed.rows, 75u);
+  EXPECT_GE(t_s->back(), 0.148);
+  EXPECT_LT(t_s->back(), 0.5);
 }
 
 // A lockstep driver stand-in whose world is slow: each period takes step_s of wall time (longer than the real-time

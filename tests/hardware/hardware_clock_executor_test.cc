@@ -1,5 +1,9 @@
 #include "hardware/hardware_clock_executor.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <csignal>
 #include <fstream>
 #include <string>
@@ -10,6 +14,7 @@
 #include "hardware/arm_device_source.h"
 #include "hardware/arm_torque_sink.h"
 #include "hardware/deployment_diagram.h"
+#include "hardware/realtime_platform.h"
 #include "systems/primitives/constant.h"
 #include "systems/primitives/integrator_block.h"
 #include "systems/primitives/zero_order_hold.h"
@@ -265,13 +270,23 @@ TEST(HardwareClockExecutor, SigintStopsCleanly) {
   o.handle_signals = true;
   o.trace_csv_path = ::testing::TempDir() + "/sigint_trace.csv";
   HardwareClockExecutor exec(*d, {}, o);
-  std::thread raiser([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
-    std::raise(SIGINT);
+  // A process-directed SIGINT, as a Ctrl-C is (raise() would direct it at the raiser thread alone, which under
+  // ThreadSanitizer ends before its deferred signal is handled).
+  // The signal comes once the run has installed its handler (its start, the trace's ring and files, can take tens
+  // of milliseconds under a sanitizer) and has ticked a while. If the run ended early for another reason, its
+  // handler is gone and the signal would end the test program: the raiser then sends nothing and the stop reason
+  // below says why.
+  std::atomic<bool> run_returned{false};
+  std::thread raiser([&run_returned] {
+    for (int i = 0; i < 5000 && !realtime::StopSignals::Installed() && !run_returned.load(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    if (!run_returned.load()) ::kill(::getpid(), SIGINT);
   });
   const ExecutorStats s = exec.Run(5.0);
+  run_returned.store(true);
   raiser.join();
-  EXPECT_EQ(s.stop_reason, StopReason::kSignal);
+  EXPECT_EQ(s.stop_reason, StopReason::kSignal) << StopReasonName(s.stop_reason) << ": " << s.stop_detail;
   EXPECT_NE(s.stop_detail.find("SIGINT"), std::string::npos);
   EXPECT_LT(s.run_wall_s, 1.0);
   EXPECT_EQ(s.log_rows_written, s.ticks_executed);  // flushed, up to the last tick

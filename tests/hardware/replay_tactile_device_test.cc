@@ -82,8 +82,11 @@ TEST(ReplayTactileDevice, EndOfRecordingIsAStaleSensorStop) {
   HardwareClockExecutor exec(*d, {nullptr, &device, nullptr}, o);
   const ExecutorStats s = exec.Run(2.0);
   EXPECT_EQ(s.stop_reason, StopReason::kStaleSensor);
-  // The last frame is due at 90 ms; stale 30 ms later (later still if the host stalls the VM, never earlier).
-  EXPECT_GE((s.ticks + s.skipped_ticks) * 0.002, 0.108);
+  // The last frame is due at 90 ms of the recording's clock, which starts when the device is activated; the stop
+  // comes once it is 30 ms stale (later still if the host stalls the VM). The executor counts its ticks from its
+  // first one, which comes after the activation by the start's cost (tens of ms under a sanitizer), so the count
+  // is bounded below by the last frame's time and a part of the stale window.
+  EXPECT_GE((s.ticks + s.skipped_ticks) * 0.002, 0.1);
   EXPECT_LE((s.ticks + s.skipped_ticks) * 0.002, 0.3);
   EXPECT_EQ(exec.context().EvalOutput<BioTacFrame>(0).sequence, 10u);  // the diagram saw the last frame
 }
