@@ -90,7 +90,30 @@ std::unique_ptr<Context> System::CreateDefaultContext() const {
 // --- Graphviz ------------------------------------------------------------------------------------------------------
 namespace {
 
-std::string DotId(const System* s) { return fmt::format("s{}", reinterpret_cast<std::uintptr_t>(s)); }
+// One name of a system path, with the characters the ids below use as separators (and DOT's quote and escape)
+// written as %XX, so that two different paths never give the same id.
+std::string EscapePathComponent(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    if (c == '%' || c == '/' || c == ':' || c == '"' || c == '\\')
+      out += fmt::format("%{:02X}", static_cast<unsigned char>(c));
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string EscapedPath(const System* s) {
+  const std::string name = EscapePathComponent(s->name());
+  return s->parent() == nullptr ? name : EscapedPath(s->parent()) + "/" + name;
+}
+
+// A node's id is its system's path ("exploration/controller/servo"), so that the same diagram always prints the
+// same graph (two runs can be diffed); names are unique within a diagram, so paths are unique. The id is unquoted
+// here: Quoted() adds DOT's quotes where it is used.
+std::string DotId(const System* s) { return EscapedPath(s); }
+
+std::string Quoted(const std::string& id) { return "\"" + id + "\""; }
 
 std::string Escape(const std::string& text) {
   std::string out;
@@ -123,7 +146,7 @@ std::string HtmlEscape(const std::string& text) {
 // A leaf: an HTML-like table [inputs | name | outputs] with one PORT per port (Graphviz loses edges between record
 // nodes inside clusters, so records are not used).
 void EmitLeaf(const System& s, std::ostringstream& os, const std::string& indent) {
-  os << indent << DotId(&s)
+  os << indent << Quoted(DotId(&s))
      << " [shape=plaintext, label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\"><TR><TD>"
         "<TABLE BORDER=\"0\" CELLSPACING=\"0\">";
   for (int i = 0; i < s.num_input_ports(); ++i)
@@ -137,30 +160,33 @@ void EmitLeaf(const System& s, std::ostringstream& os, const std::string& indent
 }
 
 std::string InputEndpoint(const InputPort& p) {
-  if (p.system->is_diagram()) return fmt::format("{}_u{}", DotId(p.system), p.index);
-  return fmt::format("{}:u{}", DotId(p.system), p.index);
+  if (p.system->is_diagram()) return Quoted(fmt::format("{}:u{}", DotId(p.system), p.index));
+  return fmt::format("{}:u{}", Quoted(DotId(p.system)), p.index);
 }
 
 std::string OutputEndpoint(const OutputPort& p) {
-  if (p.system->is_diagram()) return fmt::format("{}_y{}", DotId(p.system), p.index);
-  return fmt::format("{}:y{}", DotId(p.system), p.index);
+  if (p.system->is_diagram()) return Quoted(fmt::format("{}:y{}", DotId(p.system), p.index));
+  return fmt::format("{}:y{}", Quoted(DotId(p.system)), p.index);
 }
 
 void EmitDiagram(const Diagram& d, std::ostringstream& os, const std::string& indent) {
-  os << indent << "subgraph cluster_" << DotId(&d) << " {\n";
+  os << indent << "subgraph " << Quoted("cluster_" + DotId(&d)) << " {\n";
   const std::string in = indent + "  ";
   os << in << "label=\"" << Escape(d.name()) << "\";\n";
   for (int i = 0; i < d.num_input_ports(); ++i)
-    os << in << DotId(&d) << "_u" << i << " [shape=cds, label=\"" << Escape(d.input_description(i).name) << "\"];\n";
+    os << in << Quoted(fmt::format("{}:u{}", DotId(&d), i)) << " [shape=cds, label=\""
+       << Escape(d.input_description(i).name) << "\"];\n";
   for (int i = 0; i < d.num_output_ports(); ++i)
-    os << in << DotId(&d) << "_y" << i << " [shape=cds, label=\"" << Escape(d.output_description(i).name) << "\"];\n";
+    os << in << Quoted(fmt::format("{}:y{}", DotId(&d), i)) << " [shape=cds, label=\""
+       << Escape(d.output_description(i).name) << "\"];\n";
   for (int i = 0; i < d.num_subsystems(); ++i) EmitNode(d.subsystem(i), os, in);
   for (const auto& c : d.connections()) os << in << OutputEndpoint(c.from) << " -> " << InputEndpoint(c.to) << ";\n";
   for (int i = 0; i < static_cast<int>(d.exported_inputs().size()); ++i)
     for (const auto& p : d.exported_inputs()[i])
-      os << in << DotId(&d) << "_u" << i << " -> " << InputEndpoint(p) << ";\n";
+      os << in << Quoted(fmt::format("{}:u{}", DotId(&d), i)) << " -> " << InputEndpoint(p) << ";\n";
   for (int i = 0; i < static_cast<int>(d.exported_outputs().size()); ++i)
-    os << in << OutputEndpoint(d.exported_outputs()[i]) << " -> " << DotId(&d) << "_y" << i << ";\n";
+    os << in << OutputEndpoint(d.exported_outputs()[i]) << " -> " << Quoted(fmt::format("{}:y{}", DotId(&d), i))
+       << ";\n";
   os << indent << "}\n";
 }
 

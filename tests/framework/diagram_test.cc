@@ -167,10 +167,37 @@ TEST(DiagramTest, MixedDiagramEvaluationAndUpdatesAllocateNothing) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+// Node ids come from the systems' paths, not their addresses: two diagrams built alike (at other addresses) print
+// the same graph, and a nested block is named by its path.
+TEST(DiagramTest, GraphvizNodeIdsAreTheSystemPaths) {
+  auto a = test::MakeMixedDiagram();
+  auto b = test::MakeMixedDiagram();
+  ASSERT_NE(a.get(), b.get());
+  const std::string dot = a->GetGraphvizString();
+  EXPECT_EQ(dot, b->GetGraphvizString());
+  const std::string root = a->name();
+  EXPECT_NE(dot.find("subgraph \"cluster_" + root + "/limiter\" {"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("\"" + root + "/limiter/gain\" [shape=plaintext"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("\"" + root + "/g1\":y0 -> \"" + root + "/add\":u0;"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("\"" + root + "/add\":y0 -> \"" + root + "/limiter:u0\";"), std::string::npos) << dot;
+  EXPECT_EQ(dot.find("\"s1"), std::string::npos);
+}
+
+// A name holding the ids' separators is escaped, so it cannot be taken for a path or a port.
+TEST(DiagramTest, GraphvizEscapesSeparatorsInNames) {
+  DiagramBuilder b;
+  auto& c = b.AddSystem<Constant>("a/b:c\"d", Eigen::Vector2d(1, 2));
+  auto& g = b.AddSystem<Gain>("g", 2, 2.0);
+  b.Connect(c.output("y"), g.input("u"));
+  b.ExportOutput(g.output("y"), "y");
+  const std::string dot = b.Build("top")->GetGraphvizString();
+  EXPECT_NE(dot.find("\"top/a%2Fb%3Ac%22d\":y0 -> \"top/g\":u0;"), std::string::npos) << dot;
+}
+
 TEST(DiagramTest, GraphvizOfNestedDiagramIsValidDot) {
   auto d = test::MakeMixedDiagram();
   const std::string dot = d->GetGraphvizString();
-  EXPECT_NE(dot.find("subgraph cluster_"), std::string::npos);
+  EXPECT_NE(dot.find("subgraph \"cluster_"), std::string::npos);
   EXPECT_NE(dot.find("label=\"limiter\""), std::string::npos);  // the nested diagram is a cluster
   const std::string path = testing::TempDir() + "/mixed.dot";
   std::ofstream(path) << dot;
