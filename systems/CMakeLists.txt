@@ -1,6 +1,9 @@
 # systems/: the framework and the blocks. Includes nothing of plant/, hardware/ or diagrams/.
 # Strict parsing of values from text, shared by every reader of options and files.
 palpate_add_library(NAME palpate_common DIR common DEPS fmt::fmt)
+# The version and git commit of the build (systems/common/version.h), from a header generated at every build.
+include(PalpateVersion)
+palpate_version_header(palpate_common)
 palpate_add_library(NAME palpate_framework DIR framework DEPS Eigen3::Eigen fmt::fmt palpate_common)
 palpate_add_library(NAME palpate_primitives DIR primitives DEPS palpate_framework)
 # The integrators, with SUNDIALS linked statically inside and hidden (DEBIAN-PITFALLS.md, trap 3).
