@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -50,6 +51,31 @@ const std::vector<TraceRow>& ExplorationTrace::rows(const Context& root) const {
 void ExplorationTrace::Flush(const Context& root) const {
   const Storage& s = root.mutable_cache_value(root.leaf_index(*this), storage_).get<Storage>();
   if (s.file) std::fflush(s.file.get());
+}
+
+namespace {
+
+// The formats of the columns AsWritten rounds, shared with Record.
+constexpr const char* kTimeFormat = "{:.4f}";
+constexpr const char* kForceFormat = ",{:.5f}";
+constexpr const char* kIndentationFormat = ",{:.5f}";  // mm
+
+// v formatted as trace.csv writes it and read back (correctly rounded, as every reader of the file does).
+double Rounded(double v, const char* format) {
+  char buf[64];
+  const auto end = fmt::format_to_n(buf, sizeof(buf) - 1, fmt::runtime(format), v).out;
+  *end = '\0';
+  return std::strtod(*buf == ',' ? buf + 1 : buf, nullptr);
+}
+
+}  // namespace
+
+TraceRow ExplorationTrace::AsWritten(const TraceRow& row) {
+  TraceRow r = row;
+  r.t = Rounded(row.t, kTimeFormat);
+  for (int i = 0; i < 3; ++i) r.F_est_P[i] = Rounded(row.F_est_P[i], kForceFormat);
+  r.indentation_encoder = Rounded(row.indentation_encoder * 1e3, kIndentationFormat) * 1e-3;
+  return r;
 }
 
 std::string ExplorationTrace::CsvHeader() {
@@ -123,7 +149,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   auto put = [&](double v, const char* fmt_spec) {
     if (p < end) p = fmt::format_to_n(p, static_cast<std::size_t>(end - p), fmt::runtime(fmt_spec), v).out;
   };
-  put(r.t, "{:.4f}");
+  put(r.t, kTimeFormat);
   for (int i = 0; i < 19; ++i) put(r.frame.electrodes[i], ",{}");
   put(r.frame.pdc, ",{}");
   put(r.frame.pac[0], ",{}");
@@ -135,7 +161,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   put(r.F_true_P.z(), ",{:.5f}");
   put(r.F_true_P.x(), ",{:.5f}");
   put(r.F_ref_B.x(), ",{:.5f}");
-  for (int i = 0; i < 3; ++i) put(r.F_est_P[i], ",{:.5f}");
+  for (int i = 0; i < 3; ++i) put(r.F_est_P[i], kForceFormat);
   for (int i = 0; i < 3; ++i) put(r.F_est_B[i], ",{:.5f}");
   put(r.F_des_P.z(), ",{:.5f}");
   put(r.beta * 180.0 / M_PI, ",{:.5f}");
@@ -146,7 +172,7 @@ void ExplorationTrace::Record(const LeafContext& c) const {
   for (int i = 0; i < 3; ++i) put(r.z_P_encoders[i], ",{:.6f}");
   put(r.tilt_error_deg, ",{:.4f}");
   put(r.tilt_error_encoders_deg, ",{:.4f}");
-  put(r.indentation_encoder * 1e3, ",{:.5f}");
+  put(r.indentation_encoder * 1e3, kIndentationFormat);
   put(r.object_indentation_max * 1e3, ",{:.5f}");
   put(r.object_indentation_mean * 1e3, ",{:.5f}");
   for (int i = 0; i < 7; ++i) put(r.q[i], ",{:.6f}");

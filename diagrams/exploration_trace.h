@@ -72,6 +72,10 @@ class ExplorationTrace final : public LeafSystem {
   void Flush(const Context& root) const;
   /// The CSV header (recording columns first).
   static std::string CsvHeader();
+  /// The measured fields of a row a press's features read (t, F_est_P, indentation_encoder) at the precision
+  /// trace.csv holds them, so that features computed in memory equal those computed from the file (summary.json,
+  /// `palpate features` and a sweep's rows agree to the last digit). The other fields are kept as they are.
+  static TraceRow AsWritten(const TraceRow& row);
 
   struct Storage;
 

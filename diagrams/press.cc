@@ -9,7 +9,11 @@
 
 #include <fmt/format.h>
 
+#include "diagrams/press_samples.h"
+#include "diagrams/sweep_table.h"
 #include "diagrams/view_frames.h"
+#include "systems/common/text_parse.h"
+#include "systems/common/version.h"
 #include "systems/controllers/exploration_supervisor.h"
 #include "systems/perception/line_fit.h"
 
@@ -39,7 +43,87 @@ double FirstTraceRowAfter(const ExplorationTrace& trace, double t) {
   throw std::logic_error(fmt::format("ExplorationTrace '{}' has no periodic record", trace.name()));
 }
 
+// The compliance index of the press's features, from its rows as trace.csv holds them (so that the file gives the
+// same number to `palpate features` and to a sweep).
+double PressComplianceIndex(const std::vector<TraceRow>& rows, double target_force_N) {
+  std::vector<TraceRow> written;
+  written.reserve(rows.size());
+  for (const TraceRow& r : rows) written.push_back(ExplorationTrace::AsWritten(r));
+  return ComputePressFeatures(ToPressSamples(written), target_force_N).compliance_index;
+}
+
+// A JSON value of a summary's scenario as the text of a command-line option of its field (a pair as "A,B"), after
+// checking its JSON type against the field's; throws ParseError naming `what`.
+std::string FieldText(const ScenarioFieldInfo& f, const nlohmann::json& v, const std::string& what) {
+  auto number = [&](const nlohmann::json& x) {
+    if (x.is_number_unsigned()) return fmt::format("{}", x.get<std::uint64_t>());
+    if (x.is_number_integer()) return fmt::format("{}", x.get<std::int64_t>());
+    if (x.is_number_float()) return fmt::format("{}", x.get<double>());
+    throw ParseError(fmt::format("{}: expected a number, got {}", what, x.dump()));
+  };
+  if (f.type == "name") {
+    if (!v.is_string()) throw ParseError(fmt::format("{}: expected a string, got {}", what, v.dump()));
+    return v.get<std::string>();
+  }
+  if (f.type == "true | false") {
+    if (!v.is_boolean()) throw ParseError(fmt::format("{}: expected true or false, got {}", what, v.dump()));
+    return v.get<bool>() ? "true" : "false";
+  }
+  if (f.type == "[A, B]") {
+    if (!v.is_array() || v.size() != 2)
+      throw ParseError(fmt::format("{}: expected a list of two numbers, got {}", what, v.dump()));
+    return number(v[0]) + "," + number(v[1]);
+  }
+  return number(v);
+}
+
 }  // namespace
+
+nlohmann::json BuildProvenanceJson() { return {{"version", PalpateVersion()}, {"commit", PalpateGitCommit()}}; }
+
+Scenario ScenarioFromSummary(const std::string& path, nlohmann::json* build) {
+  nlohmann::json j;
+  try {
+    j = ReadJsonFile(path);
+  } catch (const std::runtime_error& e) { throw std::invalid_argument(e.what()); }
+  if (!j.is_object() || !j.contains("scenario") || !j.at("scenario").is_object())
+    throw std::invalid_argument(
+        fmt::format("{}: field 'scenario': missing or not an object (a summary.json written by palpate press holds the "
+                    "press's scenario there)",
+                    path));
+  const nlohmann::json& scenario = j.at("scenario");
+  std::vector<std::string> names;
+  for (const ScenarioFieldInfo& f : ScenarioFields()) names.push_back(f.name);
+  for (const auto& [key, value] : scenario.items())
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      throw std::invalid_argument(
+          fmt::format("{}: field 'scenario.{}': not a scenario field of this palpate (fields: {})", path, key,
+                      fmt::join(names, ", ")));
+  Scenario s;
+  s.source = path;
+  // The object last: a lump is checked against the slab's thickness.
+  std::vector<const ScenarioFieldInfo*> order;
+  for (const ScenarioFieldInfo& f : ScenarioFields())
+    if (f.name != "object") order.push_back(&f);
+  for (const ScenarioFieldInfo& f : ScenarioFields())
+    if (f.name == "object") order.push_back(&f);
+  for (const ScenarioFieldInfo* f : order) {
+    const std::string what = fmt::format("{}: field 'scenario.{}'", path, f->name);
+    if (!scenario.contains(f->name))
+      throw std::invalid_argument(fmt::format("{}: missing (allowed: {})", what, f->allowed));
+    try {
+      SetScenarioField(s, f->name, FieldText(*f, scenario.at(f->name), what), what);
+    } catch (const ParseError& e) { throw std::invalid_argument(e.what()); }
+  }
+  if (j.contains("seed") && j.at("seed") != scenario.at("seed"))
+    throw std::invalid_argument(fmt::format("{}: field 'seed' ({}) differs from field 'scenario.seed' ({})", path,
+                                            j.at("seed").dump(), scenario.at("seed").dump()));
+  try {
+    ValidateScenario(s);
+  } catch (const std::invalid_argument& e) { throw std::invalid_argument(fmt::format("{}: {}", path, e.what())); }
+  if (build) *build = j.contains("palpate") ? j.at("palpate") : nlohmann::json();
+  return s;
+}
 
 nlohmann::json ToJson(const PressSummary& s) {
   nlohmann::json j;
@@ -189,12 +273,7 @@ PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows) {
   p.e17_drop_counts = e17_rest - e17;
   p.e7_10_drop_counts = e710_rest - e710;
   p.reached_target = std::abs(p.hold.normal_force_est_N - s.target_force_N) <= 0.5;
-  // A first compliance index (systems/perception refines it): the spread of deformation to the lateral
-  // electrode E17 relative to the facet electrodes (the paper's Figure 11) times the indentation per newton
-  // (Figure 9). Both grow with softness; the product keeps the order where one of them saturates.
-  const double spread = p.e7_10_drop_counts > 1 ? p.e17_drop_counts / p.e7_10_drop_counts : 0.0;
-  const double yield = std::max(0.0, p.indentation_encoder_mm) / std::max(1.0, p.hold.normal_force_est_N);
-  p.compliance_index = spread * yield;
+  p.compliance_index = PressComplianceIndex(rows, s.target_force_N);
   return p;
 }
 
@@ -280,7 +359,9 @@ PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressP
   if (!out_dir.empty()) {
     // The scenario the press ran with, every field, beside what it measured.
     nlohmann::json summary = ToJson(result.summary);
+    summary["seed"] = s.seed;
     summary["scenario"] = ScenarioToJson(s);
+    summary["palpate"] = BuildProvenanceJson();
     std::ofstream((std::filesystem::path(out_dir) / "summary.json").string()) << summary.dump(2) << "\n";
     // What `palpate view` needs beyond the trace: the true poses, the object and the skin's load (view_frames.h).
     WriteViewFrames(e, result.rows, (std::filesystem::path(out_dir) / "view.json").string());

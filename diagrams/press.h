@@ -3,6 +3,7 @@
 // write DIR/trace.csv as it goes and DIR/summary.json at the end.
 
 #include <functional>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -49,7 +50,10 @@ struct PressSummary {
   double indentation_encoder_at_5N_mm = 0;  ///< the same at 5 N estimated: a line over 4-6 N of the press (press.cc)
   double object_indentation_true_mm = 0;
   double pdc_rise_counts = 0, e17_drop_counts = 0, e7_10_drop_counts = 0;
-  double compliance_index = 0;  ///< first index: (E17 drop / E7-E10 drop) x (indentation per newton), Summarize()
+  /// The compliance index of the press (systems/perception/compliance_index.h, higher = softer), of its features
+  /// as trace.csv holds them (ExplorationTrace::AsWritten): the number `palpate features` gives for the trace and
+  /// a sweep's compliance_index column. NaN (null in summary.json) if the press gave no measurable index.
+  double compliance_index = std::numeric_limits<double>::quiet_NaN();
   std::string final_phase, stop_reason;
   struct Sim {
     double simulated_s = 0, wall_s = 0, realtime_factor = 0;
@@ -59,6 +63,13 @@ struct PressSummary {
 };
 
 nlohmann::json ToJson(const PressSummary& s);
+/// The build a result came from, for summary.json: {"version": ..., "commit": ...} (systems/common/version.h).
+nlohmann::json BuildProvenanceJson();
+/// The scenario a summary.json's press ran with (its "scenario" object, every field of the field table), for `palpate
+/// press --from-summary`. Throws std::invalid_argument naming the file and the field ("FILE: field 'scenario.rtol':
+/// ...") for a file that is not JSON, a missing, unknown or mistyped field, or a value its field does not allow.
+/// `build` (optional) receives the summary's "palpate" object (null if it has none).
+Scenario ScenarioFromSummary(const std::string& path, nlohmann::json* build = nullptr);
 /// Summarizes trace rows (also used for traces of deployed presses).
 PressSummary Summarize(const Scenario& s, const std::vector<TraceRow>& rows);
 
@@ -82,7 +93,9 @@ using PressChunkCallback = std::function<void(double t, double end, double phase
 void AdvancePress(const Scenario& s, const ExplorationDiagram& e, Simulator& sim,
                   const PressChunkCallback& chunk = nullptr);
 
-/// Runs one press. out_dir empty: nothing written. Throws std::runtime_error (with the time and block) if the
+/// Runs one press. out_dir empty: nothing written; else DIR/trace.csv, DIR/view.json and DIR/summary.json: ToJson
+/// of the summary, the fully resolved scenario ("scenario", every field), its "seed" and the build it ran on
+/// ("palpate", BuildProvenanceJson), so that `palpate press --from-summary DIR/summary.json` runs it again. Throws std::runtime_error (with the time and block) if the
 /// simulation fails; the trace up to that point is on disk.
 PressResult RunPress(const Scenario& s, const std::string& out_dir, const PressProgress& progress = nullptr);
 

@@ -93,6 +93,7 @@ const char* const kInputColumns[] = {"run_index", "run_id",     "status",       
                                      "repeat",    "seed",       "target_force_N", "integrator",  "rtol"};
 
 std::string JsonText(const nlohmann::json& v) {
+  if (v.is_null()) return "nan";  // a number summary.json could not hold (NaN is written as null)
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
   if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
   if (v.is_number()) return Num(v.get<double>());

@@ -119,9 +119,23 @@ std::string SweepRowHash(const std::vector<std::string>& row);
 /// computed from the trace as written, so a rebuilt row equals the one written when the press finished).
 std::vector<std::string> SweepResultRow(const SweepRun& run, const std::string& run_dir);
 
+/// What a merge found missing (filled also when it refuses).
+struct SweepMergeReport {
+  int rows = 0;                     ///< rows merged
+  int runs = 0;                     ///< runs of the whole sweep
+  int shards = 0;                   ///< K of the K-way split
+  std::vector<int> missing_shards;  ///< k of the shards not given, ascending
+  int missing_runs = 0;             ///< runs without a row (in missing or unfinished shards)
+};
+
 /// Merges shard directories of one sweep into out_dir/results.csv (and failures.csv, sweep.json), rows ordered by
-/// run index. Throws std::invalid_argument if the shards come from different sweeps, overlap (a run in two of
-/// them), or, when all K shards of a K-way split are given, if a run is missing. Returns the number of rows.
-int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+/// run index. Throws std::invalid_argument if the shards come from different sweeps or overlap (a run in two of
+/// them), and, unless `partial`, if a shard of the K-way split is not given (naming the missing ones: "shards 2, 3
+/// of 4 are missing") or a given shard lacks rows of its runs (an unfinished shard). With `partial` the merge
+/// writes what there is and its sweep.json says what is missing. Returns the number of rows.
+int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool partial = false,
+                      SweepMergeReport* report = nullptr);
+/// "shard 2 of 4" / "shards 2, 3 and 5 of 8": the missing shards of a report, for messages.
+std::string DescribeMissingShards(const SweepMergeReport& report);
 
 }  // namespace palpate

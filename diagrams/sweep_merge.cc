@@ -29,7 +29,19 @@ T MetaField(const nlohmann::json& meta, const std::string& pointer, const fs::pa
 
 }  // namespace
 
-int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+std::string DescribeMissingShards(const SweepMergeReport& report) {
+  const std::vector<int>& m = report.missing_shards;
+  if (m.empty()) return "no shard";
+  if (m.size() == 1) return fmt::format("shard {} of {}", m[0], report.shards);
+  const std::vector<int> head(m.begin(), m.end() - 1);
+  return fmt::format("shards {} and {} of {}", fmt::join(head, ", "), m.back(), report.shards);
+}
+
+int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool partial,
+                      SweepMergeReport* report_out) {
+  SweepMergeReport scratch;
+  SweepMergeReport& report = report_out ? *report_out : scratch;
+  report = SweepMergeReport{};
   if (shard_dirs.empty()) throw std::invalid_argument("sweep-merge: no shard directories given");
   nlohmann::json spec;
   int K = 0;
@@ -109,13 +121,24 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
     }
   }
   const int total = spec.at("runs").get<int>();  // checked above
-  if (static_cast<int>(shards_seen.size()) == K && static_cast<int>(rows.size()) != total) {
+  report.rows = static_cast<int>(rows.size());
+  report.runs = total;
+  report.shards = K;
+  for (int k = 1; k <= K; ++k)
+    if (!shards_seen.count(k)) report.missing_shards.push_back(k);
+  report.missing_runs = total - report.rows;
+  if (!partial && !report.missing_shards.empty())
+    throw std::invalid_argument(fmt::format(
+        "sweep-merge: {} {} missing: {} of the {} runs have rows; give every shard's directory (each --out of "
+        "`palpate sweep --shard k/{}`), or --partial to merge only these",
+        DescribeMissingShards(report), report.missing_shards.size() == 1 ? "is" : "are", rows.size(), total, K));
+  if (!partial && report.missing_runs > 0) {
     std::vector<int> missing;
     for (int i = 0; i < total && missing.size() < 5; ++i)
       if (!rows.count(i)) missing.push_back(i);
     throw std::invalid_argument(
         fmt::format("sweep-merge: all {} shards given but {} of {} runs have rows (missing "
-                    "e.g. run {}): resume the unfinished shard(s) first",
+                    "e.g. run {}): resume the unfinished shard(s) first, or --partial to merge what there is",
                     K, rows.size(), total, fmt::join(missing, ", ")));
   }
   fs::create_directories(out_dir);
@@ -126,6 +149,7 @@ int MergeSweepResults(const std::vector<std::string>& shard_dirs, const std::str
   for (const auto& f : failure_rows) failures += f.second;
   WriteFileAtomically(fs::path(out_dir) / "failures.csv", failures);
   nlohmann::json meta = {{"spec", spec}, {"shard", "merged"}, {"merged_from", shard_dirs}};
+  if (partial) meta["partial"] = {{"missing_shards", report.missing_shards}, {"missing_runs", report.missing_runs}};
   WriteFileAtomically(fs::path(out_dir) / "sweep.json", meta.dump(2) + "\n");
   return static_cast<int>(rows.size());
 }

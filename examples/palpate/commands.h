@@ -49,8 +49,12 @@ struct ExperimentOptions {
 
 /// `palpate experiment`: the five materials, from an orientation the controller does not know.
 int RunExperiment(const ExperimentOptions& options);
-/// One line per press: material, forces, indentation, PDC, E17, realtime factor.
+/// One line per press: material, forces, indentation, PDC, E17, the compliance index, realtime factor and how the
+/// press ended (the phase it ended in, or the supervisor's stop reason).
 void PrintPressLine(const PressSummary& s);
+/// Before `press --from-summary FILE` runs: which build first ran that press, and a note when this build is
+/// another commit (or either is unknown or had uncommitted changes), where the numbers may differ.
+void PrintRerunNote(const std::string& summary_path);
 /// `palpate calibrate`, `palpate features` (examples/palpate/recording_commands.cc).
 void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry);
 /// `palpate deploy`, `palpate emulator` (examples/palpate/hardware_commands.cc).

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 
 #include "examples/palpate/commands.h"
 #include "examples/palpate/figures.h"
+#include "systems/common/version.h"
 
 namespace palpate {
 namespace {
@@ -26,14 +28,38 @@ const std::vector<std::string> kMaterials = {"aluminum", "neoprene_50a", "polyur
 
 }  // namespace
 
+std::string DescribeEnd(const PressSummary& s) {
+  if (s.final_phase.empty()) return "no trace";
+  if (s.stop_reason.empty() || s.stop_reason == "none") return fmt::format("ended in the {} phase", s.final_phase);
+  return fmt::format("STOPPED by the supervisor: {}", s.stop_reason);
+}
+
 void PrintPressLine(const PressSummary& s) {
   fmt::print(
       "  {:<18} {:>6} F_est {:5.2f} N  F_true {:5.2f} N  lateral {:+5.2f} N  tilt err {:4.2f} deg  "
-      "indent {:5.2f} mm  PDC +{:4.0f}  E17 -{:4.0f}  E7-10 -{:4.0f}  index {:6.3f}  {:4.1f}x realtime  {}\n",
+      "indent {:5.2f} mm  PDC +{:4.0f}  E17 -{:4.0f}  E7-10 -{:4.0f}  compliance index {}  {:4.1f}x realtime  {}\n",
       s.material, s.reached_target ? "ok" : "MISSED", s.hold.normal_force_est_N, s.hold.normal_force_true_N,
       s.hold.lateral_force_true_N, s.hold.facet_tilt_error_deg, s.indentation_encoder_mm, s.pdc_rise_counts,
-      s.e17_drop_counts, s.e7_10_drop_counts, s.compliance_index, s.sim.realtime_factor, s.stop_reason);
+      s.e17_drop_counts, s.e7_10_drop_counts,
+      std::isfinite(s.compliance_index) ? fmt::format("{:6.3f}", s.compliance_index) : std::string("   n/a"),
+      s.sim.realtime_factor, DescribeEnd(s));
   std::fflush(stdout);
+}
+
+void PrintRerunNote(const std::string& summary_path) {
+  nlohmann::json build;
+  ScenarioFromSummary(summary_path, &build);
+  const auto text = [&](const char* key) {
+    return build.is_object() && build.contains(key) && build.at(key).is_string() ? build.at(key).get<std::string>()
+                                                                                 : std::string("unknown");
+  };
+  fmt::print("palpate press: the press of {}, first run by palpate {} (commit {})\n", summary_path, text("version"),
+             text("commit"));
+  if (text("commit") != PalpateGitCommit() || text("commit") == "unknown" ||
+      text("commit").find("-dirty") != std::string::npos)
+    fmt::print(
+        "  note: this is palpate {} (commit {}); the same numbers are guaranteed only by the same clean commit\n",
+        PalpateVersion(), PalpateGitCommit());
 }
 
 int RunExperiment(const ExperimentOptions& options) {

@@ -1,8 +1,10 @@
 #include "examples/palpate/figures.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -19,6 +21,20 @@ bool Grows(const std::vector<const PressSummary*>& presses, Field field) {
   return true;
 }
 
+// "two", "five", ... for the counts of an experiment's materials (at most five), digits beyond.
+std::string CountWord(std::size_t n) {
+  static const char* const kWords[] = {"no", "one", "two", "three", "four", "five"};
+  return n < std::size(kWords) ? kWords[n] : fmt::format("{}", n);
+}
+
+// What the experiment pressed, for titles: "the seed paper's five materials", or "two of the seed paper's five
+// materials".
+std::string MaterialsTitle(std::size_t n) {
+  return n == 5   ? "the seed paper's five materials"
+         : n == 1 ? "one of the seed paper's five materials"
+                  : fmt::format("{} of the seed paper's five materials", CountWord(n));
+}
+
 }  // namespace
 
 void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& presses,
@@ -31,8 +47,8 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
          "align_servo_turn_hold_deg,"
          "realtime_factor,integrator\n";
   std::ofstream md(std::filesystem::path(dir) / "results.md");
-  md << "# palpate experiment: the seed paper's five materials\n\n"
-        "Every material was pressed to the target force from the same surface pose, which the controller was not "
+  md << "# palpate experiment: " << MaterialsTitle(presses.size()) << "\n\n"
+     << "Every material was pressed to the target force from the same surface pose, which the controller was not "
         "told.\n"
         "Forces at hold (mean of the last second) in the facet frame; indentation from the drive-side encoders.\n\n"
         "| material | E (MPa) | tilt (deg) | reached | t to target (s) | F est (N) | F true (N) | lateral (N) | "
@@ -65,17 +81,26 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
         s.align.servo_turn_hold_deg, s.sim.realtime_factor);
     ran.push_back(&s);
   }
+  // The findings compare materials from hard to soft, whatever order they were listed in.
+  std::stable_sort(ran.begin(), ran.end(),
+                   [](const PressSummary* a, const PressSummary* b) { return a->modulus_MPa > b->modulus_MPa; });
+  if (ran.size() < 2) {
+    md << fmt::format("\nThe paper's findings compare materials; {} no finding is checked.\n",
+                      ran.empty() ? "no press ran, so" : fmt::format("only {} was pressed, so", ran.front()->material));
+    return;
+  }
   auto yes = [](bool b) { return b ? "yes" : "no"; };
   const bool slower = Grows(ran, [](const PressSummary& s) { return s.time_to_target_s; });
   const bool deeper = Grows(ran, [](const PressSummary& s) { return s.indentation_encoder_at_5N_mm; });
-  md << "\n## The paper's findings, from hard (aluminium) to soft (30 00)\n\n";
+  md << fmt::format("\n## The paper's findings, from the hardest ({}) to the softest ({}) of the {} pressed\n\n",
+                    ran.front()->material, ran.back()->material, CountWord(ran.size()));
   md << fmt::format("- softer materials take longer to reach the target: {}\n", yes(slower));
   md << fmt::format("- encoder indentation at 5 N grows toward the soft ones: {}\n", yes(deeper));
   md << fmt::format("- PDC saturates higher on the soft ones: {}\n",
                     yes(Grows(ran, [](const PressSummary& s) { return s.pdc_rise_counts; })));
   md << fmt::format("- E17 drops more on the soft ones: {}\n",
                     yes(Grows(ran, [](const PressSummary& s) { return s.e17_drop_counts; })));
-  md << fmt::format("- the compliance index orders all five: {}\n",
+  md << fmt::format("- the compliance index orders {}: {}\n", ran.size() == 2 ? "both" : "all " + CountWord(ran.size()),
                     yes(Grows(ran, [](const PressSummary& s) { return s.compliance_index; })));
   md << "\nThe indentation at 5 N is read off a line fitted to the press's encoder travel against estimated force "
         "between 4 and 6 N. Most of it is the wrist cables' stretch (about 1.35 mm per newton at the facet); the "
@@ -114,6 +139,29 @@ std::string RunGnuplot(const std::string& dir, const std::string& script) {
     const SubprocessResult r = RunSubprocess({"gnuplot", script}, {"", dir});
     return DescribeFailure("gnuplot", r);
   } catch (const std::exception& e) { return e.what(); }
+}
+
+std::string DrawPressFigure(const std::string& dir, const std::string& title) {
+  namespace fs = std::filesystem;
+  const fs::path script = fs::path(dir) / "press.gp";
+  {
+    std::ofstream gp(script);
+    // Run in dir: the script names trace.csv and press.png relative to it, and the title is quoted.
+    gp << "set datafile separator ','\nset key autotitle columnhead\nset grid\nset key outside right\n";
+    gp << "set terminal pngcairo size 1000,900 font ',10' noenhanced\nset output 'press.png'\n";
+    gp << fmt::format("set multiplot layout 3,1 title {}\n", GnuplotString(title));
+    gp << "set xlabel 'time (s)'\nset ylabel 'N'\n";
+    gp << "plot 'trace.csv' using 't_s':'F_est_Pz' w l lw 2 title 'normal, estimated', '' using 't_s':'F_normal_true' "
+          "w l lw 1 title 'normal, true', '' using 't_s':'F_des_Pz' w l lw 1 dt 2 title 'desired'\n";
+    gp << "set ylabel 'mm'\nplot 'trace.csv' using 't_s':'indentation_encoder_mm' w l lw 2 title 'indentation "
+          "(encoders)', '' using 't_s':'object_indentation_max_mm' w l lw 1 dt 2 title 'object indentation (true)'\n";
+    gp << "set ylabel 'counts'\nplot 'trace.csv' using 't_s':'PDC' w l lw 2 title 'PDC'\n";
+    gp << "unset multiplot\n";
+  }
+  const std::string failed = RunGnuplot(dir, script.filename().string());
+  if (!failed.empty()) return failed;
+  if (!fs::exists(fs::path(dir) / "press.png")) return "gnuplot ran but wrote no press.png";
+  return "";
 }
 
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials) {
@@ -176,8 +224,12 @@ int DrawFigures(const std::string& dir, const std::vector<std::string>& material
       "'' using 't_s':'F_est_Pz' w l lw 2 dt 2 title 'normal, estimated'\n",
       q("Figure 6: forces during the press (" + example + ")"), ex);
   // With the press's F_des dashed: its flat steps are the pauses to align the facet (results.md).
-  multi("fig07_normal_force.png", "Figure 7: normal force from the BioTac, five materials", "column('F_est_Pz')",
-        "estimated normal force (N)", "t_s", "time (s)", "column('F_des_Pz')", "F_des");
+  int drawn = 0;  // the presses with a trace, each one line of the multi-material figures
+  for (const auto& m : materials) drawn += fs::exists(fs::path(dir) / m / "trace.csv") ? 1 : 0;
+  multi("fig07_normal_force.png",
+        "Figure 7: normal force from the BioTac, " +
+            (drawn == 1 ? example : fmt::format("{} materials", CountWord(static_cast<std::size_t>(drawn)))),
+        "column('F_est_Pz')", "estimated normal force (N)", "t_s", "time (s)", "column('F_des_Pz')", "F_des");
   multi("fig08_indentation.png", "Figure 8: indentation from the joint encoders", "column('indentation_encoder_mm')",
         "encoder indentation (mm)");
   multi("fig09_force_vs_indentation.png", "Figure 9: force vs indentation", "column('F_est_Pz')",

@@ -15,6 +15,10 @@ void WriteResultsTable(const std::string& dir, const std::vector<PressSummary>& 
 /// Returns how many were drawn; prints why if gnuplot is missing or fails (the table stays valid).
 int DrawFigures(const std::string& dir, const std::vector<std::string>& materials);
 
+/// One press's figure, DIR/press.png (gnuplot, from DIR/trace.csv): the estimated, true and desired normal force,
+/// the encoders' and the object's indentation, and PDC, against time. Returns "" on success, else what went wrong
+/// (gnuplot missing or failing; DIR/press.gp is the script).
+std::string DrawPressFigure(const std::string& dir, const std::string& title);
 /// text as a gnuplot single-quoted string: '...' with each ' doubled (gnuplot substitutes nothing inside single
 /// quotes, backquotes included). Control characters (a line break ends a gnuplot command) become spaces: the
 /// texts are titles and labels, the script's file names are the program's own.

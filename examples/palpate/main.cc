@@ -29,6 +29,7 @@
 #include "diagrams/press.h"
 #include "diagrams/scenario.h"
 #include "examples/palpate/commands.h"
+#include "examples/palpate/figures.h"
 #include "plant/materials.h"
 #include "systems/common/text_parse.h"
 
@@ -77,6 +78,7 @@ struct FieldOption {
 
 struct PressOptions {
   std::string scenario_file;
+  std::string from_summary;  ///< a press's summary.json: its scenario is the base, as a scenario file would be
   std::vector<FieldOption> fields = {{"--material", "material"},
                                      {"--modulus", "modulus_MPa"},
                                      {"--object", "object"},
@@ -95,6 +97,11 @@ void AddPressOptions(CLI::App* cmd, PressOptions* o, bool with_out = true) {
                   "scenario YAML file (diagrams/scenarios/*.yaml, fields in docs/scenario.md); the options below "
                   "override its fields")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--from-summary", o->from_summary,
+                  "a press's summary.json: run that press again, with the scenario it recorded (every field; the "
+                  "options below override its fields)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--scenario");
   for (FieldOption& f : o->fields) f.given = cmd->add_option(f.option, f.text, ScenarioFieldHelp(f.field));
   if (with_out) cmd->add_option("--out", o->out, "output directory")->required();
 }
@@ -107,7 +114,9 @@ void SetFromOption(Scenario& s, const char* field, const char* option, const std
 }
 
 Scenario MakeScenario(const PressOptions& o) {
-  Scenario s = o.scenario_file.empty() ? Scenario{} : LoadScenario(o.scenario_file);
+  Scenario s = !o.from_summary.empty()   ? ScenarioFromSummary(o.from_summary)
+               : o.scenario_file.empty() ? Scenario{}
+                                         : LoadScenario(o.scenario_file);
   if (s.source.empty()) s.source = "command line";
   for (const FieldOption& f : o.fields)
     if (f.given->count() > 0) SetFromOption(s, f.field, f.option, f.text);
@@ -232,6 +241,7 @@ int main(int argc, char** argv) {
   try {
     if (*press_cmd) {
       const Scenario s = MakeScenario(press);
+      if (!press.from_summary.empty()) PrintRerunNote(press.from_summary);
       fmt::print("palpate press: {} ({}), tilt {},{} deg, offset {},{} mm, target {} N, {}\n",
                  s.modulus_MPa > 0 ? fmt::format("E = {} MPa", s.modulus_MPa) : s.material, s.object, s.tilt_deg[0],
                  s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1], s.target_force_N, s.integrator);
@@ -241,7 +251,11 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       });
       PrintPressLine(r.summary);
-      fmt::print("wrote {}/trace.csv and {}/summary.json\n", press.out, press.out);
+      const std::string figure =
+          DrawPressFigure(press.out, fmt::format("palpate press: {}, {}", r.summary.material, s.object));
+      fmt::print(
+          "wrote {0}/trace.csv, {0}/summary.json{1}\n", press.out,
+          figure.empty() ? fmt::format(" and {}/press.png", press.out) : fmt::format(" (no press.png: {})", figure));
       return 0;
     }
     if (*exp_cmd) {

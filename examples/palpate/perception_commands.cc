@@ -59,9 +59,17 @@ bool DrawClassifyFigure(const fs::path& out, const ComplianceEvaluation& e, cons
   for (std::size_t i = 0; i < e.classes.size(); ++i)
     tics += fmt::format("{}{} {}", i ? ", " : "", GnuplotString(e.classes[i]), i);
   gp << fmt::format("set xtics ({}) rotate by 30 right\nset ytics ({})\n", tics, tics);
-  gp << "set xlabel 'predicted'\nset ylabel 'true'\nset yrange [] reverse\nset palette gray negative\n";
-  gp << "plot 'classify_confusion.dat' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%d',$3)) with labels "
-        "notitle\n";
+  // Cells from white (0) to a mid blue (the largest count), each count written in black on the light cells and in
+  // white on the dark ones, so the diagonal of a good classifier stays readable.
+  int largest = 1;
+  for (const auto& row : e.confusion)
+    for (int v : row) largest = std::max(largest, v);
+  gp << "set xlabel 'predicted'\nset ylabel 'true'\nset yrange [] reverse\n";
+  gp << fmt::format("set palette defined (0 '#ffffff', 1 '#2b5c9e')\nset cbrange [0:{}]\n", largest);
+  gp << fmt::format(
+      "plot 'classify_confusion.dat' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%d',$3)):($3 > {} ? "
+      "0xffffff : 0x000000) with labels font ',14' tc rgb variable notitle\n",
+      0.5 * largest);
   gp << "unset xtics\nunset ytics\nset xtics\nset ytics\nset yrange [*:*] noreverse\nset logscale x\n";
   gp << fmt::format("set title 'compliance index vs modulus: Spearman rho {:.3f}'\n", e.spearman_index_vs_modulus);
   gp << "set xlabel 'true modulus (MPa)'\nset ylabel 'compliance index (higher = softer)'\n";

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "examples/palpate/commands.h"
-#include "systems/perception/compliance_index.h"
+#include "systems/common/text_parse.h"
 #include "systems/perception/press_features.h"
 #include "systems/perception/recording_press_samples.h"
 #include "systems/sensors/biotac_recording.h"
@@ -23,6 +23,8 @@ struct CalibrateOptions {
 };
 struct FeaturesOptions {
   std::string recording;
+  std::string target_force;  ///< text, parsed strictly when given
+  CLI::Option* target_force_given = nullptr;
 };
 
 void PrintErrors(const char* label, const CalibrationErrors& e) {
@@ -63,18 +65,34 @@ int Features(const FeaturesOptions& o) {
   const BioTacRecording rec = BioTacRecording::Read(o.recording);
   nlohmann::json j = RecordingFeatures::Extract(rec);
   j["recording"] = o.recording;
-  // The press features and the compliance index (systems/perception): a recording has no encoders and no force
-  // estimate, so the index takes its recording form (PDC and electrodes only).
-  const PressFeatures pf = ComputePressFeatures(PressSamplesFromRecording(rec), 0.0);
+  // The press features and the compliance index (systems/perception). A palpate trace (a press's or a deploy's
+  // trace.csv) carries the estimated force, the encoders' indentation and the phase, so it gets the same features
+  // and index as summary.json and a sweep's row give that press; a recording without them gets the features of PDC
+  // and electrodes only, and the recording compliance index, another quantity, instead of the index.
+  double target = 0;
+  std::string target_from = "--target-force";
+  if (o.target_force_given->count() > 0) {
+    try {
+      target = ParseDouble(o.target_force, "--target-force", ValueRange::Positive());
+    } catch (const ParseError& e) { throw CommandLineError(e.what()); }
+  } else {
+    target = TargetForceFromTrace(rec);
+    target_from = "the largest F_des_Pz of the trace";
+    if (!std::isfinite(target)) {
+      target = 0;
+      target_from = "none: the recording has no F_des_Pz column (give --target-force for the force features)";
+    }
+  }
+  const PressFeatures pf = ComputePressFeatures(PressSamplesFromRecording(rec, true), target);
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   nlohmann::json pj;
   const std::vector<double> values = pf.Values();
-  for (std::size_t i = 0; i < values.size(); ++i)
-    pj[PressFeatures::Names()[i]] = std::isfinite(values[i]) ? nlohmann::json(values[i]) : nlohmann::json();
+  for (std::size_t i = 0; i < values.size(); ++i) pj[PressFeatures::Names()[i]] = number(values[i]);
   j["press_features"] = pj;
-  j["compliance_index"] = std::isfinite(pf.compliance_index) ? nlohmann::json(pf.compliance_index) : nlohmann::json();
-  j["compliance_index_form"] = pf.index_form == static_cast<int>(ComplianceIndexForm::kRecording) ? "recording"
-                               : pf.index_form == static_cast<int>(ComplianceIndexForm::kFull)    ? "full"
-                                                                                                  : "none";
+  j["target_force_N"] = target > 0 ? nlohmann::json(target) : nlohmann::json();
+  j["target_force_from"] = target_from;
+  j["compliance_index"] = number(pf.compliance_index);
+  j["recording_compliance_index"] = number(pf.recording_compliance_index);
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -105,6 +123,10 @@ void RegisterRecordingCommands(CLI::App& app, CommandRegistry* registry) {
   feat->add_option("--recording", features.recording, "recording CSV (.csv or .csv.gz)")
       ->required()
       ->check(CLI::ExistingFile);
+  features.target_force_given = feat->add_option(
+      "--target-force", features.target_force,
+      "the force the press held (N, > 0), for the bands of the force features; default: the largest F_des_Pz of a "
+      "palpate trace, none for a recording without that column");
   registry->Add(feat, [] { return Features(features); });
 }
 

@@ -30,6 +30,7 @@ struct SweepCommandOptions {
 struct MergeOptions {
   std::string out;
   std::vector<std::string> shards;
+  bool partial = false;
 };
 
 // Splits text at sep; an empty item is kept (and refused by its parser).
@@ -115,17 +116,16 @@ double Median(std::vector<double> v) {
 }
 
 // A short table of the sweep per material and object: presses, how many reached the target, and the medians of
-// the first compliance index, the features' index, indentation and PDC rise; printed and written to summary.txt.
+// the compliance index, indentation and PDC rise; printed and written to summary.txt.
 std::string SummaryTable(const SweepTable& t) {
   struct Group {
     int n = 0, failed = 0, reached = 0;
-    std::vector<double> index, feat_index, indentation, pdc;
+    std::vector<double> index, indentation, pdc;
   };
   std::map<std::pair<double, std::string>, std::pair<std::string, Group>> groups;  // ordered by modulus
   const int material = t.Column("material"), modulus = t.Column("modulus_MPa"), object = t.Column("object"),
             status = t.Column("status"), reached = t.Column("reached_target"), ci = t.Column("compliance_index"),
-            fci = t.Column("feat_compliance_index"), ind = t.Column("indentation_encoder_mm"),
-            pdc = t.Column("pdc_rise_counts");
+            ind = t.Column("indentation_encoder_mm"), pdc = t.Column("pdc_rise_counts");
   auto num = [](const std::string& s) { return s.empty() ? NAN : std::strtod(s.c_str(), nullptr); };
   for (const auto& r : t.rows) {
     auto& [label, g] = groups[{-num(r[modulus]), r[material] + " " + r[object]}];
@@ -137,16 +137,15 @@ std::string SummaryTable(const SweepTable& t) {
     }
     g.reached += r[reached] == "1";
     g.index.push_back(num(r[ci]));
-    if (fci >= 0) g.feat_index.push_back(num(r[fci]));
     g.indentation.push_back(num(r[ind]));
     g.pdc.push_back(num(r[pdc]));
   }
-  std::string out = fmt::format("{:<34} {:>7} {:>7} {:>7} {:>12} {:>12} {:>10} {:>9}\n", "material object", "presses",
-                                "failed", "reached", "index(med)", "feat_index", "indent_mm", "PDC_rise");
+  std::string out = fmt::format("{:<34} {:>7} {:>7} {:>7} {:>22} {:>10} {:>9}\n", "material object", "presses",
+                                "failed", "reached", "compliance_index(med)", "indent_mm", "PDC_rise");
   for (const auto& [key, lg] : groups) {
     const auto& [label, g] = lg;
-    out += fmt::format("{:<34} {:>7} {:>7} {:>7} {:>12.4g} {:>12.4g} {:>10.3f} {:>9.0f}\n", label, g.n, g.failed,
-                       g.reached, Median(g.index), Median(g.feat_index), Median(g.indentation), Median(g.pdc));
+    out += fmt::format("{:<34} {:>7} {:>7} {:>7} {:>22.4g} {:>10.3f} {:>9.0f}\n", label, g.n, g.failed, g.reached,
+                       Median(g.index), Median(g.indentation), Median(g.pdc));
   }
   return out;
 }
@@ -189,8 +188,14 @@ int Sweep(const SweepCommandOptions& o) {
 }
 
 int Merge(const MergeOptions& o) {
-  const int n = MergeSweepResults(o.shards, o.out);
+  SweepMergeReport report;
+  const int n = MergeSweepResults(o.shards, o.out, o.partial, &report);
   fmt::print("palpate sweep-merge: {} rows from {} shard directories into {}/results.csv\n", n, o.shards.size(), o.out);
+  if (report.missing_runs > 0)
+    fmt::print(
+        "palpate sweep-merge: a partial merge: {} of the {} runs have no row ({} missing{}); {}/sweep.json says so\n",
+        report.missing_runs, report.runs, DescribeMissingShards(report),
+        report.missing_shards.empty() ? "; unfinished shards" : "", o.out);
   return 0;
 }
 
@@ -235,6 +240,9 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
                                "ordered by run index");
   m->add_option("--out", merge.out, "output directory of the merged results.csv")->required();
   m->add_option("shards", merge.shards, "the shards' --out directories")->required()->check(CLI::ExistingDirectory);
+  m->add_flag("--partial", merge.partial,
+              "merge even if shards are missing or unfinished (default: refused, naming the missing shards); the "
+              "merged sweep.json lists what is missing");
   registry->Add(m, [] { return Merge(merge); });
 }
 

@@ -270,7 +270,8 @@ PressFeatures Compute(const At& at, int n, double target, const PressFeatureOpti
     if (unloaded && w_load > 0) f.hysteresis = w_net / w_load;
   }
 
-  f.compliance_index = ComplianceIndex(f, &f.index_form);
+  f.compliance_index = ComplianceIndex(f);
+  f.recording_compliance_index = RecordingComplianceIndex(f);
   return f;
 }
 

@@ -76,12 +76,15 @@ struct PressFeatures {
   /// object spreads the deformation over the facet, a small sphere concentrates it; softness also spreads it,
   /// which is why the paper says curvature must be estimated together with compliance.
   double electrode_spread_mm = NAN;
-  double compliance_index = NAN;  ///< compliance_index.h; higher = softer
+  double compliance_index = NAN;  ///< ComplianceIndex (compliance_index.h); higher = softer; NaN without force
+                                  ///< and encoders
 
   // Diagnostics (not columns).
   bool contact = false;
   double t_contact_s = NAN;
-  int index_form = 0;  ///< ComplianceIndexForm of compliance_index (0 none, 1 full, 2 recording)
+  /// RecordingComplianceIndex (compliance_index.h): another quantity than compliance_index, for recordings with
+  /// PDC and electrodes only; not a column.
+  double recording_compliance_index = NAN;
 
   /// CSV column names, stable order (all start with "feat_").
   static const std::vector<std::string>& Names();

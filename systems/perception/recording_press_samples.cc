@@ -49,4 +49,15 @@ std::vector<PressSample> PressSamplesFromRecording(const BioTacRecording& rec, b
   return out;
 }
 
+double TargetForceFromTrace(const BioTacRecording& rec) {
+  const int c = ExtraColumn(rec, "F_des_Pz");
+  double target = std::numeric_limits<double>::quiet_NaN();
+  if (c < 0) return target;
+  for (int i = 0; i < rec.size(); ++i) {
+    const double v = ExtraNumber(rec, i, c);
+    if (v > 0 && !(v <= target)) target = v;
+  }
+  return target;
+}
+
 }  // namespace palpate

@@ -468,7 +468,22 @@ TEST(SweepTest, MergedShardsEqualTheUnshardedSweep) {
   fs::remove(fs::path(shards[1]) / "results.csv");
   std::ofstream(fs::path(shards[1]) / "results.csv") << fmt::format("{}\n", fmt::join(SweepColumns(), ","));
   EXPECT_NE(ErrorOf([&] { MergeSweepResults(shards, Dir("m4")); }).find("resume"), std::string::npos);
-  EXPECT_EQ(MergeSweepResults({shards[0], shards[2]}, Dir("m5")), 16);  // a partial merge of finished shards
+  // A shard not given: refused, naming it, unless the merge is partial; then sweep.json says what is missing.
+  SweepMergeReport report;
+  const std::string m5 = Dir("m5");
+  EXPECT_NE(ErrorOf([&] {
+              MergeSweepResults({shards[0], shards[2]}, m5, false, &report);
+            }).find("sweep-merge: shard 2 of 3 is missing: 16 of the 24 runs have rows"),
+            std::string::npos);
+  EXPECT_EQ(report.missing_shards, std::vector<int>{2});
+  EXPECT_FALSE(fs::exists(fs::path(m5) / "results.csv"));
+  EXPECT_EQ(MergeSweepResults({shards[0], shards[2]}, m5, true, &report), 16);
+  EXPECT_EQ(report.missing_runs, 8);
+  const nlohmann::json meta = ReadJsonFile(fs::path(m5) / "sweep.json");
+  EXPECT_EQ(meta.at("partial").at("missing_shards"), nlohmann::json::array({2}));
+  EXPECT_EQ(meta.at("partial").at("missing_runs"), 8);
+  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shards[1]}, Dir("m6")); }).find("shards 1 and 3 of 3 are missing"),
+            std::string::npos);
 }
 
 TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
@@ -508,7 +523,7 @@ TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
             }).find(results.string() + ":2: field 'row_hash'"),
             std::string::npos);
   std::ofstream(results) << good;
-  EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out")), 6);
+  EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out"), true), 6);  // shard 1 of 2 alone: a partial merge
   // sweep.json without its shard, or with runs of another type.
   const fs::path meta = fs::path(shard) / "sweep.json";
   const std::string meta_text = Slurp(meta);

@@ -46,22 +46,26 @@ TEST(ComplianceIndexTest, MonotoneOverASoftnessFamily) {
   }
 }
 
-TEST(ComplianceIndexTest, FormFollowsTheAvailableFeatures) {
+// The index needs force and encoders; the recording index is another number, of PDC and electrodes only.
+TEST(ComplianceIndexTest, IndexAndRecordingIndexAreSeparateQuantities) {
   SyntheticPress p;
-  int form = -1;
   PressFeatures f = ComputePressFeatures(p.Samples(), 10.0);
-  EXPECT_NEAR(ComplianceIndex(f, &form), ComplianceIndexFull(f), 1e-12);
-  EXPECT_EQ(form, static_cast<int>(ComplianceIndexForm::kFull));
-  PressFeatures none;
-  EXPECT_TRUE(std::isnan(ComplianceIndex(none, &form)));
-  EXPECT_EQ(form, static_cast<int>(ComplianceIndexForm::kNone));
-  f.indentation_per_N_mm = NAN;  // no encoders -> recording form
+  EXPECT_NEAR(f.compliance_index, -std::log(f.electrode_change_per_pdc) + 0.1 * std::log(f.indentation_per_N_mm),
+              1e-12);
+  EXPECT_EQ(ComplianceIndex(f), f.compliance_index);
+  EXPECT_TRUE(std::isnan(ComplianceIndex(PressFeatures{})));
+  f.indentation_per_N_mm = NAN;  // no encoders: no index, never the recording index in its place
+  EXPECT_TRUE(std::isnan(ComplianceIndex(f)));
   f.pdc_relaxation = 0.02;
-  const double r = ComplianceIndex(f, &form);
-  EXPECT_EQ(form, static_cast<int>(ComplianceIndexForm::kRecording));
-  EXPECT_NEAR(r, std::log(0.2) + std::log(0.02) - std::log(f.electrode_change_per_pdc), 1e-12);
+  EXPECT_NEAR(RecordingComplianceIndex(f), std::log(0.2) + std::log(0.02) - std::log(f.electrode_change_per_pdc),
+              1e-12);
   f.pdc_relaxation = -0.01;  // rigid: noise around 0, floored
-  EXPECT_NEAR(ComplianceIndex(f), std::log(0.2) + std::log(0.003) - std::log(f.electrode_change_per_pdc), 1e-12);
+  EXPECT_NEAR(RecordingComplianceIndex(f), std::log(0.2) + std::log(0.003) - std::log(f.electrode_change_per_pdc),
+              1e-12);
+  // Without force in the samples (target 0) the index is NaN and the recording index is what remains.
+  const PressFeatures r = ComputePressFeatures(p.Samples(), 0.0);
+  EXPECT_TRUE(std::isnan(r.compliance_index));
+  EXPECT_EQ(r.recording_compliance_index, RecordingComplianceIndex(r));
 }
 
 // The five materials of the seed paper, one simulated press each (tests/perception/data/README.md): the index
@@ -77,7 +81,7 @@ TEST(ComplianceIndexTest, OrdersTheFiveSimulatedMaterials) {
     const std::string path =
         (std::filesystem::path(PALPATE_SOURCE_DIR) / "tests/perception/data" / ("sim_" + name + ".csv.gz")).string();
     const PressFeatures f = ComputePressFeatures(PressSamplesFromRecording(BioTacRecording::Read(path), true), 10.0);
-    ASSERT_EQ(f.index_form, static_cast<int>(ComplianceIndexForm::kFull)) << name;
+    ASSERT_TRUE(std::isfinite(f.compliance_index)) << name;
     EXPECT_GT(f.pdc_per_N, 10.0) << name;
     EXPECT_GT(f.indentation_per_N_mm, 0.5) << name;
     if (!index.empty()) { EXPECT_GT(f.compliance_index, index.back()) << name << " not softer than the one before"; }

@@ -44,9 +44,9 @@ TEST(PennBoltRankingTest, MedianIndexRanksFoamCorkMetal) {
     std::vector<double> index;
     for (const std::string& path : runs) {
       const PressFeatures f = ComputePressFeatures(PressSamplesFromRecording(BioTacRecording::Read(path)), 0.0);
-      EXPECT_EQ(f.index_form, static_cast<int>(ComplianceIndexForm::kRecording)) << path;
-      EXPECT_TRUE(std::isnan(f.slope_N_per_mm)) << path;  // no encoders
-      if (std::isfinite(f.compliance_index)) index.push_back(f.compliance_index);
+      EXPECT_TRUE(std::isnan(f.compliance_index)) << path;  // no force, no encoders: only the recording index
+      EXPECT_TRUE(std::isnan(f.slope_N_per_mm)) << path;    // no encoders
+      if (std::isfinite(f.recording_compliance_index)) index.push_back(f.recording_compliance_index);
     }
     EXPECT_GE(index.size(), runs.size() - 1) << object;
     median[object] = Median(index);
@@ -54,7 +54,7 @@ TEST(PennBoltRankingTest, MedianIndexRanksFoamCorkMetal) {
   }
   EXPECT_GT(median["bouncy_foam"], median["cork"]);
   EXPECT_GT(median["cork"], median["metal_bar"]);
-  std::printf("median compliance index: bouncy_foam %.3f, cork %.3f, metal_bar %.3f\n", median["bouncy_foam"],
+  std::printf("median recording compliance index: bouncy_foam %.3f, cork %.3f, metal_bar %.3f\n", median["bouncy_foam"],
               median["cork"], median["metal_bar"]);
 }
 

@@ -47,8 +47,7 @@ TEST(PressFeaturesTest, KnownSlopeHysteresisAndPdc) {
   EXPECT_NEAR(f.e17_ratio, 0.2, 1e-12);
   EXPECT_NEAR(f.electrode_change_per_pdc, (4 * 300.0 + 60.0) / 200.0, 1e-9);
   EXPECT_NEAR(f.time_to_target_s, 2.38, 1e-6);  // F >= 9.5 N first at t = 3.38 s (grid of 10 ms)
-  EXPECT_EQ(f.index_form, static_cast<int>(ComplianceIndexForm::kFull));
-  EXPECT_NEAR(f.compliance_index, ComplianceIndexFull(f), 1e-12);
+  EXPECT_NEAR(f.compliance_index, ComplianceIndex(f), 1e-12);
 
   // Twice the hysteresis residual: twice the loop.
   p.residual_fraction = 0.6;
@@ -134,11 +133,11 @@ TEST(PressFeaturesTest, RecordingHoldIsTheLongestContactAndRelaxes) {
   // Hold = 3 s from the PDC peak at 3.5 s; means over its first and last 0.5 s: 149.6 and 145.9 counts.
   EXPECT_NEAR(f.pdc_relaxation, (1.5 * 2.5) / (150 - 1.5 * 0.25), 2e-3);
   EXPECT_NEAR(f.pdc_rise_rate_counts_per_s, 300.0, 1.0);  // 150 counts in 0.5 s
-  EXPECT_EQ(f.index_form, static_cast<int>(ComplianceIndexForm::kRecording));
+  EXPECT_TRUE(std::isnan(f.compliance_index));            // a recording: no force, no encoders
   // More relaxation, same everything else: a softer object.
   const PressFeatures g = ComputePressFeatures(TapThenRelaxingSqueeze(4.0), 0.0);
   EXPECT_GT(g.pdc_relaxation, f.pdc_relaxation);
-  EXPECT_GT(g.compliance_index, f.compliance_index);
+  EXPECT_GT(g.recording_compliance_index, f.recording_compliance_index);
 }
 
 // The ring-buffer entry point sees the same samples in the same order.
