@@ -21,6 +21,11 @@ palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_
 # bridge_process_test spawns the built `palpate` binary (`palpate emulator` and `palpate deploy` as two processes).
 target_compile_definitions(integration_tests PRIVATE PALPATE_EXE="$<TARGET_FILE:palpate>")
 add_dependencies(integration_tests palpate)
+# The Slurm job array of examples/slurm/ on a one-node cluster of its own (munge, slurmctld, slurmd; root): skipped,
+# saying why, where Slurm cannot start, a failure in CI (CI=true).
+add_test(NAME integration.slurm_cluster
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/slurm_cluster_test.sh $<TARGET_FILE:palpate> ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.slurm_cluster PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # The viewer's page in a real browser (tests/viewer/CMakeLists.txt).
 add_subdirectory(viewer)
 # The bad-input cases (tests/bad_input/*.cases) run the built `palpate` binary.
