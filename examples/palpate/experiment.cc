@@ -28,10 +28,15 @@ const std::vector<std::string> kMaterials = {"aluminum", "neoprene_50a", "polyur
 
 }  // namespace
 
+// How the press ended, in words: the supervisor's stop reason if it stopped the press, else the phase the run
+// ended in (a press's run ends with the first row of the unload after its hold).
 std::string DescribeEnd(const PressSummary& s) {
   if (s.final_phase.empty()) return "no trace";
-  if (s.stop_reason.empty() || s.stop_reason == "none") return fmt::format("ended in the {} phase", s.final_phase);
-  return fmt::format("STOPPED by the supervisor: {}", s.stop_reason);
+  if (!s.stop_reason.empty() && s.stop_reason != "none")
+    return fmt::format("STOPPED by the supervisor: {}", s.stop_reason);
+  if (s.final_phase == "retract" || s.final_phase == "done") return "ended after the hold";
+  if (s.final_phase == "hold") return "ended in the hold";
+  return fmt::format("ended in the {} phase, before any hold", s.final_phase);
 }
 
 void PrintPressLine(const PressSummary& s) {

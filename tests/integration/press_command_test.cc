@@ -69,7 +69,7 @@ TEST(PressCommand, SummaryRecordsProvenanceAndFromSummaryRunsTheSamePress) {
             0)
       << out;
   // The summary line says how the press ended, not a bare "none".
-  EXPECT_NE(out.find("ended in the "), std::string::npos) << out;
+  EXPECT_NE(out.find("realtime  ended after the hold\n"), std::string::npos) << out;
   EXPECT_EQ(out.find("realtime  none"), std::string::npos) << out;
   const nlohmann::json a = ReadJson(first + "/summary.json");
   EXPECT_EQ(a.at("palpate").at("version"), PalpateVersion());
