@@ -1,6 +1,16 @@
 # systems/: the framework and the blocks. Includes nothing of plant/, hardware/ or diagrams/.
 # Strict parsing of values from text, shared by every reader of options and files.
 palpate_add_library(NAME palpate_common DIR common DEPS fmt::fmt)
+# PalpateVersion() and PalpateGitCommit() (common/version.h): the commit is read again at every build.
+set(_version_cc ${CMAKE_CURRENT_BINARY_DIR}/generated/palpate_version.cc)
+add_custom_target(palpate_version_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${_version_cc}
+          -P ${PROJECT_SOURCE_DIR}/cmake/PalpateVersion.cmake
+  BYPRODUCTS ${_version_cc}
+  COMMENT "palpate: version ${PROJECT_VERSION} and the git commit of the source"
+  VERBATIM)
+target_sources(palpate_common PRIVATE ${_version_cc})
+add_dependencies(palpate_common palpate_version_source)
 palpate_add_library(NAME palpate_framework DIR framework DEPS Eigen3::Eigen fmt::fmt palpate_common)
 palpate_add_library(NAME palpate_primitives DIR primitives DEPS palpate_framework)
 # The integrators, with SUNDIALS linked statically inside and hidden (DEBIAN-PITFALLS.md, trap 3).

@@ -30,6 +30,10 @@ add_subdirectory(bad_input)
 add_test(NAME examples.custom_diagram
   COMMAND custom_diagram ${CMAKE_CURRENT_BINARY_DIR}/custom_diagram.csv)
 set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
+# `palpate --version`: the project's version and a commit of this checkout (or "unknown"), exit 0.
+add_test(NAME examples.palpate_version
+  COMMAND ${CMAKE_COMMAND} -DPALPATE=$<TARGET_FILE:palpate> -DVERSION=${PROJECT_VERSION}
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckVersion.cmake)
 
 # The sources match .clang-format. clang-format 14 (Debian 12's, which dev.sh installs) defines the layout; another
 # version formats some constructs differently, so the check is registered only with 14. In CI its absence is an error.

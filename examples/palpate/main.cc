@@ -2,7 +2,7 @@
 //   press       one simulated press          experiment  the seed paper's experiment (five materials)
 //   graph       the exploration diagram as DOT      calibrate, features   BioTac recordings
 //   deploy      the controller on the hardware-clock executor     emulator   a stand-in driver over a socket
-// Run `palpate <subcommand> --help` for the options of each.
+// Run `palpate <subcommand> --help` for the options of each; `palpate --version` prints the version and commit.
 //
 // Exit codes, the same for every command (README.md, "Exit codes"):
 //   0    ok (also --help)
@@ -31,6 +31,7 @@
 #include "examples/palpate/commands.h"
 #include "plant/materials.h"
 #include "systems/common/text_parse.h"
+#include "systems/common/version.h"
 
 using namespace palpate;  // NOLINT: a program's main file
 
@@ -176,6 +177,9 @@ void ParseExperimentArguments(const ExperimentArguments& a, ExperimentOptions* o
 int main(int argc, char** argv) {
   CLI::App app{"palpate: tactile exploration of object compliance (Su, Fishel, Yamamoto & Loeb 2012)"};
   app.require_subcommand(1);
+  // `palpate --version`: "palpate 0.1.0 (commit 0123456789ab)", the commit read at build time.
+  app.set_version_flag("--version", fmt::format("palpate {} (commit {})", PalpateVersion(), PalpateGitCommit()),
+                       "print the version and the git commit this program was built from, and exit");
 
   PressOptions press;
   auto* press_cmd = app.add_subcommand("press", "simulate one press; writes DIR/trace.csv and DIR/summary.json");
