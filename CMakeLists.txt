@@ -39,6 +39,7 @@ add_subdirectory(hardware)
 add_subdirectory(diagrams)
 add_subdirectory(examples)
 add_subdirectory(viewer)       # the page of `palpate view` (three.js from npm, bundled)
+include(PalpateInstall)        # install rules and the palpateConfig.cmake package (docs/install.md)
 
 if(PALPATE_BUILD_TESTS)
   enable_testing()

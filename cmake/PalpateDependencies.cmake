@@ -21,7 +21,8 @@ endif()
 # every target that includes Simbody headers links palpate::simbody, which re-enables the assert layout.
 add_library(palpate_simbody INTERFACE)
 target_link_libraries(palpate_simbody INTERFACE SimTKsimbody SimTKmath SimTKcommon)
-target_include_directories(palpate_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+# (Installed, the Simbody targets found again by palpateConfig.cmake carry the include folder.)
+target_include_directories(palpate_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${Simbody_INCLUDE_DIR}>)
 target_compile_options(palpate_simbody INTERFACE -UNDEBUG -DEIGEN_NO_DEBUG)
 add_library(palpate::simbody ALIAS palpate_simbody)
 
@@ -33,3 +34,9 @@ add_library(palpate_sundials_static INTERFACE)
 target_link_libraries(palpate_sundials_static INTERFACE
   SUNDIALS::arkode_static SUNDIALS::cvode_static)
 target_link_options(palpate_sundials_static INTERFACE "LINKER:--exclude-libs,ALL" "LINKER:-Bsymbolic")
+
+# The integrators' headers include SUNDIALS headers (types of their members), but nothing may link SUNDIALS beside
+# palpate_integrators: this target carries only SUNDIALS' include folder, and palpate_integrators links it PUBLIC.
+add_library(palpate_sundials_headers INTERFACE)
+target_include_directories(palpate_sundials_headers SYSTEM INTERFACE
+  $<TARGET_PROPERTY:SUNDIALS::cvode_static,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -1,5 +1,10 @@
+include(GNUInstallDirs)
+
 # palpate_add_library(NAME <target> DIR <folder> [SHARED] [DEPS ...])
-#   One library of all *.cc in <folder> (not recursive), includes rooted at the project's top.
+#   One library of all *.cc in <folder> (not recursive), includes rooted at the project's top. It is also
+#   palpate::<name without palpate_> (as in the installed package), installed with its folder's headers under
+#   include/palpate/<folder>/ (so "systems/framework/leaf_system.h" resolves against include/palpate), and exported
+#   in palpateTargets (cmake/PalpateInstall.cmake, docs/install.md).
 function(palpate_add_library)
   cmake_parse_arguments(ARG "SHARED" "NAME;DIR" "DEPS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${ARG_DIR}/*.cc)
@@ -10,14 +15,27 @@ function(palpate_add_library)
   else()
     add_library(${ARG_NAME} INTERFACE)
   endif()
+  set(_includes $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/palpate>)
   get_target_property(_type ${ARG_NAME} TYPE)
   if(_type STREQUAL "INTERFACE_LIBRARY")
-    target_include_directories(${ARG_NAME} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(${ARG_NAME} INTERFACE ${_includes})
     target_link_libraries(${ARG_NAME} INTERFACE ${ARG_DEPS})
   else()
-    target_include_directories(${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_include_directories(${ARG_NAME} PUBLIC ${_includes})
     target_link_libraries(${ARG_NAME} PUBLIC ${ARG_DEPS})
   endif()
+  string(REGEX REPLACE "^palpate_" "" _export_name ${ARG_NAME})
+  set_target_properties(${ARG_NAME} PROPERTIES EXPORT_NAME ${_export_name})
+  add_library(palpate::${_export_name} ALIAS ${ARG_NAME})
+  install(TARGETS ${ARG_NAME} EXPORT palpateTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  file(GLOB _headers CONFIGURE_DEPENDS ${ARG_DIR}/*.h)
+  get_filename_component(_dir ${ARG_DIR} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  file(RELATIVE_PATH _folder ${PROJECT_SOURCE_DIR} ${_dir})
+  install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/palpate/${_folder})
+  set_property(GLOBAL APPEND PROPERTY PALPATE_LIBRARIES ${ARG_NAME})
 endfunction()
 
 # palpate_add_test(DIR <tests/sub-folder> DEPS ...)

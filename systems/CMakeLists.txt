@@ -13,8 +13,8 @@ target_sources(palpate_common PRIVATE ${_version_cc})
 add_dependencies(palpate_common palpate_version_source)
 palpate_add_library(NAME palpate_framework DIR framework DEPS Eigen3::Eigen fmt::fmt palpate_common)
 palpate_add_library(NAME palpate_primitives DIR primitives DEPS palpate_framework)
-# The integrators, with SUNDIALS linked statically inside and hidden (DEBIAN-PITFALLS.md, trap 3).
-palpate_add_library(NAME palpate_integrators DIR analysis/integrators SHARED DEPS fmt::fmt)
+# The integrators, with SUNDIALS linked statically inside and hidden (docs/debian-build.md, trap 3).
+palpate_add_library(NAME palpate_integrators DIR analysis/integrators SHARED DEPS fmt::fmt palpate_sundials_headers)
 get_target_property(_integrators_type palpate_integrators TYPE)
 if(NOT _integrators_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(palpate_integrators PRIVATE palpate_sundials_static)

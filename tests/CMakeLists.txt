@@ -34,6 +34,18 @@ set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
 add_test(NAME examples.palpate_version
   COMMAND ${CMAKE_COMMAND} -DPALPATE=$<TARGET_FILE:palpate> -DVERSION=${PROJECT_VERSION}
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckVersion.cmake)
+# The installed package, used by a project of its own (examples/downstream): install into a temporary prefix,
+# configure and build the project against it alone, run it (cmake/PalpateDownstreamTest.cmake). Not in a sanitizer
+# build: its libraries need the sanitizers' runtime, which a user's project does not link.
+if(NOT PALPATE_SANITIZE)
+  add_test(NAME install.downstream
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+            -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+            -P ${PROJECT_SOURCE_DIR}/cmake/PalpateDownstreamTest.cmake)
+  # It compiles a small project (about a minute on two cores) and runs two short simulations.
+  set_tests_properties(install.downstream PROPERTIES TIMEOUT 900 PROCESSORS 2)
+endif()
 
 # The sources match .clang-format. clang-format 14 (Debian 12's, which dev.sh installs) defines the layout; another
 # version formats some constructs differently, so the check is registered only with 14. In CI its absence is an error.

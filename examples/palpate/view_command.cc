@@ -146,9 +146,17 @@ void PutSeries(nlohmann::json* series, const char* name, const std::vector<doubl
   (*series)[name] = std::move(a);
 }
 
+// The environment's PALPATE_VIEWER_DIR, else the build tree's viewer folder (compiled in), else the installed one:
+// share/palpate/viewer next to the program's bin/ (cmake --install, docs/install.md).
 fs::path ViewerDir() {
   if (const char* env = std::getenv("PALPATE_VIEWER_DIR"); env && *env) return env;
-  return PALPATE_VIEWER_DIR;
+  const fs::path built = PALPATE_VIEWER_DIR;
+  if (!built.empty() && fs::exists(built / "viewer.bundle.js")) return built;
+  std::error_code ec;
+  const fs::path installed =
+      fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() / "share" / "palpate" / "viewer";
+  if (!ec && fs::exists(installed / "viewer.bundle.js")) return installed;
+  return built;
 }
 
 // The data object the page reads (docs/viewer.md lists its fields).
