@@ -121,7 +121,8 @@ sanitize() {
     -DPALPATE_BUILD_BENCHMARKS=OFF >/dev/null
   if [ "${1:-}" = quick ]; then
     cmake --build "$asan" -j "$JOBS" --target "${QUICK_ASAN_TESTS[@]}"
-    ctest --test-dir "$asan" --output-on-failure -j "$JOBS" -E '_NOT_BUILT$'
+    # examples.readme_snippet's program (a whole press) is not among them.
+    ctest --test-dir "$asan" --output-on-failure -j "$JOBS" -E '_NOT_BUILT$|^examples\.readme_snippet$'
   else
     cmake --build "$asan" -j "$JOBS"
     ctest --test-dir "$asan" --output-on-failure -j "$JOBS"

@@ -30,6 +30,13 @@ add_subdirectory(bad_input)
 add_test(NAME examples.custom_diagram
   COMMAND custom_diagram ${CMAKE_CURRENT_BINARY_DIR}/custom_diagram.csv)
 set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
+# The README's "Composing a diagram" is examples/readme_snippet.cc's [readme] region (docs.readme_snippet), and
+# that program runs a press and checks it reached its hold at the target force.
+add_test(NAME examples.readme_snippet COMMAND readme_snippet)
+set_tests_properties(examples.readme_snippet PROPERTIES TIMEOUT 300)
+add_test(NAME docs.readme_snippet
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckReadmeSnippet.cmake)
 # `palpate --version`: the project's version and a commit of this checkout (or "unknown"), exit 0.
 add_test(NAME examples.palpate_version
   COMMAND ${CMAKE_COMMAND} -DPALPATE=$<TARGET_FILE:palpate> -DVERSION=${PROJECT_VERSION}
