@@ -16,6 +16,7 @@
 #include "hardware/tactile_device_source.h"
 #include "systems/framework/compiled_model.h"
 #include "systems/framework/leaf_system.h"
+#include "systems/sensors/biotac_recording.h"
 
 namespace palpate {
 namespace {
@@ -186,6 +187,7 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
                       t.port, d.size));
     trace_ports_.push_back(port);
     trace_port_size_.push_back(d.size);
+    progress_value_.push_back(static_cast<int>(trace_columns_.size()) - (8 + 3 * n));
     for (int i = 0; i < d.size; ++i) {
       trace_columns_.push_back(d.size == 1 ? t.port : fmt::format("{}_{}", t.port, i + 1));
       trace_labels_.push_back(nullptr);
@@ -204,6 +206,16 @@ HardwareClockExecutor::HardwareClockExecutor(const System& diagram, ExecutorDevi
       trace_labels_.push_back(nullptr);
     }
   }
+  if (devices_.tactile != nullptr && options_.trace_frame) {
+    trace_frame_column_ = static_cast<int>(trace_columns_.size());
+    for (const std::string& c : BioTacRecording::RequiredColumns())
+      if (c != "t_s") {
+        trace_columns_.push_back(c);
+        trace_labels_.push_back(nullptr);
+      }
+  }
+  if (progress_value_.size() > static_cast<std::size_t>(ExecutorProgress::kMaxOutputs))
+    progress_value_.resize(static_cast<std::size_t>(ExecutorProgress::kMaxOutputs));
   if (!options_.trace_csv_path.empty() && static_cast<int>(trace_columns_.size()) > TraceWriter::kMaxColumns)
     throw std::invalid_argument(
         fmt::format("HardwareClockExecutor: the trace would have {} columns, at most {} are "
@@ -458,7 +470,31 @@ void HardwareClockExecutor::LogRow(std::int64_t k, double period_us, double comp
   double* extra = r + 8 + 3 * n;
   for (std::size_t i = 0; i < trace_values_.size(); ++i) *extra++ = trace_values_[i];
   if (devices_.trace_source != nullptr) devices_.trace_source->FillTraceRow(extra);
+  if (trace_frame_column_ >= 0) {
+    double* raw = r + trace_frame_column_;
+    const BioTacFrame& f = tactile_reading_.frame;
+    const bool valid = tactile_reading_.valid;
+    for (int e = 0; e < BioTacFrame::kNumElectrodes; ++e)
+      *raw++ = valid ? static_cast<double>(f.electrodes[static_cast<std::size_t>(e)]) : std::nan("");
+    *raw++ = valid ? static_cast<double>(f.pdc) : std::nan("");
+    *raw++ = valid ? static_cast<double>(f.pac[0]) : std::nan("");
+    *raw++ = valid ? static_cast<double>(f.tdc) : std::nan("");
+    *raw++ = valid ? static_cast<double>(f.tac) : std::nan("");
+  }
   trace_->Push(r);
+}
+
+void HardwareClockExecutor::PublishProgress(std::int64_t k) noexcept {
+  ExecutorProgress& p = progress_row_;
+  p.t_s = static_cast<double>(k) * options_.period_s;
+  p.tick = k;
+  p.duration_s = static_cast<double>(duration_ticks_) * options_.period_s;
+  p.force_N = force_output_ >= 0 ? force_ : std::nan("");
+  p.stopping = stopping_;
+  p.num_outputs = static_cast<int>(progress_value_.size());
+  for (std::size_t i = 0; i < progress_value_.size(); ++i)
+    p.outputs[i] = trace_values_[static_cast<std::size_t>(progress_value_[i])];
+  progress_.Write(p);
 }
 
 bool HardwareClockExecutor::RunTick(std::int64_t k, double period_us) noexcept {
@@ -469,6 +505,7 @@ bool HardwareClockExecutor::RunTick(std::int64_t k, double period_us) noexcept {
   const double compute_us = static_cast<double>(MonotonicNs() - t0) * 1e-3;
   compute_.Record(compute_us);
   LogRow(k, period_us, compute_us);
+  if (options_.progress) PublishProgress(k);
   if (options_.tick_hook) options_.tick_hook(options_.tick_hook_user, 1);
   return !done_;
 }
@@ -611,7 +648,28 @@ ExecutorStats HardwareClockExecutor::Run(double duration_s) {
   heartbeat_.store(0);
   std::thread watchdog;
   if (options_.watchdog_timeout_s > 0.0) watchdog = std::thread([this] { WatchdogLoop(); });
-  std::thread rt([this] { RealTimeLoop(); });
+  loop_finished_.store(false);
+  progress_.Clear();
+  std::thread rt([this] {
+    RealTimeLoop();
+    loop_finished_.store(true, std::memory_order_release);
+  });
+  if (options_.progress) {
+    // The non-real-time side: wake every progress period (in short sleeps, so that the end of the run is seen
+    // soon), copy the latest snapshot and report it.
+    const auto period = std::chrono::duration<double>(std::max(options_.progress_period_s, 0.01));
+    auto next = std::chrono::steady_clock::now() + period;
+    while (!loop_finished_.load(std::memory_order_acquire)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (std::chrono::steady_clock::now() < next) continue;
+      next += period;
+      ExecutorProgress p;
+      if (!progress_.Read(&p)) continue;
+      try {
+        options_.progress(p);
+      } catch (...) { break; }  // a failing report must not end the run: the loop goes on without reports
+    }
+  }
   rt.join();
   watchdog_quit_.store(true, std::memory_order_release);
   if (watchdog.joinable()) watchdog.join();

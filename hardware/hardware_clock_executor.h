@@ -23,7 +23,9 @@
 //       write devices       ArmDevice::WriteTorque(saturated command)
 //       hand the trace row to the writer thread (lock-free ring): the executor's columns, then the diagram outputs
 //       named in ExecutorOptions.trace_outputs (e.g. the supervisor's phase and its name), then a TraceSource's
-//       columns (e.g. the emulated world's ground truth and lag)
+//       columns (e.g. the emulated world's ground truth and lag), then the latest BioTac frame's raw channels
+//       E1..E19, PDC, PAC, TDC, TAC (ExecutorOptions.trace_frame), so that the trace is also a BioTac recording
+//       publish the progress snapshot (ExecutorOptions.progress: a seqlock, read by Run()'s calling thread)
 //     if the tick ended after r_(k+1): an overrun; policy kSkip drops the releases that passed (time jumps to the
 //     wall clock), kCatchUp runs them back to back (diagram time stays exact), kStop stops safely
 //   Finish(): hand the arm to its own hold (ArmDevice::SafeStop), Deactivate devices, drain and close the trace
@@ -42,14 +44,20 @@
 // are tried where enabled; where refused the run says so once (stderr and stats.notes) and goes on.
 // SIGINT and SIGTERM (while Run() is running) stop the run cleanly with reason "signal".
 //
+// Progress. With ExecutorOptions.progress set, Run()'s calling thread (not the real-time one) wakes every
+// progress_period_s while the loop runs, copies the latest tick's snapshot (ExecutorProgress: time, force, the
+// traced outputs) and calls the callback with it; the tick only writes the snapshot (a fixed-size copy).
+//
 // Statistics: period jitter |t_start(k) - t_start(k-1) - T|, tick compute time (the whole tick body, device reads
 // and writes included) and controller compute time (the diagram's updates and outputs and the safety checks: the
 // controller chain alone, without the devices, e.g. without an emulated world that a lockstep device steps in its
 // ReadArm), in preallocated histograms (min, mean, p50, p99, max); overruns, missed deadlines, skipped ticks
 // (hardware/executor_stats.h).
 
+#include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +69,7 @@
 #include "hardware/arm_device.h"
 #include "hardware/executor_stats.h"
 #include "hardware/safety_monitor.h"
+#include "hardware/seqlock.h"
 #include "hardware/stop_reason.h"
 #include "hardware/tactile_device.h"
 #include "hardware/timing_histogram.h"
@@ -97,6 +106,21 @@ struct TraceOutput {
   ColumnLabel label = nullptr;
 };
 
+/// What the loop reports to ExecutorOptions.progress: the latest tick's time and values.
+struct ExecutorProgress {
+  static constexpr int kMaxOutputs = 8;
+  double t_s = 0.0;         ///< diagram time of the tick (s)
+  std::int64_t tick = 0;    ///< its index
+  double duration_s = 0.0;  ///< the run's duration (s); 0: until stopped
+  double force_N = 0.0;     ///< ExecutorOptions.force_output's value (NaN without one)
+  bool stopping = false;    ///< the safe stop has begun
+  int num_outputs = 0;      ///< the first value of each trace output (ExecutorOptions.trace_outputs), in order
+  std::array<double, kMaxOutputs> outputs{};
+};
+
+/// Called in Run()'s calling thread, never in the real-time one (it may print, allocate, take its time).
+using ProgressCallback = std::function<void(const ExecutorProgress&)>;
+
 /// A hook called in the real-time thread at the start (phase 0) and end (phase 1) of every tick body: lets a
 /// test count allocations inside the real RT thread. Must itself not allocate.
 using TickHook = void (*)(void* user, int phase);
@@ -112,6 +136,13 @@ struct ExecutorOptions {
   int trace_every = 1;               ///< a trace row every n ticks
   /// Diagram outputs added to the trace (see TraceOutput). A missing or non-vector port is an error at construction.
   std::vector<TraceOutput> trace_outputs;
+  /// With a tactile device: the latest frame's raw channels in every trace row, as a BioTac recording names them
+  /// (E1..E19, PDC, PAC (the frame's first PAC sample, as a recording keeps PAC at the frame rate), TDC, TAC;
+  /// systems/sensors/biotac_recording.h). NaN before the first frame.
+  bool trace_frame = true;
+  /// Run(): called every progress_period_s (wall clock) from the calling thread while the loop runs; empty: none.
+  ProgressCallback progress;
+  double progress_period_s = 1.0;
   bool handle_signals = true;  ///< SIGINT/SIGTERM stop Run() cleanly
   /// A root output port (vector, size 3: its norm; size 1: its value, N) checked against the force limit. Empty:
   /// no force check.
@@ -171,6 +202,7 @@ class HardwareClockExecutor {
   void BeginSafeStop(double t) noexcept;
   void Trigger(StopReason reason, const char* detail) noexcept;
   void LogRow(std::int64_t k, double period_us, double compute_us) noexcept;
+  void PublishProgress(std::int64_t k) noexcept;
   void RealTimeLoop() noexcept;
   void WatchdogLoop() noexcept;
   void Note(std::string text);
@@ -190,6 +222,7 @@ class HardwareClockExecutor {
   std::vector<std::string> trace_columns_;
   std::vector<ColumnLabel> trace_labels_;
   int trace_source_columns_ = 0;
+  int trace_frame_column_ = -1;  // first raw BioTac column of the row; -1: none
   std::unique_ptr<SafetyMonitor> safety_;
   std::vector<std::string> notes_;
 
@@ -216,6 +249,10 @@ class HardwareClockExecutor {
   std::atomic<bool> stop_requested_{false};
   std::atomic<std::int64_t> heartbeat_{0};
   std::atomic<bool> loop_running_{false};
+  std::atomic<bool> loop_finished_{false};
+  SeqLock<ExecutorProgress> progress_;
+  ExecutorProgress progress_row_;    // the tick's snapshot, filled in place
+  std::vector<int> progress_value_;  // index into trace_values_ of each trace output's first value
   std::atomic<bool> watchdog_quit_{false};
   TimingHistogram jitter_, compute_, controller_;
   ExecutorStats stats_;

@@ -27,6 +27,8 @@ ReplayTactileDevice::ReplayTactileDevice(const std::string& csv_path, ReplayOpti
 ReplayTactileDevice::ReplayTactileDevice(BioTacRecording recording, ReplayOptions options)
     : source_(recording.source.empty() ? std::string("memory") : recording.source), options_(options) {
   if (!(options_.speed > 0.0)) throw std::invalid_argument("ReplayTactileDevice: speed must be positive");
+  if (!(options_.read_period_s >= 0.0) || !std::isfinite(options_.read_period_s))
+    throw std::invalid_argument("ReplayTactileDevice: read_period_s must be >= 0 and finite");
   Prepare(recording);
 }
 
@@ -62,6 +64,7 @@ void ReplayTactileDevice::Activate() {
   start_s_ = MonotonicS();
   next_ = 0;
   played_ = 0;
+  reads_ = 0;
   set_state(DeviceState::kActive);
 }
 
@@ -73,13 +76,15 @@ bool ReplayTactileDevice::ReadFrame(TactileReading* out) noexcept {
   const long n = static_cast<long>(frames_.size());
   // One loop lasts the recording plus one frame period (the last row is shown for one period before row 1).
   const double loop_s = offsets_.back() + frame_period_ * options_.speed;
-  const double elapsed = (MonotonicS() - start_s_) * options_.speed;
+  const double elapsed = (options_.read_period_s > 0.0 ? static_cast<double>(reads_++) * options_.read_period_s
+                                                       : MonotonicS() - start_s_) *
+                         options_.speed;
   long latest = -1;
   for (;;) {
     if (!options_.loop && next_ >= n) break;
     const long lap = next_ / n;
     const double due = static_cast<double>(lap) * loop_s + offsets_[static_cast<std::size_t>(next_ % n)];
-    if (due > elapsed) break;
+    if (due > elapsed + 1e-9) break;  // a nanosecond's slack: k read periods reach the k-th row exactly
     latest = next_++;
     ++played_;
   }

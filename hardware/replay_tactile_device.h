@@ -4,6 +4,10 @@
 // since Activate() reaches its time since the first row. Each row is one frame, numbered 1, 2, ... The recording
 // keeps PAC at the frame rate, so all 22 PAC samples of a frame carry the row's PAC. At the end it stops
 // producing frames (the stale-sensor check then stops the run) unless loop is set.
+//
+// Paced by reads (ReplayOptions::read_period_s > 0): the replay's clock is not the wall clock but advances by
+// read_period_s at every ReadFrame after the first, as a loop that reads once per tick of that period sees time.
+// A lockstep deploy, whose ticks run as fast as its world allows, so plays the recording in the controller's time.
 
 #include <atomic>
 #include <string>
@@ -17,6 +21,8 @@ namespace palpate {
 struct ReplayOptions {
   bool loop = false;
   double speed = 1.0;  ///< playback rate (1: real time)
+  /// > 0: the replay's clock advances this much per ReadFrame call (s) instead of with the wall clock.
+  double read_period_s = 0.0;
 };
 
 class ReplayTactileDevice final : public TactileDevice {
@@ -50,6 +56,7 @@ class ReplayTactileDevice final : public TactileDevice {
   double start_s_ = 0.0;
   long next_ = 0;  // index (over all loops) of the next row to deliver
   long played_ = 0;
+  long reads_ = 0;  // ReadFrame calls since Activate (paced by reads)
 };
 
 }  // namespace palpate

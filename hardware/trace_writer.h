@@ -26,7 +26,7 @@ using ColumnLabel = const char* (*)(double value);
 
 class TraceWriter {
  public:
-  static constexpr int kMaxColumns = 64;
+  static constexpr int kMaxColumns = 96;
   struct Row {
     int n = 0;
     std::array<double, kMaxColumns> v{};

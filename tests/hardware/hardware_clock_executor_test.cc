@@ -1,15 +1,20 @@
 #include "hardware/hardware_clock_executor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "hardware/arm_device_source.h"
 #include "hardware/arm_torque_sink.h"
 #include "hardware/deployment_diagram.h"
+#include "hardware/replay_tactile_device.h"
+#include "hardware/tactile_device_source.h"
 #include "systems/primitives/constant.h"
 #include "systems/primitives/integrator_block.h"
 #include "systems/primitives/zero_order_hold.h"
@@ -374,6 +379,109 @@ TEST(HardwareClockExecutor, TracesDiagramOutputsWithLabelsAndSourceColumns) {
   // The controller compute time is recorded for every tick that ran the diagram.
   EXPECT_EQ(s.controller_compute.count, s.ticks);
   EXPECT_TRUE(s.ToJson().contains("controller_compute_us"));
+}
+
+// With a tactile device the trace carries the latest frame's raw channels, named as a BioTac recording's columns,
+// so that the trace reads back as a recording (BioTacRecording::Read, as `palpate features` reads it); the ticks
+// stay allocation-free.
+TEST(HardwareClockExecutor, TracesTheRawFrameAsABioTacRecording) {
+  const std::string recording = ::testing::TempDir() + "/raw_frame_source.csv";
+  {
+    std::ofstream out(recording);
+    out << "t_s";
+    for (int e = 1; e <= 19; ++e) out << ",E" << e;
+    out << ",PDC,PAC,TDC,TAC\n";
+    for (int i = 0; i < 40; ++i) {  // 100 Hz rows: E_k = 3000 + 10 k + i, PDC = 2000 + 3 i, PAC 1900 + i
+      out << 0.01 * i;
+      for (int e = 1; e <= 19; ++e) out << "," << 3000 + 10 * e + i;
+      out << "," << 2000 + 3 * i << "," << 1900 + i << ",2500," << 20 + i % 3 << "\n";
+    }
+  }
+  ReplayOptions ro;
+  ro.read_period_s = 0.002;  // one tick per read: the frame changes every 5 ticks
+  ReplayTactileDevice biotac(recording, ro);
+  DiagramBuilder b;
+  auto& src = b.AddSystem<TactileDeviceSource>("biotac");
+  b.AddSystem<Counter>("counter", 0.002);
+  b.ExportOutput(src.output("frame"), "frame");
+  auto d = b.Build("raw");
+  ExecutorOptions o = QuietOptions(0.002);
+  o.trace_csv_path = ::testing::TempDir() + "/raw_frame_trace.csv";
+  HardwareClockExecutor exec(*d, {nullptr, &biotac, nullptr}, o);
+  exec.Start(0.0);
+  ASSERT_TRUE(exec.Tick());
+  {
+    test::AllocationCounter counter;
+    for (int i = 0; i < 150; ++i) ASSERT_TRUE(exec.Tick());
+    EXPECT_EQ(counter.count(), 0);
+  }
+  exec.RequestStop();
+  while (exec.Tick()) {}
+  exec.Finish();
+  const BioTacRecording rec = BioTacRecording::Read(o.trace_csv_path);
+  ASSERT_GE(rec.size(), 151);  // and the stop's tick
+  for (int k = 0; k < rec.size(); ++k) {
+    const int row = k / 5;  // the recording's row the tick saw
+    const BioTacRecordingRow& r = rec.rows[static_cast<std::size_t>(k)];
+    EXPECT_DOUBLE_EQ(r.t, 0.002 * k);
+    EXPECT_EQ(r.E[0], 3010 + row) << "tick " << k;
+    EXPECT_EQ(r.E[18], 3190 + row) << "tick " << k;
+    EXPECT_EQ(r.pdc, 2000 + 3 * row) << "tick " << k;
+    EXPECT_EQ(r.pac, 1900 + row) << "tick " << k;
+    EXPECT_EQ(r.tdc, 2500) << "tick " << k;
+    EXPECT_EQ(r.tac, 20 + row % 3) << "tick " << k;
+  }
+  // The executor's own columns are still there, as extras of the recording.
+  EXPECT_NE(std::find(rec.extra_columns.begin(), rec.extra_columns.end(), "frame_seq"), rec.extra_columns.end());
+  // Without trace_frame the columns are left out.
+  o.trace_frame = false;
+  o.trace_csv_path = ::testing::TempDir() + "/no_raw_frame_trace.csv";
+  HardwareClockExecutor plain(*d, {nullptr, &biotac, nullptr}, o);
+  plain.Start(0.0);
+  plain.Tick();
+  plain.RequestStop();
+  while (plain.Tick()) {}
+  plain.Finish();
+  const auto rows = ReadCsv(o.trace_csv_path);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(std::find(rows[0].begin(), rows[0].end(), "E1"), rows[0].end());
+}
+
+// The progress callback runs in Run()'s calling thread, about once per progress period, with the latest tick's
+// time and traced outputs; the real-time thread's ticks stay allocation-free meanwhile.
+TEST(HardwareClockExecutor, ReportsProgressFromTheCallingThread) {
+  auto d = CounterDiagram();
+  ExecutorOptions o = QuietOptions(0.002);
+  o.tick_hook = &CountingHook;
+  o.trace_outputs = {{"count", nullptr}, {"slow", nullptr}};
+  o.progress_period_s = 0.05;
+  std::vector<ExecutorProgress> reports;
+  std::vector<std::thread::id> threads;
+  o.progress = [&](const ExecutorProgress& p) {
+    reports.push_back(p);
+    threads.push_back(std::this_thread::get_id());
+  };
+  HardwareClockExecutor exec(*d, {}, o);
+  g_rt_allocs = 0;
+  g_hooked_ticks = 0;
+  const ExecutorStats s = exec.Run(0.4);
+  EXPECT_EQ(g_rt_allocs.load(), 0);
+  EXPECT_EQ(g_hooked_ticks, s.ticks);
+  // 0.4 s at one report per 50 ms: about 7; fewer only if the host stalls this VM.
+  ASSERT_GE(reports.size(), 3u);
+  EXPECT_LE(reports.size(), 9u);
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const ExecutorProgress& p = reports[i];
+    EXPECT_EQ(threads[i], std::this_thread::get_id());
+    EXPECT_DOUBLE_EQ(p.duration_s, 0.4);
+    EXPECT_DOUBLE_EQ(p.t_s, 0.002 * static_cast<double>(p.tick));
+    ASSERT_EQ(p.num_outputs, 2);
+    // Tick k evaluates the counter after its k + 1 updates; the 100 Hz one after 1 + floor(k / 5).
+    EXPECT_EQ(p.outputs[0], static_cast<double>(p.tick + 1));
+    EXPECT_EQ(p.outputs[1], static_cast<double>(1 + p.tick / 5));
+    EXPECT_TRUE(std::isnan(p.force_N));  // no force output configured
+    if (i > 0) { EXPECT_GT(p.tick, reports[i - 1].tick); }
+  }
 }
 
 TEST(HardwareClockExecutor, RefusesUnknownOrLabelledVectorTraceOutputs) {

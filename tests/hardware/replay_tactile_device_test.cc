@@ -1,6 +1,8 @@
 #include "hardware/replay_tactile_device.h"
 
+#include <algorithm>
 #include <fstream>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -86,6 +88,54 @@ TEST(ReplayTactileDevice, EndOfRecordingIsAStaleSensorStop) {
   EXPECT_GE((s.ticks + s.skipped_ticks) * 0.002, 0.108);
   EXPECT_LE((s.ticks + s.skipped_ticks) * 0.002, 0.3);
   EXPECT_EQ(exec.context().EvalOutput<BioTacFrame>(0).sequence, 10u);  // the diagram saw the last frame
+}
+
+// Paced by reads: the replay's clock is the number of reads times read_period_s, not the wall clock, so a loop that
+// ticks faster or slower than real time (a lockstep deploy) still sees one recorded second per second of ticks.
+TEST(ReplayTactileDevice, PacedByReadsFollowsTheTicksNotTheWallClock) {
+  ReplayOptions o;
+  o.read_period_s = 0.002;  // 10 ms rows: a new frame every 5 reads
+  ReplayTactileDevice device(WriteRecording(10), o);
+  device.Activate();
+  TactileReading r;
+  for (int read = 0; read < 60; ++read) {
+    ASSERT_TRUE(device.ReadFrame(&r));
+    const std::uint32_t expected = static_cast<std::uint32_t>(std::min(read / 5 + 1, 10));
+    ASSERT_TRUE(r.valid);
+    ASSERT_EQ(r.frame.sequence, expected) << "read " << read;
+    ASSERT_EQ(r.frame.E(1), 3000 + expected - 1) << "read " << read;
+  }
+  EXPECT_EQ(device.frames_played(), 10);
+  // A second Activate starts the recording over.
+  device.Activate();
+  ASSERT_TRUE(device.ReadFrame(&r));
+  EXPECT_EQ(device.frames_played(), 1);
+  EXPECT_THROW(ReplayTactileDevice(WriteRecording(3), ReplayOptions{false, 1.0, -1.0}), std::invalid_argument);
+}
+
+// A recording with a bad value is refused naming the file, the line and the column.
+TEST(ReplayTactileDevice, RefusesABadRecordingNamingFileAndLine) {
+  const std::string path = ::testing::TempDir() + "/replay_bad.csv";
+  {
+    std::ofstream out(path);
+    out << "t_s";
+    for (int e = 1; e <= 19; ++e) out << ",E" << e;
+    out << ",PDC,PAC,TDC,TAC\n";
+    for (int i = 0; i < 3; ++i) {
+      out << 0.01 * i;
+      for (int e = 1; e <= 19; ++e) out << "," << (i == 2 && e == 4 ? "12x" : "3000");
+      out << ",2000,2048,2500,10\n";
+    }
+  }
+  try {
+    ReplayTactileDevice device(path);
+    FAIL() << "a malformed recording was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("line 4"), std::string::npos) << m;
+    EXPECT_NE(m.find("column 5"), std::string::npos) << m;
+  }
 }
 
 }  // namespace
