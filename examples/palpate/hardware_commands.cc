@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "diagrams/exploration_diagram.h"
+#include "diagrams/scenario.h"
 #include "examples/palpate/commands.h"
 #include "examples/palpate/option_checks.h"
 #include "hardware/bridge_device.h"
@@ -28,6 +29,7 @@
 #include "hardware/emulated/emulator_session.h"
 #include "hardware/hardware_clock_executor.h"
 #include "hardware/realtime_platform.h"
+#include "hardware/replay_tactile_device.h"
 #include "plant/wam_biotac_plant.h"
 #include "systems/controllers/exploration_supervisor.h"
 #include "systems/robot/dh_robot_model.h"
@@ -61,15 +63,35 @@ struct WorldOptions {
   std::string integrator;  ///< empty: the scenario's (as the simulated press)
 };
 
+// A deploy option that sets one scenario field, over the scenario file's value (as `palpate press`'s): read as
+// text and parsed by the field's own rule (diagrams/scenario.h), so a bad value is refused, never replaced.
+struct DeployField {
+  const char* option;
+  const char* field;
+  const char* prefix;  ///< what the field means to a deploy, before the field's own help
+  std::string text;
+  CLI::Option* given = nullptr;
+};
+
 struct DeployOptions {
   std::string device = "emulated";
+  std::string tactile = "device";
+  std::string scenario_file;
+  std::string calibration;
   double duration = 12.0;
   std::string out;
   double period_ms = 2.0;
   bool lockstep = false;
   double max_lag_ms = EmulatedWamBioTacConfig{}.max_lag_s * 1e3;
   std::string truth;  ///< bridge: the driver's ground-truth CSV (`palpate emulator --truth-csv`), merged by drv_t_s
-  WorldOptions world;
+  std::vector<DeployField> fields = {
+      {"--target-force", "target_force_N", ""},
+      {"--seed", "seed", "the emulated sensor and the simulated force-plate calibration: "},
+      {"--material", "material", "emulated world: "},
+      {"--tilt-deg", "tilt_deg", "emulated world: "},
+      {"--offset-mm", "offset_mm", "emulated world: "},
+      {"--integrator", "integrator", "emulated world: "}};
+  CLI::Option *duration_given = nullptr, *period_given = nullptr;
 };
 
 // A client says hello as soon as it connects; one silent this long is dropped (BridgeServer::Accept).
@@ -107,6 +129,7 @@ std::unique_ptr<EmulatedWamBioTac> MakeEmulated(const Scenario& s, bool lockstep
   c.simulator.integrator = s.integrator;
   c.simulator.rtol = s.rtol;
   c.simulator.atol = s.atol;
+  c.simulator.max_step = s.max_step;
   c.lockstep = lockstep;
   c.max_lag_s = max_lag_s;
   c.arm_period_s = arm_period_s;
@@ -170,16 +193,132 @@ nlohmann::json MergeDriverTruth(const std::string& path, double period_s, Deploy
   return j;
 }
 
+// The scenario fields a deploy cannot use, by what makes them unusable. The world's fields describe the simulated
+// world, which a deploy has only on the emulated device; the sensor model's pick the emulated sensor and the
+// simulated force-plate calibration; the estimator's choose how that calibration is fitted (a calibration file
+// brings its own frame and fusion). The trace of a deploy has a row every tick, whatever trace_rate_hz says.
+const std::vector<std::string>& WorldFields() {
+  static const std::vector<std::string> f = {
+      "material",         "modulus_MPa", "object",     "thickness_mm", "tilt_deg", "offset_mm", "surface_gap_mm",
+      "dynamics_patches", "plant",       "integrator", "rtol",         "atol",     "max_step",  "pac_knot_rate_hz"};
+  return f;
+}
+const std::vector<std::string> kSensorModelFields = {"seed", "patches"};
+const std::vector<std::string> kEstimatorFields = {"estimator_frame", "estimator_pdc_fusion"};
+
+// Refuses field `name` where it was set: by its option (a command-line error, exit 2) or by the scenario file with a
+// value other than the default (the file cannot be used so, exit 1).
+void RefuseField(const DeployOptions& o, const Scenario& from_file, const std::string& name, const std::string& why) {
+  for (const DeployField& f : o.fields)
+    if (f.field == name && f.given->count() > 0) throw CommandLineError(fmt::format("{}: {}", f.option, why));
+  if (o.scenario_file.empty()) return;
+  const nlohmann::json given = ScenarioToJson(from_file), defaults = ScenarioToJson(Scenario{});
+  if (given.at(name) != defaults.at(name))
+    throw std::runtime_error(
+        fmt::format("scenario '{}': field '{}' = {}: {}", o.scenario_file, name, given.at(name).dump(), why));
+}
+
+// The deploy's scenario: the file's fields, then the options over them, checked; the fields the chosen devices and
+// calibration leave unused are refused (RefuseField), so that nothing given is silently ignored.
+Scenario DeployScenario(const DeployOptions& o, bool bridge, bool calibration_file) {
+  Scenario from_file = o.scenario_file.empty() ? Scenario{} : LoadScenario(o.scenario_file);
+  Scenario s = from_file;
+  if (s.source.empty()) s.source = "command line";
+  for (const DeployField& f : o.fields) {
+    if (f.given->count() == 0) continue;
+    try {
+      SetScenarioField(s, f.field, f.text, f.option);
+    } catch (const ParseError& e) { throw CommandLineError(e.what()); }
+  }
+  try {
+    ValidateScenario(s);
+  } catch (const std::invalid_argument& e) {
+    throw CommandLineError(fmt::format("the options with {}: {}", s.source, e.what()));
+  }
+  RefuseField(o, from_file, "trace_rate_hz",
+              "a deploy's trace has a row every control tick (--period-ms); the field has no effect on it");
+  if (bridge) {
+    for (const std::string& name : WorldFields())
+      RefuseField(o, from_file, name,
+                  "describes the simulated world, and with --device bridge:PATH the world is the driver's (a real "
+                  "robot's, or `palpate emulator`'s, which takes it)");
+  }
+  if (calibration_file) {
+    for (const std::string& name : kEstimatorFields)
+      RefuseField(o, from_file, name,
+                  "chooses how the simulated force-plate calibration is fitted; --calibration gives the calibration "
+                  "(its own frame and PDC fusion)");
+    if (bridge)
+      for (const std::string& name : kSensorModelFields)
+        RefuseField(o, from_file, name,
+                    "picks the simulated sensor (the emulated one and the simulated calibration's); with --device "
+                    "bridge:PATH and --calibration there is none");
+  }
+  return s;
+}
+
+// The deploy's tactile device when it is not the --device's own: "replay:FILE.csv".
+struct TactileChoice {
+  bool replay = false;
+  std::string path;
+};
+
+TactileChoice ParseTactile(const std::string& text) {
+  if (text == "device") return {};
+  if (text.rfind("replay:", 0) == 0 && text.size() > 7) return {true, text.substr(7)};
+  throw CLI::ValidationError("--tactile",
+                             fmt::format("'{}' is not a tactile source: use device or replay:FILE.csv", text));
+}
+
+nlohmann::json CalibrationJson(const ForceCalibration& c) {
+  nlohmann::json j = {{"S", {c.S.x(), c.S.y(), c.S.z()}},
+                      {"frame", c.frame == ForceCalibration::Frame::kFacet ? "P" : "B"},
+                      {"pdc_fusion", c.has_pdc_fusion()}};
+  if (c.has_pdc_fusion()) {
+    j["pdc_knee_counts"] = c.pdc_knee;
+    j["pdc_scale_N_per_count"] = c.pdc_scale;
+  }
+  if (!c.sensor_id.empty()) j["sensor_id"] = c.sensor_id;
+  if (!c.fitted_from.empty()) j["fitted_from"] = c.fitted_from;
+  return j;
+}
+
 int Deploy(const DeployOptions& o) {
   const CommandSignals signals;  // a signal from here on ends the run in a safe stop, with its trace written
-  const Scenario s = WorldScenario(o.world);  // the controller uses only its gains and target, not the world
   if (o.device != "emulated" && (o.device.rfind("bridge:", 0) != 0 || o.device.size() == 7))
     throw CLI::ValidationError("--device", fmt::format("'{}' is not a device: use emulated or bridge:PATH", o.device));
+  const bool is_bridge = o.device != "emulated";
+  const TactileChoice tactile_choice = ParseTactile(o.tactile);
+  // Everything the run reads is read and checked before anything is written: a bad input leaves no output folder.
+  const Scenario s = DeployScenario(o, is_bridge, !o.calibration.empty());
+  const double duration = o.duration_given->count() > 0 ? o.duration : s.duration_s > 0.0 ? s.duration_s : o.duration;
+  const double period_ms = o.period_given->count() > 0 ? o.period_ms : 1e3 / s.control_rate_hz;
+  std::unique_ptr<ReplayTactileDevice> replay;
+  if (tactile_choice.replay) {
+    ReplayOptions r;
+    // In lockstep the ticks run at the world's pace, not the wall clock's: the recording follows the ticks.
+    if (o.lockstep) r.read_period_s = period_ms * 1e-3;
+    replay = std::make_unique<ReplayTactileDevice>(tactile_choice.path, r);
+  }
+  ForceEstimatorConfig estimator;
+  nlohmann::json calibration_json;
+  if (!o.calibration.empty()) {
+    estimator.calibration = ForceCalibration::Load(o.calibration);
+    calibration_json = CalibrationJson(estimator.calibration);
+    calibration_json["source"] = "file";
+    calibration_json["path"] = o.calibration;
+  } else {
+    // The scales fitted on the simulated force plate for the scenario's sensor (as `palpate press` uses).
+    estimator.calibration = SensorCalibration(s);
+    calibration_json = CalibrationJson(estimator.calibration);
+    calibration_json["source"] = "simulated force plate";
+    calibration_json["path"] = nullptr;
+    calibration_json["seed"] = s.seed;
+    calibration_json["patches"] = s.patches;
+  }
   std::filesystem::create_directories(o.out);
   std::shared_ptr<const RobotModel> model;
   auto controller = BuildControllerForDeployment(s, &model);
-  ForceEstimatorConfig estimator;
-  estimator.calibration = SensorCalibration(s);
   auto diagram = BuildDeploymentDiagram(std::move(controller), DeploymentPorts{}, estimator);
 
   std::unique_ptr<EmulatedWamBioTac> emulated;
@@ -190,13 +329,13 @@ int Deploy(const DeployOptions& o) {
     // The emulated WAM runs at the control period, as libbarrett's loop clocks the real one: in lockstep each tick
     // then advances the world by exactly its own period (a 2 ms arm under a 1 ms loop ran the world at twice the
     // controller's time), and in real time each command starts one step.
-    emulated = MakeEmulated(s, o.lockstep, o.max_lag_ms * 1e-3, o.period_ms * 1e-3);
+    emulated = MakeEmulated(s, o.lockstep, o.max_lag_ms * 1e-3, period_ms * 1e-3);
     arm = emulated.get();
     tactile = emulated.get();
-  } else if (o.device.rfind("bridge:", 0) == 0) {
+  } else {
     BridgeDeviceOptions b;
     b.socket_path = o.device.substr(7);
-    b.period_s = o.period_ms * 1e-3;
+    b.period_s = period_ms * 1e-3;
     // Lockstep: the driver's world advances one period per command, as slowly as it must; each tick waits for its
     // state for up to a second (a wall-clock arm timeout of 20 ms would call a slow world step a dead driver), and
     // the stale-frame check counts ticks, which are the world's periods. The handshake checks the driver agrees.
@@ -205,9 +344,10 @@ int Deploy(const DeployOptions& o) {
     arm = bridge.get();
     tactile = bridge.get();
   }
+  if (replay) tactile = replay.get();
   DhRobotModel gravity(DefaultWamConfig());
   ExecutorOptions options;
-  options.period_s = o.period_ms * 1e-3;
+  options.period_s = period_ms * 1e-3;
   options.trace_csv_path = (std::filesystem::path(o.out) / "trace.csv").string();
   options.force_output = "force_P";
   // The supervisor's phase and stop reason, numbers and names, as `palpate press` traces them: the hold is taken
@@ -218,20 +358,45 @@ int Deploy(const DeployOptions& o) {
     options.overrun_policy = OverrunPolicy::kCatchUp;
     options.watchdog_timeout_s = 2.0;
   }
+  // Progress about once a second, printed from the executor's calling thread (never from the real-time one):
+  // the controller's time, the supervisor's phase and the estimated force, as `palpate press` reports its time.
+  options.progress = [](const ExecutorProgress& p) {
+    fmt::print("  t = {:5.2f} / {:5.2f} s, phase {}{}, force {:5.2f} N estimated\n", p.t_s, p.duration_s,
+               p.num_outputs > 0 ? PhaseName(p.outputs[0]) : "unknown", p.stopping ? " (safe stop)" : "", p.force_N);
+    std::fflush(stdout);
+  };
+  options.progress_period_s = 1.0;
   TraceSource* trace_source = emulated ? static_cast<TraceSource*>(emulated.get()) : bridge.get();
   HardwareClockExecutor executor(*diagram, {arm, tactile, &gravity, trace_source}, options);
-  fmt::print("palpate deploy: {} at {} ms for {} s{}\n", o.device, o.period_ms, o.duration,
-             o.lockstep ? " (lockstep)" : "");
+  fmt::print("palpate deploy: {}{} at {} ms for {} s{}, target {} N, calibration {}\n", o.device,
+             replay ? ", tactile " + replay->name() : std::string(), period_ms, duration,
+             o.lockstep ? " (lockstep)" : "", s.target_force_N,
+             o.calibration.empty() ? fmt::format("the simulated force plate's (seed {})", s.seed) : o.calibration);
   std::fflush(stdout);
-  const ExecutorStats stats = executor.Run(o.duration);
+  const ExecutorStats stats = executor.Run(duration);
 
   nlohmann::json j;
   j["device"] = o.device;
+  j["tactile"] = replay ? replay->name() : o.device;
+  if (replay)
+    j["replay"] = {{"path", tactile_choice.path},
+                   {"frames", replay->num_frames()},
+                   {"frames_played", replay->frames_played()},
+                   {"paced_by_ticks", o.lockstep}};
   j["material"] = o.device == "emulated" ? s.material : "unknown (the driver's world)";
-  j["tilt_deg"] = {s.tilt_deg[0], s.tilt_deg[1]};
-  j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
+  if (!is_bridge) {
+    j["tilt_deg"] = {s.tilt_deg[0], s.tilt_deg[1]};
+    j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
+  }
   j["target_force_N"] = s.target_force_N;
+  j["seed"] = s.seed;
+  j["duration_s"] = duration;
+  j["period_ms"] = period_ms;
   j["lockstep"] = o.lockstep;
+  j["scenario_file"] = o.scenario_file.empty() ? nlohmann::json() : nlohmann::json(o.scenario_file);
+  // The resolved scenario, without the fields this deploy did not use (the world's on a bridge).
+  j["scenario"] = ScenarioToJson(s, is_bridge ? WorldFields() : std::vector<std::string>{});
+  j["calibration"] = calibration_json;
   DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
   if (bridge && !o.truth.empty()) j["truth"] = MergeDriverTruth(o.truth, options.period_s, &trace);
   const DeployPress press = AnalyzeDeployTrace(trace, s.target_force_N);
@@ -363,12 +528,33 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
       "Exit code: 0 after a normal end, 3 after a safe stop (a fault, a limit, the watchdog, SIGINT or SIGTERM; "
       "executor.stop_reason in summary.json says which; the trace and summary are written first), 1 on an error "
       "before the run, 2 for a wrong command line.");
-  d->add_option("--device", deploy.device, "emulated | bridge:PATH (a driver's Unix-domain socket)");
-  d->add_option("--duration", deploy.duration, fmt::format("seconds to run, in (0, {}] (default 12)", kMaxDeployS))
-      ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxDeployS)));
+  d->add_option("--device", deploy.device,
+                "emulated | bridge:PATH (a driver's Unix-domain socket); default emulated (palpate's plant and sensor "
+                "model in this process)");
+  d->add_option("--tactile", deploy.tactile,
+                "device | replay:FILE.csv: the BioTac the controller reads: the --device's own (default device), or "
+                "a recording (t_s, E1..E19, PDC, PAC, TDC, TAC; a press's or a deploy's trace.csv) played at its "
+                "rate (with --lockstep: at the ticks' pace)");
+  d->add_option("--scenario", deploy.scenario_file,
+                "scenario YAML file (the one `palpate press` takes; docs/scenario.md): the press and controller "
+                "fields drive the controller, the world's fields the emulated world; a field this deploy cannot use "
+                "(the world's with bridge:PATH, trace_rate_hz, the estimator's with --calibration) is refused; the "
+                "options below override its fields")
+      ->check(CLI::ExistingFile);
+  d->add_option("--calibration", deploy.calibration,
+                "the force estimator's calibration, a `palpate calibrate` result (CAL.json); default: the one fitted "
+                "on the simulated force plate for the scenario's sensor (seed, patches, estimator_frame, "
+                "estimator_pdc_fusion), as `palpate press` uses");
+  deploy.duration_given =
+      d->add_option(
+           "--duration", deploy.duration,
+           fmt::format("seconds to run, in (0, {}]; default the scenario's duration_s if > 0, else 12", kMaxDeployS))
+          ->check(NumberIn(ValueRange::OpenClosed(0.0, kMaxDeployS)));
   d->add_option("--out", deploy.out, "output directory (trace.csv, summary.json)")->required();
-  d->add_option("--period-ms", deploy.period_ms, "control period (ms) in [0.5, 10], default 2")
-      ->check(NumberIn(ValueRange::Closed(0.5, 10.0)));
+  deploy.period_given = d->add_option("--period-ms", deploy.period_ms,
+                                      "control period (ms) in [0.5, 10]; default 1000 / the scenario's "
+                                      "control_rate_hz (2 ms at its default 500 Hz)")
+                            ->check(NumberIn(ValueRange::Closed(0.5, 10.0)));
   d->add_flag("--lockstep", deploy.lockstep,
               "advance the world one period per tick instead of in real time (for machines too slow to simulate the "
               "contact in real time); with bridge:PATH the driver must run in lockstep too (`palpate emulator "
@@ -380,8 +566,11 @@ void RegisterHardwareCommands(CLI::App& app, CommandRegistry* registry) {
   const char* lag_help =
       "real time: the emulated world faults (device_fault) when it falls this far behind the wall "
       "clock (ms, at most 1000); <= 0: no limit (the lag is still reported)";
-  d->add_option("--max-lag-ms", deploy.max_lag_ms, std::string("emulated, ") + lag_help)->check(NumberIn(lag_range));
-  AddWorldOptions(d, &deploy.world);
+  d->add_option("--max-lag-ms", deploy.max_lag_ms,
+                fmt::format("emulated, {}; default {}", lag_help, EmulatedWamBioTacConfig{}.max_lag_s * 1e3))
+      ->check(NumberIn(lag_range));
+  for (DeployField& f : deploy.fields)
+    f.given = d->add_option(f.option, f.text, std::string(f.prefix) + ScenarioFieldHelp(f.field));
   registry->Add(d, [] { return Deploy(deploy); });
 
   static EmulatorOptions emulator;

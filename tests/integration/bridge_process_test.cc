@@ -94,12 +94,11 @@ std::vector<std::string> EmulatorArgs(const std::string& socket, const std::stri
   return a;
 }
 
-std::vector<std::string> DeployArgs(const std::string& socket, const std::string& material, const std::string& out,
-                                    const std::string& truth) {
-  // The controller's scenario options as `palpate deploy --device emulated` takes them (target, gains, the sensor
-  // calibration); the world itself is the emulator's.
+std::vector<std::string> DeployArgs(const std::string& socket, const std::string& out, const std::string& truth) {
+  // The controller's scenario is the default one (target, gains, the sensor calibration); the world, material and
+  // tilt included, is the emulator's (deploy refuses world options with a bridge).
   std::vector<std::string> a = {"deploy", "--device", "bridge:" + socket, "--lockstep", "--duration", "12",
-                                "--out",  out,        "--material",       material,     "--tilt-deg", "5,5"};
+                                "--out",  out};
   if (!truth.empty()) a.insert(a.end(), {"--truth", truth});
   return a;
 }
@@ -111,7 +110,7 @@ void PressHoldsTheTarget(const std::string& material) {
   const auto t0 = Clock::now();
   Child emulator(EmulatorArgs(socket, material, truth), tmp.path + "/emulator.log");
   ASSERT_TRUE(WaitForFile(socket, 30.0)) << "the emulator never created its socket:\n" << emulator.log();
-  Child deploy(DeployArgs(socket, material, out, truth), tmp.path + "/deploy.log");
+  Child deploy(DeployArgs(socket, out, truth), tmp.path + "/deploy.log");
   const bool deploy_done = deploy.Wait(120.0);
   const bool emulator_done = emulator.Wait(15.0);
   std::printf("%s over the bridge (two processes, lockstep): %.1f s wall\n--- deploy\n%s--- emulator\n%s",
@@ -151,7 +150,7 @@ TEST(BridgeProcess, KilledEmulatorMidPressIsASafeStopWithTheTraceOnDisk) {
   const std::string socket = tmp.path + "/s", truth = tmp.path + "/truth.csv", out = tmp.path + "/out";
   Child emulator(EmulatorArgs(socket, "aluminum", truth), tmp.path + "/emulator.log");
   ASSERT_TRUE(WaitForFile(socket, 30.0)) << emulator.log();
-  Child deploy(DeployArgs(socket, "aluminum", out, ""), tmp.path + "/deploy.log");
+  Child deploy(DeployArgs(socket, out, ""), tmp.path + "/deploy.log");
   // Mid-press: the world's own record (written as it goes) shows the skin in contact with a few newtons on it.
   const auto t0 = Clock::now();
   double contact_force = 0.0, world_t = 0.0;
