@@ -1,6 +1,8 @@
 #include "hardware/replay_tactile_device.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
@@ -61,12 +63,22 @@ TEST(ReplayTactileDevice, PlaysAtTheRecordingsRate) {
 
 TEST(ReplayTactileDevice, LoopsWhenAsked) {
   ReplayTactileDevice device(WriteRecording(5), ReplayOptions{true, 2.0});  // 5 rows, 2x speed: 25 ms a loop
+  using Clock = std::chrono::steady_clock;
+  const auto before_activate = Clock::now();
   device.Activate();
+  const auto after_activate = Clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(110));
   TactileReading r;
+  const auto before_read = Clock::now();
   device.ReadFrame(&r);
-  // 110 ms at 2x = 220 ms of recording = 4.4 loops of 50 ms: frame 23 (sequence counts on).
-  EXPECT_NEAR(static_cast<double>(r.frame.sequence), 23.0, 2.0);
+  const auto after_read = Clock::now();
+  // About 110 ms at 2x = 220 ms of recording = 4.4 loops of 50 ms: frame 23 (the sequence counts on over loops).
+  // The frame is the one due at the read's time on the recording's clock, a frame every 5 ms of wall time; the
+  // bounds are the read's time as measured around the two calls (a loaded host may sleep longer than asked).
+  auto frame_at = [](Clock::duration d) { return std::floor(std::chrono::duration<double>(d).count() / 0.005) + 1; };
+  EXPECT_GE(static_cast<double>(r.frame.sequence), frame_at(before_read - after_activate));
+  EXPECT_LE(static_cast<double>(r.frame.sequence), frame_at(after_read - before_activate));
+  EXPECT_GE(r.frame.sequence, 22u);
   EXPECT_EQ(device.frames_played(), static_cast<long>(r.frame.sequence));
 }
 
