@@ -84,6 +84,7 @@ ExplorationControllerConfig MakeControllerConfig(const Scenario& s, const Explor
   c.servo.pitch_step = s.servo_step_deg * kDeg;
   c.servo.roll_step = s.servo_step_deg * kDeg;
   c.servo.deadband_counts = s.servo_deadband_counts;
+  c.servo.adapt_step = s.servo_adapt_step;
   c.supervisor.align_imbalance = s.align_imbalance;
   c.supervisor.align_max_wait_s = s.align_max_wait_s;
   c.force.K_I = Eigen::Vector3d::Constant(s.force_ki);

@@ -85,6 +85,8 @@ using ScenarioPair = std::array<double, 2>;
     "the orientation servo's step per tick (Table 1)")                                                              \
   F(controller, double, servo_deadband_counts, 4.0, "counts", Range(ValueRange::Closed(0.0, 4095.0)),               \
     "electrode-pair difference at or below which the servo does not step")                                          \
+  F(controller, bool, servo_adapt_step, true, "", Flag(),                                                           \
+    "halve the servo's step when it reverses, double it after 0.5 s one way; false: Table 1's fixed step")          \
   F(controller, double, align_imbalance, ExplorationSupervisorConfig{}.align_imbalance, "",                         \
     Range(ValueRange::Closed(0.0, 2.0)),                                                                            \
     "the press's desired force waits while an electrode pair is out of balance by more than this; 0: no wait")      \

@@ -17,10 +17,11 @@ OrientationServo::OrientationServo(const OrientationServoConfig& config, std::sh
     throw std::invalid_argument(fmt::format("OrientationServo: rate_hz = {} must be positive", config_.rate_hz));
   if (config_.rest_frames < 1 || config_.deadband_counts < 0 || config_.pitch_step < 0 || config_.roll_step < 0 ||
       config_.proportional_gain < 0 || !(config_.max_angle > 0) || (config_.K_o.array() < 0).any() ||
-      !(config_.pitch_balance > 0) || !(config_.roll_balance > 0))
+      !(config_.pitch_balance > 0) || !(config_.roll_balance > 0) || !(config_.adapt_grow_s > 0) ||
+      !(config_.adapt_min_fraction > 0 && config_.adapt_min_fraction <= 1))
     throw std::invalid_argument(
-        "OrientationServo: deadband_counts, pitch_step, roll_step, proportional_gain and K_o must be >= 0 and "
-        "max_angle, pitch_balance, roll_balance > 0");
+        "OrientationServo: deadband_counts, pitch_step, roll_step, proportional_gain and K_o must be >= 0, "
+        "max_angle, pitch_balance, roll_balance, adapt_grow_s > 0 and adapt_min_fraction in (0, 1]");
 
   in_encoders_ = DeclareVectorInputPort("encoders", 2 * kArmJoints);
   in_frame_ = DeclareAbstractInputPort<BioTacFrame>("frame");
@@ -37,6 +38,9 @@ OrientationServo::OrientationServo(const OrientationServoConfig& config, std::sh
   rest_ = DeclareDiscreteState<4>("rest_counts", Eigen::Vector4d::Zero());
   rest_frames_ = DeclareDiscreteState("rest_frames", 0.0);
   last_sequence_ = DeclareDiscreteState("last_sequence", 0.0);
+  step_scale_ = DeclareDiscreteState<2>("step_scale", Eigen::Vector2d::Ones());
+  last_sign_ = DeclareDiscreteState<2>("last_step_sign", Eigen::Vector2d::Zero());
+  same_ticks_ = DeclareDiscreteState<2>("same_direction_ticks", Eigen::Vector2d::Zero());
   DeclarePeriodicDiscreteUpdate(1.0 / config_.rate_hz, 0.0,
                                 [this](const LeafContext& c, State& next) { Update(c, next); });
   orientation_d_out_ = DeclareVectorOutputPort(
@@ -57,6 +61,23 @@ double OrientationServo::Step(double e_deeper_side, double e_other_side, double 
   if (config_.mode == OrientationServoConfig::Mode::kStep) return diff > 0 ? step : -step;
   const double beyond = diff - std::copysign(config_.deadband_counts, diff);
   return std::clamp(config_.proportional_gain * beyond, -step, step);
+}
+
+double OrientationServo::AdaptStep(double raw, double& scale, double& last_sign, double& same_ticks) const {
+  if (!config_.adapt_step) return raw;
+  if (raw == 0.0) return 0.0;  // within the deadband: no step, the adaptation keeps its state
+  const double sign = raw > 0 ? 1.0 : -1.0;
+  if (last_sign != 0.0 && sign != last_sign) {
+    // A reversal: the last excursion overshot the null, which lies within it. Halve the step (bisection).
+    scale = std::max(config_.adapt_min_fraction, 0.5 * scale);
+    same_ticks = 1.0;  // this tick is the first step the new way
+  } else if (++same_ticks >= config_.adapt_grow_s * config_.rate_hz - 0.5) {
+    // Stepping one way for adapt_grow_s: the null moves away faster than this step follows. Double it.
+    scale = std::min(1.0, 2.0 * scale);
+    same_ticks = 0.0;
+  }
+  last_sign = sign;
+  return raw * scale;
 }
 
 double OrientationServo::PairDifference(double dE_a, double rest_a, double dE_b, double rest_b, double balance) const {
@@ -84,9 +105,13 @@ void OrientationServo::Update(const LeafContext& c, State& next) const {
   if (enable) {
     Eigen::Quaterniond q_ref;
     double beta = angles_(x)[0], gamma = angles_(x)[1];
-    if (enabled_(x) < 0.5) {  // rising edge: latch the FK, start from zero angles
+    Eigen::Vector2d scale = step_scale_(x), last = last_sign_(x), same = same_ticks_(x);
+    if (enabled_(x) < 0.5) {  // rising edge: latch the FK, start from zero angles and the full step
       q_ref = CanonicalQuaternion(q_WP);
       beta = gamma = 0.0;
+      scale.setOnes();
+      last.setZero();
+      same.setZero();
     } else {
       const Eigen::Vector4d r = ref_(x);
       q_ref = Eigen::Quaterniond(r[0], r[1], r[2], r[3]);
@@ -96,8 +121,13 @@ void OrientationServo::Update(const LeafContext& c, State& next) const {
     const auto dE = [&](int k) { return frame.E(k) - rest(k); };
     const double pitch_diff = PairDifference(dE(8), rest(8), dE(9), rest(9), config_.pitch_balance);
     const double roll_diff = PairDifference(dE(7), rest(7), dE(10), rest(10), config_.roll_balance);
-    beta = std::clamp(beta + Step(pitch_diff, 0.0, config_.pitch_step), -config_.max_angle, config_.max_angle);
-    gamma = std::clamp(gamma + Step(roll_diff, 0.0, config_.roll_step), -config_.max_angle, config_.max_angle);
+    const double d_beta = AdaptStep(Step(pitch_diff, 0.0, config_.pitch_step), scale[0], last[0], same[0]);
+    const double d_gamma = AdaptStep(Step(roll_diff, 0.0, config_.roll_step), scale[1], last[1], same[1]);
+    beta = std::clamp(beta + d_beta, -config_.max_angle, config_.max_angle);
+    gamma = std::clamp(gamma + d_gamma, -config_.max_angle, config_.max_angle);
+    step_scale_(xn) = scale;
+    last_sign_(xn) = last;
+    same_ticks_(xn) = same;
     q_d = CanonicalQuaternion(Eigen::Quaterniond(q_ref.toRotationMatrix() * LocalPitchRoll(beta, gamma)));
     angles_(xn) << beta, gamma;
     enabled_(xn) = 1.0;

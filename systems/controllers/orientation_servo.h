@@ -42,6 +42,20 @@ struct OrientationServoConfig {
   double roll_step = 0.01 * M_PI / 180.0;           ///< Delta gamma per tick (rad)
   double proportional_gain = 0.002 * M_PI / 180.0;  ///< rad per count per tick (kProportional)
   double max_angle = 30.0 * M_PI / 180.0;  ///< |beta|, |gamma| are clamped here (the facet cannot turn further)
+  /// Step adaptation (docs/contact-servo.md). Table 1's fixed step with the loop's delay is a relay with dead time:
+  /// the facet follows the commanded angle about 70 ms late (the OSC's orientation lag) and the electrodes another
+  /// frame later, so the servo keeps stepping past the null and hunts with an amplitude of step rate x delay x the
+  /// pair's tilt sensitivity. That sensitivity is about 390 counts/deg on a rigid surface at 10 N and a few counts/deg
+  /// on soft rubber, so no fixed deadband or step suits both. With adapt_step, each angle's step is halved whenever
+  /// its direction reverses (an overshoot: the null lies within the last excursion) and doubled again, up to the
+  /// full step, after adapt_grow_s of steps in one direction (the null moves away faster than the servo follows).
+  /// Only the signs of the servo's own steps are used: nothing depends on the material.
+  bool adapt_step = true;
+  /// Steps in one direction for this long double the step. Longer than half a period of the force loop's ripple on
+  /// a hard surface (1-3 Hz, a few tenths of a newton), which moves the roll pair's null: at 0.25 s the roll step
+  /// grew back within each half period and followed the ripple (3.9 deg of turning in the hold on aluminium).
+  double adapt_grow_s = 0.5;
+  double adapt_min_fraction = 1.0 / 256;  ///< the step is never halved below this fraction of the full step
   Eigen::Vector3d K_o = Eigen::Vector3d::Constant(20.0);  ///< equation 1's orientation gain (1/s)
 };
 
@@ -56,6 +70,7 @@ struct OrientationServoConfig {
 ///
 /// Each tick, while enabled: if E8 > E9 (E8 less compressed: counts fall under compression), beta += step, if
 /// E8 < E9, beta -= step; E7 vs E10 steps gamma the same way; a difference within the deadband leaves the angle.
+/// With adapt_step each angle's step is halved when its direction reverses and doubled after adapt_grow_s one way.
 /// The comparison is on changes from rest, normalized per electrode and balanced (PairDifference; the config says why).
 /// R_WPd = R_WP0 R_local(beta, gamma) (Table 1's B_F R * R_local), converted to a unit quaternion with w >= 0.
 /// R_WP0 is the forward kinematics of the facet frame latched on the tick the servo is enabled, and beta, gamma
@@ -78,6 +93,10 @@ class OrientationServo final : public LeafSystem {
   /// resting counts (rest <= 1: no frame was seen while the servo was off) it is the raw dE_a - dE_b. Public for
   /// tests.
   double PairDifference(double dE_a, double rest_a, double dE_b, double rest_b, double balance) const;
+
+  /// The adapted step (adapt_step): `raw` times the scale, after updating the scale, the last direction and the
+  /// ticks in it. Public for tests.
+  double AdaptStep(double raw, double& scale, double& last_sign, double& same_ticks) const;
 
   const VectorInputPort& encoders_port() const { return in_encoders_; }
   const AbstractInputPort<BioTacFrame>& frame_port() const { return in_frame_; }
@@ -105,6 +124,9 @@ class OrientationServo final : public LeafSystem {
   DiscreteStateSlot<4> rest_;           ///< E7..E10 at rest
   DiscreteStateSlot<1> rest_frames_;    ///< frames in the running mean of rest_
   DiscreteStateSlot<1> last_sequence_;  ///< the last frame's sequence number
+  DiscreteStateSlot<2> step_scale_;     ///< adapt_step: pitch's and roll's step as a fraction of the full step
+  DiscreteStateSlot<2> last_sign_;      ///< ... the direction of each angle's last step (-1, 0, +1)
+  DiscreteStateSlot<2> same_ticks_;     ///< ... ticks stepped in that direction since the scale last changed
 };
 
 }  // namespace palpate

@@ -1,6 +1,7 @@
 #include "systems/controllers/orientation_servo.h"
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -48,8 +49,15 @@ struct ServoRig {
 
 constexpr double kStep = 0.01 * M_PI / 180.0;  // the default step
 
+// Table 1 as printed: a fixed step (adapt_step off).
+OrientationServoConfig FixedStep() {
+  OrientationServoConfig config;
+  config.adapt_step = false;
+  return config;
+}
+
 TEST(OrientationServo, PitchStepsFollowE8VsE9) {
-  ServoRig rig;
+  ServoRig rig(FixedStep());
   rig.SetFrame(3000, 3100, 3000, 3000);  // E8 > E9: E8 is the less compressed side
   rig.Tick();
   EXPECT_DOUBLE_EQ(rig.angles()[0], kStep);
@@ -61,7 +69,7 @@ TEST(OrientationServo, PitchStepsFollowE8VsE9) {
 }
 
 TEST(OrientationServo, RollStepsFollowE7VsE10) {
-  ServoRig rig;
+  ServoRig rig(FixedStep());
   rig.SetFrame(3100, 3000, 3000, 3000);  // E7 > E10
   for (int i = 0; i < 5; ++i) rig.Tick();
   EXPECT_NEAR(rig.angles()[1], 5 * kStep, 1e-15);
@@ -186,7 +194,7 @@ TEST(OrientationServo, DisabledPassesTheReferenceThrough) {
 }
 
 TEST(OrientationServo, ProportionalVariant) {
-  OrientationServoConfig config;
+  OrientationServoConfig config = FixedStep();
   config.mode = OrientationServoConfig::Mode::kProportional;
   config.deadband_counts = 5;
   config.proportional_gain = 1e-5;
@@ -200,6 +208,94 @@ TEST(OrientationServo, ProportionalVariant) {
   EXPECT_NEAR(rig.angles()[0], 20e-5 - 1e-3, 1e-15);
 }
 
+// adapt_step: a reversal halves the step, adapt_grow_s of steps one way doubles it again, up to the full step.
+TEST(OrientationServo, AdaptedStepHalvesOnReversalAndGrowsBack) {
+  OrientationServoConfig config;
+  config.adapt_grow_s = 0.25;
+  ServoRig rig(config);
+  rig.SetFrame(3000, 3100, 3000, 3000);  // E8 > E9: beta up
+  rig.Tick();
+  EXPECT_NEAR(rig.angles()[0], kStep, 1e-15);
+  rig.SetFrame(3000, 2900, 3000, 3000);  // reversal: half a step down
+  rig.Tick();
+  EXPECT_NEAR(rig.angles()[0], 0.5 * kStep, 1e-15);
+  rig.SetFrame(3000, 3100, 3000, 3000);  // reversal again: a quarter step up
+  rig.Tick();
+  EXPECT_NEAR(rig.angles()[0], 0.75 * kStep, 1e-15);
+  rig.SetFrame(3000, 3000, 3000, 3000);  // in the deadband: no step, the scale is kept
+  for (int i = 0; i < 200; ++i) rig.Tick();
+  EXPECT_NEAR(rig.angles()[0], 0.75 * kStep, 1e-15);
+  rig.SetFrame(3000, 3100, 3000, 3000);  // one way for 0.25 s (125 ticks at 500 Hz, the reversal's tick counted)
+  double before = rig.angles()[0];
+  for (int i = 0; i < 123; ++i) rig.Tick();
+  EXPECT_NEAR(rig.angles()[0] - before, 123 * 0.25 * kStep, 1e-12);
+  before = rig.angles()[0];
+  rig.Tick();  // the 125th tick one way doubles the step
+  EXPECT_NEAR(rig.angles()[0] - before, 0.5 * kStep, 1e-15);
+  for (int i = 0; i < 1000; ++i) rig.Tick();  // never beyond the full step
+  before = rig.angles()[0];
+  rig.Tick();
+  EXPECT_NEAR(rig.angles()[0] - before, kStep, 1e-15);
+  // Re-enabling starts again from the full step.
+  rig.SetFrame(3000, 2900, 3000, 3000);
+  rig.Tick();
+  rig.SetEnable(false);
+  rig.Tick();
+  rig.SetEnable(true);
+  rig.Tick();
+  EXPECT_NEAR(rig.angles()[0], -kStep, 1e-15);
+}
+
+// The loop the servo closes in a press, reduced to its delay: the facet follows the commanded pitch with the OSC's
+// first-order lag (K_o = 20 /s) and the electrodes report it at 100 Hz, a frame late; the pair difference is
+// sensitivity x (null - facet angle) + noise. Sensitivities as measured in the simulated presses: about 390 counts/deg
+// on aluminium at 10 N, a few counts/deg on the 00 rubbers. Returns the servo's turning (deg) in the last 2 s of 6 s
+// the final error (deg) from a null 5 deg away and when the facet got half way (s).
+struct LoopResult {
+  double turn_last_2s_deg, error_deg, time_to_half_deg_s;
+};
+LoopResult RunDelayedLoop(bool adapt, double counts_per_deg) {
+  OrientationServoConfig config;
+  config.adapt_step = adapt;
+  config.normalize_by_rest = false;
+  ServoRig rig(config);
+  const double null_deg = 5.0, dt = 0.002, k_o = 20.0;
+  double facet_deg = 0.0, reported_deg = 0.0, turn = 0.0, t_half = -1.0;
+  unsigned noise = 12345;
+  for (int i = 0; i < 3000; ++i) {
+    if (i % 5 == 0) {  // a new frame at 100 Hz of the facet as it was a frame ago
+      noise = noise * 1103515245u + 12345u;
+      const double n = ((noise >> 16) % 3) - 1.0;  // -1, 0, +1 counts
+      const double diff = counts_per_deg * (null_deg - reported_deg) + n;
+      reported_deg = facet_deg;
+      rig.SetFrame(3000, static_cast<int>(std::lround(3000 + diff)), 3000, 3000);
+    }
+    const double before = rig.angles()[0];
+    rig.Tick();
+    const double command_deg = rig.angles()[0] * 180.0 / M_PI;
+    if (i >= 2000) turn += std::abs(command_deg - before * 180.0 / M_PI);
+    facet_deg += (command_deg - facet_deg) * k_o * dt;
+    if (t_half < 0 && facet_deg >= 0.5 * null_deg) t_half = i * dt;
+  }
+  return {turn, null_deg - facet_deg, t_half};
+}
+
+TEST(OrientationServo, AdaptedStepSettlesADelayedStiffContactAndKeepsTheRateOnASoftOne) {
+  const LoopResult stiff_fixed = RunDelayedLoop(false, 390.0), stiff = RunDelayedLoop(true, 390.0);
+  const LoopResult soft_fixed = RunDelayedLoop(false, 3.0), soft = RunDelayedLoop(true, 3.0);
+  std::printf("stiff: fixed %.2f deg turned in the last 2 s, adapted %.3f deg (error %.3f deg)\n",
+              stiff_fixed.turn_last_2s_deg, stiff.turn_last_2s_deg, stiff.error_deg);
+  std::printf("soft: to half the null in %.3f s fixed, %.3f s adapted (error %.3f deg)\n",
+              soft_fixed.time_to_half_deg_s, soft.time_to_half_deg_s, soft.error_deg);
+  EXPECT_GT(stiff_fixed.turn_last_2s_deg, 3.0);  // Table 1's fixed step hunts (a relay with dead time)
+  EXPECT_LT(stiff.turn_last_2s_deg, 0.3);
+  EXPECT_LT(std::abs(stiff.error_deg), 0.05);
+  // On the soft contact the step never reverses before the null: the same rate as Table 1's.
+  EXPECT_NEAR(soft.time_to_half_deg_s, soft_fixed.time_to_half_deg_s, 0.01);
+  EXPECT_LT(std::abs(soft.error_deg), 4.0 / 3.0 + 0.2);  // within the deadband's 4 counts
+  EXPECT_GT(soft.time_to_half_deg_s, 0.0);
+}
+
 TEST(OrientationServo, RejectsBadConfiguration) {
   auto robot = std::make_shared<test::CartesianTestRobot>();
   OrientationServoConfig config;
@@ -209,6 +305,12 @@ TEST(OrientationServo, RejectsBadConfiguration) {
   config.rate_hz = 0;
   EXPECT_THROW(OrientationServo(config, robot), std::invalid_argument);
   EXPECT_THROW(OrientationServo({}, nullptr), std::invalid_argument);
+  config = {};
+  config.adapt_min_fraction = 0;
+  EXPECT_THROW(OrientationServo(config, robot), std::invalid_argument);
+  config = {};
+  config.adapt_grow_s = 0;
+  EXPECT_THROW(OrientationServo(config, robot), std::invalid_argument);
 }
 
 }  // namespace

@@ -269,6 +269,7 @@ TEST(ScenarioTest, EveryFieldOfTheTableIsReadIntoItsMember) {
   other.control_rate_hz = 1000;
   other.servo_step_deg = 0.02;
   other.servo_deadband_counts = 5;
+  other.servo_adapt_step = false;
   other.align_imbalance = 0.3;
   other.align_max_wait_s = 2;
   other.force_ki = 15;

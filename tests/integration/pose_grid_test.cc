@@ -65,9 +65,12 @@ TEST(PoseGridTest, EveryMaterialHoldsTenNewtonsAlignedFromNinePoses) {
     for (const GridRun& r : runs) {
       if (r.material != m) continue;
       const auto& h = r.summary.hold;
-      std::printf("%-18s tilt %+4.0f %+4.0f  %-12s est %6.2f N  true %6.2f N  lateral %+5.2f N  tilt err %5.2f deg\n",
-                  m, r.pose.a, r.pose.b, r.summary.stop_reason.c_str(), h.normal_force_est_N, h.normal_force_true_N,
-                  h.lateral_force_true_N, h.facet_tilt_error_deg);
+      std::printf(
+          "%-18s tilt %+4.0f %+4.0f  %-12s est %6.2f N  true %6.2f N  lateral %+5.2f N  tilt err %5.2f deg  servo "
+          "turn press %5.2f hold %5.2f deg\n",
+          m, r.pose.a, r.pose.b, r.summary.stop_reason.c_str(), h.normal_force_est_N, h.normal_force_true_N,
+          h.lateral_force_true_N, h.facet_tilt_error_deg, r.summary.align.servo_turn_press_deg,
+          r.summary.align.servo_turn_hold_deg);
       ASSERT_TRUE(r.error.empty()) << m << " " << r.pose.a << "," << r.pose.b << ": " << r.error;
       EXPECT_EQ(r.summary.stop_reason, "none") << m << " " << r.pose.a << "," << r.pose.b;
       EXPECT_TRUE(r.summary.reached_target) << m << " " << r.pose.a << "," << r.pose.b;
