@@ -19,6 +19,8 @@ class ArmDeviceSource final : public LeafSystem {
 
  private:
   int n_;
+  DiscreteStateSlot<> q_;     ///< drive-side joint angles (rad)
+  DiscreteStateSlot<> qdot_;  ///< their rates (rad/s)
 };
 
 }  // namespace palpate

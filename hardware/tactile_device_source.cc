@@ -3,14 +3,14 @@
 namespace palpate {
 
 TactileDeviceSource::TactileDeviceSource() {
-  DeclareAbstractState(BioTacFrame{});
+  frame_ = DeclareAbstractState(BioTacFrame{});
   DeclareAbstractOutputPort<BioTacFrame>(
-      "frame", BioTacFrame{}, [](const LeafContext& c, BioTacFrame* out) { *out = c.abstract_state<BioTacFrame>(0); },
+      "frame", BioTacFrame{}, [this](const LeafContext& c, BioTacFrame* out) { *out = c.abstract_state(frame_); },
       Dependencies::StateOnly());
 }
 
 void TactileDeviceSource::SetFrame(Context& context, const BioTacFrame& frame) const {
-  context.get_mutable_abstract_state<BioTacFrame>(*this, 0) = frame;
+  context.get_mutable_abstract_state<BioTacFrame>(*this, frame_.index()) = frame;
 }
 
 }  // namespace palpate

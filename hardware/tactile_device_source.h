@@ -13,6 +13,9 @@ class TactileDeviceSource final : public LeafSystem {
   TactileDeviceSource();
   /// Allocation-free: BioTacFrame is a fixed-size value.
   void SetFrame(Context& context, const BioTacFrame& frame) const;
+
+ private:
+  AbstractStateSlot<BioTacFrame> frame_;
 };
 
 }  // namespace palpate

@@ -90,8 +90,8 @@ WamBioTacPlant::WamBioTacPlant(WamBioTacPlantConfig config) : config_(std::move(
       "encoders", 14,
       [](const LeafContext& c, VectorRef y) {
         const auto x = c.continuous_state();
-        y.head<7>() = x.segment<7>(14);
-        y.tail<7>() = x.segment<7>(21);
+        y.head<7>() = x.segment<7>(kDriveAnglesAt);
+        y.tail<7>() = x.segment<7>(kDriveRatesAt);
       },
       Dependencies::None(), {}, "joint_encoders");
   link_angles_ = DeclareVectorOutputPort(
@@ -151,7 +151,7 @@ const WamBioTacPlant::Evaluation& WamBioTacPlant::Evaluate(const LeafContext& co
   e.valid = true;
   e.fine_valid = false;
   e.multibody->CalcBioTacKinematics(x.data(), &e.X_WB, &e.V_WB);  // one realization of Simbody's state
-  const Eigen::Vector3d shear = x.segment<3>(WamMultibody::kNumStates);
+  const Eigen::Vector3d shear = x.segment<3>(kShearAt);
   dynamics_contact_->Evaluate(e.X_WB, e.V_WB, *config_.object, shear, &e.workspace, &e.skin, &e.result);
   return e;
 }
@@ -161,8 +161,7 @@ const SkinState& WamBioTacPlant::EvaluateSkin(const LeafContext& context) const 
   Evaluation& e = Scratch(context);
   if (dynamics_contact_ == contact_) return e.skin;
   if (!e.fine_valid) {
-    const Eigen::Vector3d shear(e.x[WamMultibody::kNumStates], e.x[WamMultibody::kNumStates + 1],
-                                e.x[WamMultibody::kNumStates + 2]);
+    const Eigen::Vector3d shear(e.x[kShearAt], e.x[kShearAt + 1], e.x[kShearAt + 2]);
     contact_->Evaluate(e.X_WB, e.V_WB, *config_.object, shear, &e.fine_workspace, &e.fine_skin, &e.fine_result);
     e.fine_valid = true;
   }
@@ -174,8 +173,7 @@ void WamBioTacPlant::DoCalcTimeDerivatives(const LeafContext& context, VectorRef
   const auto x = context.continuous_state();
   const auto tau = EvalVectorInput(context, torque_);
   e.multibody->CalcDerivatives(x.data(), tau, e.result.F_B_W, xdot.data());
-  xdot.segment<3>(WamMultibody::kNumStates) =
-      contact_->CalcShearRate(e.X_WB, e.V_WB, x.segment<3>(WamMultibody::kNumStates), e.result);
+  xdot.segment<3>(kShearAt) = contact_->CalcShearRate(e.X_WB, e.V_WB, x.segment<3>(kShearAt), e.result);
 }
 
 Eigen::VectorXd WamBioTacPlant::SetRestState(Context* context, const Eigen::VectorXd& q) const {

@@ -116,6 +116,12 @@ class WamBioTacPlant final : public LeafSystem {
   // Evaluate() plus the fine mesh's skin state (the same as Evaluate()'s with one mesh).
   const SkinState& EvaluateSkin(const LeafContext& context) const;
 
+  // Where the parts of the continuous state start: WamMultibody's [q u theta_m omega_m] (its layout, 7 each), then
+  // the skin shear (3).
+  static constexpr int kDriveAnglesAt = 2 * WamMultibody::kNumJoints;
+  static constexpr int kDriveRatesAt = 3 * WamMultibody::kNumJoints;
+  static constexpr int kShearAt = WamMultibody::kNumStates;
+
   WamBioTacPlantConfig config_;
   std::shared_ptr<const SkinMesh> mesh_;
   std::shared_ptr<const SkinContact> contact_, dynamics_contact_;

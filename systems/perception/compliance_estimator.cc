@@ -23,7 +23,9 @@ ComplianceEstimator::ComplianceEstimator(const ComplianceEstimatorConfig& config
   if (config.phase_input) phase_port_ = DeclareVectorInputPort("phase", 1);
 
   constexpr int n = PressFeatures::kNumColumns;
-  DeclareDiscreteState(Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN()));
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  features_ = DeclareDiscreteState<n>("features", Eigen::Matrix<double, n, 1>::Constant(kNaN));
+  index_ = DeclareDiscreteState("compliance_index", kNaN);
   Buffer model;
   model.samples.resize(static_cast<std::size_t>(config.capacity));
   buffer_ = DeclareCacheEntry<Buffer>(std::move(model), nullptr);  // plain per-context storage
@@ -31,11 +33,11 @@ ComplianceEstimator::ComplianceEstimator(const ComplianceEstimatorConfig& config
   DeclarePeriodicDiscreteUpdate(1.0 / config.rate_hz, 0.0,
                                 [this](const LeafContext& c, State& next) { Update(c, next); });
   index_port_ = DeclareVectorOutputPort(
-      "compliance_index", 1, [](const LeafContext& c, VectorRef y) { y[0] = c.discrete_state()[n - 1]; },
+      "compliance_index", 1, [this](const LeafContext& c, VectorRef y) { y[0] = index_(c.discrete_state()); },
       Dependencies::All());
   features_port_ = DeclareVectorOutputPort(
-      "features", n, [](const LeafContext& c, VectorRef y) { y = c.discrete_state(); }, Dependencies::All(),
-      PressFeatures::Names());
+      "features", n, [this](const LeafContext& c, VectorRef y) { y = features_(c.discrete_state()); },
+      Dependencies::All(), PressFeatures::Names());
 }
 
 InputPort ComplianceEstimator::phase() const {
@@ -74,7 +76,8 @@ void ComplianceEstimator::Update(const LeafContext& c, State& next) const {
   std::array<double, PressFeatures::kNumColumns> values;
   f.ValuesInto(&values);
   auto xd = next.discrete();
-  for (int i = 0; i < PressFeatures::kNumColumns; ++i) xd[i] = values[i];
+  features_(xd) = Eigen::Map<const Eigen::Matrix<double, PressFeatures::kNumColumns, 1>>(values.data());
+  index_(xd) = f.compliance_index;
 }
 
 }  // namespace palpate

@@ -58,7 +58,9 @@ class ComplianceEstimator final : public LeafSystem {
   ComplianceEstimatorConfig config_;
   int frame_port_ = -1, force_port_ = -1, indentation_port_ = -1, phase_port_ = -1;
   int index_port_ = -1, features_port_ = -1;
-  int buffer_ = -1;
+  DiscreteStateSlot<PressFeatures::kNumColumns> features_;  ///< the press features in Names() order
+  DiscreteStateSlot<1> index_;                              ///< the compliance index (also the features' last)
+  int buffer_ = -1;                                         ///< cache entry: the per-context ring buffer
 };
 
 }  // namespace palpate
