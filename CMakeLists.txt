@@ -31,6 +31,13 @@ if(PALPATE_FUZZ)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+# PALPATE_WERROR (CI turns it on: dev.sh with CI=true): the project's own code also under -Wpedantic, and every warning
+# an error. Dependencies' headers are included as SYSTEM (imported targets, palpate::simbody), so their warnings stay
+# theirs.
+option(PALPATE_WERROR "Compile palpate's own code with -Wall -Wextra -Wpedantic -Werror" OFF)
+if(PALPATE_WERROR)
+  add_compile_options(-Wpedantic -Werror)
+endif()
 
 # One library per folder of the design card (systems/ has one per sub-folder).
 add_subdirectory(systems)

@@ -10,7 +10,7 @@
 #                             under TSan (build-tsan/); quick: only the parsers', the hardware's and the bad-input
 #                             tests under ASan+UBSan (what CI runs); SANITIZE_TSAN=0 leaves TSan out
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), FUZZ_JOBS (fuzz targets run at once,
-# default JOBS).
+# default JOBS), CI (true: the build has -Wpedantic -Werror, PALPATE_WERROR).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -48,10 +48,13 @@ install_npm_packages() {
   cp viewer/package-lock.json "$stamp"
 }
 
+# CI=true (set by CI): palpate's own code is compiled with -Wpedantic and every warning an error (PALPATE_WERROR).
+werror() { [ "${CI:-}" = true ] && echo ON || echo OFF; }
+
 build() {
   install_packages
   install_npm_packages
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPALPATE_WERROR="$(werror)" >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 

@@ -93,7 +93,6 @@ FeatureTable ReadFeatureTable(const std::string& csv_path) {
   const int c_object = find("object");
   std::vector<int> c_feat;
   for (const auto& name : t.columns) c_feat.push_back(require(name));
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> f = SplitCsvLine(line);

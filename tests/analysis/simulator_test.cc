@@ -77,7 +77,11 @@ LoopRun RunLoop(const std::string& integrator, bool with_sampler, double t_final
     b.Connect(plant.output("x"), sampler->input("x"));
   }
   auto d = b.Build("loop");
-  Simulator sim(*d, {.integrator = integrator, .rtol = 1e-12, .atol = 1e-14});
+  SimulatorOptions options;
+  options.integrator = integrator;
+  options.rtol = 1e-12;
+  options.atol = 1e-14;
+  Simulator sim(*d, options);
   sim.AdvanceTo(t_final);
   LoopRun r;
   r.final_state = sim.context().continuous_state();
@@ -176,7 +180,12 @@ TEST(SimulatorTest, BouncingBallBounceTimesMatchAnalytic) {
   for (const std::string name : {"arkode-erk", "cvode-bdf", "rk4"}) {
     BouncingBall ball;
     ball.set_name("ball");
-    Simulator sim(ball, {.integrator = name, .rtol = 1e-12, .atol = 1e-12, .fixed_step = 1e-3});
+    SimulatorOptions options;
+    options.integrator = name;
+    options.rtol = 1e-12;
+    options.atol = 1e-12;
+    options.fixed_step = 1e-3;
+    Simulator sim(ball, options);
     sim.AdvanceTo(expected.back() + 0.01);
     const auto xd = sim.context().discrete_state();
     ASSERT_EQ(xd[0], 6.0) << name;
@@ -197,7 +206,10 @@ TEST(SimulatorTest, NaNInDerivativesNamesTimeSystemAndComponent) {
   DiagramBuilder b;
   b.AddSystem<Exploding>("reactor");
   auto d = b.Build("plant");
-  Simulator sim(*d, {.integrator = "arkode-erk", .max_step = 0.01});
+  SimulatorOptions options;
+  options.integrator = "arkode-erk";
+  options.max_step = 0.01;
+  Simulator sim(*d, options);
   try {
     sim.AdvanceTo(1.0);
     FAIL() << "expected a failure";
@@ -213,7 +225,9 @@ TEST(SimulatorTest, UnknownIntegratorIsRefusedWithTheKnownNames) {
   BouncingBall ball;
   ball.set_name("ball");
   try {
-    Simulator sim(ball, {.integrator = "leapfrog"});
+    SimulatorOptions options;
+    options.integrator = "leapfrog";
+    Simulator sim(ball, options);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("leapfrog"), std::string::npos) << e.what();
@@ -226,7 +240,9 @@ TEST(SimulatorTest, RealTimePacingSlowsDownToTheRate) {
   plant.set_name("plant");
   auto ctx = plant.CreateDefaultContext();
   ctx->FixInputPort(0, Eigen::VectorXd::Zero(1));
-  Simulator sim(plant, std::move(ctx), {.realtime_rate = 2.0});
+  SimulatorOptions options;
+  options.realtime_rate = 2.0;
+  Simulator sim(plant, std::move(ctx), options);
   sim.AdvanceTo(0.2);  // 0.1 s of wall time at 2x
   EXPECT_GE(sim.stats().wall_s, 0.09);
 }

@@ -49,7 +49,11 @@ void Run(benchmark::State& state, Kind kind, const std::string& integrator) {
   std::int64_t steps = 0, events = 0;
   for (auto _ : state) {
     // A step cap forces many steps on this trivial ODE, so the per-step cost is what is measured.
-    Simulator sim(*d, {.integrator = integrator, .rtol = 1e-6, .max_step = kind == Kind::kSteps ? 1e-4 : 0.0});
+    SimulatorOptions options;
+    options.integrator = integrator;
+    options.rtol = 1e-6;
+    options.max_step = kind == Kind::kSteps ? 1e-4 : 0.0;
+    Simulator sim(*d, options);
     sim.AdvanceTo(1.0);
     const SimulatorStats s = sim.stats();
     steps += s.steps;
