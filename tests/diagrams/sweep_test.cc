@@ -1,5 +1,6 @@
-// Sweeps (diagrams/sweep.h): parsing and expansion, input-derived ids and seeds, shard partitions, resume, failures,
-// merge. Most tests substitute a cheap press (SyntheticPress below) for RunPress so that the sweep machinery is
+// Sweeps (diagrams/sweep.h): parsing and expansion, input-derived ids and seeds, shard partitions, resume, failures.
+// The merge of shards is tested in sweep_merge_test.cc. Most tests substitute a cheap press (SyntheticPress,
+// tests/diagrams/sweep_test_support.h) for RunPress so that the sweep machinery is
 // tested on many runs; one test runs three short real presses (2 N, 200 patches) to show that a sharded, partly
 // resumed, merged sweep gives exactly the unsharded sweep's rows.
 #include "diagrams/sweep.h"
@@ -15,86 +16,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "tests/diagrams/sweep_test_support.h"
+
 namespace palpate {
 namespace {
 namespace fs = std::filesystem;
-
-std::string Dir(const std::string& name) {
-  // The process id keeps two test runs on one machine (two build trees) out of each other's folders.
-  const std::string d = testing::TempDir() + "/sweep_test_" + std::to_string(::getpid()) + "_" + name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) { return e.what(); }
-  return "";
-}
-
-// A stand-in for RunPress: a plausible press (reach, press ramp to the target, hold) whose indentation and
-// electrode drops scale with 1/modulus, written as ExplorationTrace's trace.csv and Summarize's summary.json. The
-// wall-clock fields vary from call to call, as a real press's do.
-void SyntheticPress(const Scenario& s, const std::string& dir) {
-  fs::create_directories(dir);
-  const double E = s.modulus_MPa > 0 ? s.modulus_MPa : ScenarioMaterial(s).youngs_modulus * 1e-6;
-  const double softness = 1.0 / (1.0 + E);  // 0..1
-  const std::string header = ExplorationTrace::CsvHeader();
-  std::vector<std::string> names;
-  for (std::size_t a = 0, b; a <= header.size(); a = b + 1) {
-    b = header.find(',', a);
-    if (b == std::string::npos) b = header.size();
-    names.push_back(header.substr(a, b - a));
-  }
-  auto at = [&](const std::string& n) {
-    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
-  };
-  std::ofstream out(fs::path(dir) / "trace.csv");
-  out << header << "\n";
-  std::vector<TraceRow> rows;
-  for (int i = 0; i <= 500; ++i) {
-    const double t = i * 0.01;
-    const double phase = t < 2.0 ? 1.0 : t < 3.5 ? 2.0 : t < 4.8 ? 3.0 : 5.0;
-    const double load = t < 2.0 ? 0.0 : std::min(1.0, (t - 2.0) / 1.2);
-    std::vector<double> v(names.size(), 0.0);
-    v[at("t_s")] = t;
-    for (int k = 1; k <= 19; ++k)
-      v[at(fmt::format("E{}", k))] = 3000 - std::round(load * (k == 17 ? 300 : 150) * (0.5 + softness));
-    v[at("PDC")] = 2000 + std::round(load * 400 * (1.0 - 0.5 * softness));
-    v[at("phase")] = phase;
-    v[at("F_est_Pz")] = load * s.target_force_N;
-    v[at("F_normal_true")] = load * s.target_force_N;
-    v[at("facet_nz")] = -1;
-    v[at("indentation_encoder_mm")] = load * 4.0 * softness + s.tilt_deg[0] * 0.01;
-    std::string line;
-    for (std::size_t k = 0; k < v.size(); ++k) line += (k ? "," : "") + fmt::format("{}", v[k]);
-    out << line << "\n";
-  }
-  out.close();
-  PressSummary summary = Summarize(s, ReadTraceCsv((fs::path(dir) / "trace.csv").string()));
-  summary.sim.wall_s = 1e-9 * static_cast<double>(std::chrono::steady_clock::now().time_since_epoch().count() % 997);
-  summary.sim.realtime_factor = 5.0 / summary.sim.wall_s;
-  std::ofstream(fs::path(dir) / "summary.json") << ToJson(summary).dump(2);
-}
-
-SweepSpec SmallSpec() {
-  SweepSpec spec;
-  spec.materials = {"aluminum", "polyurethane_30oo"};
-  spec.moduli_MPa = {1.7};
-  spec.objects = {"slab", "sphere:20"};
-  spec.tilts_deg = {{0, 0}, {10, -5}};
-  spec.repeats = 2;
-  return spec;  // 3 x 2 x 2 x 1 x 2 = 24 runs
-}
-
-// Rows with the wall-clock columns blanked.
-std::vector<std::vector<std::string>> Comparable(const SweepTable& t) {
-  std::vector<std::vector<std::string>> rows = t.rows;
-  for (const auto& c : SweepWallClockColumns())
-    for (auto& r : rows) r[t.Column(c)] = "";
-  return rows;
-}
+using test::Comparable;
+using test::Dir;
+using test::ErrorOf;
+using test::Slurp;
+using test::SmallSpec;
+using test::SyntheticPress;
 
 TEST(SweepTest, PairsAndShardsAreParsedAndBadOnesNamed) {
   EXPECT_EQ(ParseSweepPair("10:-5", "--tilts"), (std::array<double, 2>{10, -5}));
@@ -277,11 +209,6 @@ TEST(SweepTest, ResumeSkipsDoneRunsAndRebuildsLostRows) {
 }
 
 // Reads a whole file.
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 SweepOptions CountingOptions(std::atomic<int>* calls) {
   SweepOptions o;
   o.jobs = 2;
@@ -439,89 +366,6 @@ TEST(SweepTest, AFailedPressIsRecordedAndRetriedOnResume) {
   ASSERT_EQ(t.rows.size(), 24u);
   for (const auto& row : t.rows) EXPECT_EQ(row[t.Column("status")], "ok");
   EXPECT_TRUE(ReadSweepTable(dir + "/failures.csv").rows.empty());
-}
-
-TEST(SweepTest, MergedShardsEqualTheUnshardedSweep) {
-  const SweepSpec spec = SmallSpec();
-  SweepOptions o;
-  o.progress = false;
-  o.press = SyntheticPress;
-  o.jobs = 3;
-  const std::string whole = Dir("whole");
-  RunSweep(spec, whole, o);
-  std::vector<std::string> shards;
-  for (int k = 1; k <= 3; ++k) {
-    shards.push_back(Dir(fmt::format("shard{}", k)));
-    o.shard = {k, 3};
-    o.jobs = 2;
-    EXPECT_EQ(RunSweep(spec, shards.back(), o).total, 8);
-  }
-  const std::string merged = Dir("merged");
-  EXPECT_EQ(MergeSweepResults({shards[2], shards[0], shards[1]}, merged), 24);
-  EXPECT_EQ(Comparable(ReadSweepTable(merged + "/results.csv")), Comparable(ReadSweepTable(whole + "/results.csv")));
-  // Refused: a shard twice, a shard of another sweep, all shards but a run missing.
-  EXPECT_NE(ErrorOf([&] { MergeSweepResults({shards[0], shards[0]}, Dir("m2")); }).find("twice"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] {
-              MergeSweepResults({shards[0], whole}, Dir("m3"));
-            }).find("another sweep"),
-            std::string::npos);
-  fs::remove(fs::path(shards[1]) / "results.csv");
-  std::ofstream(fs::path(shards[1]) / "results.csv") << fmt::format("{}\n", fmt::join(SweepColumns(), ","));
-  EXPECT_NE(ErrorOf([&] { MergeSweepResults(shards, Dir("m4")); }).find("resume"), std::string::npos);
-  EXPECT_EQ(MergeSweepResults({shards[0], shards[2]}, Dir("m5")), 16);  // a partial merge of finished shards
-}
-
-TEST(SweepTest, MergeRefusesBadRunIndicesAndFieldsNamingFileLineAndField) {
-  SweepSpec spec = SmallSpec();
-  spec.repeats = 1;  // 12 runs
-  SweepOptions o;
-  o.progress = false;
-  o.press = SyntheticPress;
-  o.shard = {1, 2};
-  const std::string shard = Dir("merge_bad");
-  RunSweep(spec, shard, o);
-  const fs::path results = fs::path(shard) / "results.csv";
-  const std::string good = Slurp(results);
-  // Replaces the first row's run_index cell and writes the file.
-  auto with_index = [&](const std::string& index) {
-    const std::size_t row = good.find('\n') + 1;
-    std::ofstream(results) << good.substr(0, row) + index + good.substr(good.find(',', row));
-  };
-  const std::string where = results.string() + ":2: field 'run_index'";
-  for (const auto& [index, says] : std::vector<std::pair<std::string, std::string>>{
-           {"12", "12 is out of range (allowed: a whole number in [0, 11])"},
-           {"-4", "-4 is out of range"},
-           {"7", "run 7 is not in shard 1/2"},
-           {"x7", "'x7' is not a whole number"},
-           {"99999999999", "is out of range"}}) {
-    with_index(index);
-    const std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
-    EXPECT_NE(e.find(where), std::string::npos) << index << ": " << e;
-    EXPECT_NE(e.find(says), std::string::npos) << index << ": " << e;
-  }
-  // An edited cell is seen by the row's hash.
-  std::string edited = good;
-  edited.replace(edited.find(",ok,"), 4, ",ok ,");
-  std::ofstream(results) << edited;
-  EXPECT_NE(ErrorOf([&] {
-              MergeSweepResults({shard}, Dir("merge_bad_out"));
-            }).find(results.string() + ":2: field 'row_hash'"),
-            std::string::npos);
-  std::ofstream(results) << good;
-  EXPECT_EQ(MergeSweepResults({shard}, Dir("merge_bad_out")), 6);
-  // sweep.json without its shard, or with runs of another type.
-  const fs::path meta = fs::path(shard) / "sweep.json";
-  const std::string meta_text = Slurp(meta);
-  nlohmann::json j = nlohmann::json::parse(meta_text);
-  j.erase("shard");
-  std::ofstream(meta) << j.dump();
-  std::string e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
-  EXPECT_NE(e.find(meta.string() + ": field 'shard' is missing"), std::string::npos) << e;
-  j = nlohmann::json::parse(meta_text);
-  j["spec"]["runs"] = "twelve";
-  std::ofstream(meta) << j.dump();
-  e = ErrorOf([&] { MergeSweepResults({shard}, Dir("merge_bad_out")); });
-  EXPECT_NE(e.find(meta.string() + ": field 'spec/runs' is missing or not a number"), std::string::npos) << e;
 }
 
 // Three short real presses: run 0 and 1 of a two-run sweep (a slab and a sphere, run in parallel), then shard 2/2

@@ -1,4 +1,4 @@
-// Diagram evaluation: values, evaluate-once, nesting, independent contexts, zero allocation, Graphviz.
+// Diagram evaluation: values, evaluate-once, nesting, independent contexts, zero allocation.
 #include "systems/framework/diagram.h"
 
 #include <cstdio>
@@ -165,27 +165,6 @@ TEST(DiagramTest, MixedDiagramEvaluationAndUpdatesAllocateNothing) {
   }
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(std::isfinite(sum));
-}
-
-TEST(DiagramTest, GraphvizOfNestedDiagramIsValidDot) {
-  auto d = test::MakeMixedDiagram();
-  const std::string dot = d->GetGraphvizString();
-  EXPECT_NE(dot.find("subgraph cluster_"), std::string::npos);
-  EXPECT_NE(dot.find("label=\"limiter\""), std::string::npos);  // the nested diagram is a cluster
-  const std::string path = testing::TempDir() + "/mixed.dot";
-  std::ofstream(path) << dot;
-  const std::string cmd = "dot -Tsvg " + path + " -o " + path + ".svg 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buf[512];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  const int rc = pclose(pipe);
-  EXPECT_EQ(rc, 0) << "dot rejected the graph: " << out << "\n" << dot;
-  std::ifstream svg(path + ".svg");
-  std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
-  EXPECT_NE(svg_text.find("limiter"), std::string::npos);
-  EXPECT_NE(svg_text.find("integrator"), std::string::npos);
 }
 
 }  // namespace

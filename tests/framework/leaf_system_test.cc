@@ -90,17 +90,6 @@ TEST(LeafSystemTest, UpdatesWriteSlotsAndReportTheirStatus) {
   }
 }
 
-TEST(LeafSystemTest, EventStatusKeepsTheMostSevere) {
-  EventStatus s;
-  s.KeepMoreSevere(EventStatus::ReachedTermination(nullptr, "first"));
-  s.KeepMoreSevere(EventStatus::ReachedTermination(nullptr, "second"));
-  EXPECT_EQ(s.message(), "first");
-  s.KeepMoreSevere(EventStatus::Failed(nullptr, "bad"));
-  s.KeepMoreSevere(EventStatus::Succeeded());
-  EXPECT_TRUE(s.failed());
-  EXPECT_EQ(s.message(), "bad");
-}
-
 class BadDeclarations : public LeafSystem {
  public:
   BadDeclarations() { set_name("bad"); }

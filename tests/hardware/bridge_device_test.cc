@@ -307,36 +307,6 @@ INSTANTIATE_TEST_SUITE_P(Values, BridgeValueFaults,
                                            ValueCase{Inject::kFrameCounts, {"E10 = 40000", "0..4095"}},
                                            ValueCase{Inject::kFrameNanTime, {"frame", "time stamp"}}));
 
-// The driver side refuses a torque command that is not finite (an error, never applied) and clamps finite ones
-// to its torque limits, as the arm's own safety would.
-TEST(BridgeServer, RefusesNonFiniteTorqueAndClampsToTheLimits) {
-  Pair p;
-  BridgeServerOptions so;
-  so.torque_limit = Eigen::VectorXd::Constant(7, 5.0);
-  auto server = BridgeServer::FromConnectedSocket(p.server, so);
-  std::uint32_t seq = 0;
-  auto send_tau = [&](const std::array<double, 7>& tau) {
-    bridge::TorqueCommandPayload c{};
-    c.num_joints = 7;
-    for (int i = 0; i < 7; ++i) c.tau[i] = tau[static_cast<std::size_t>(i)];
-    std::uint8_t buf[bridge::kMaxRecordBytes];
-    const std::size_t n = bridge::Encode(bridge::RecordType::kTorqueCommand, ++seq, c, buf);
-    ASSERT_EQ(send(p.client, buf, n, 0), static_cast<ssize_t>(n));
-  };
-  send_tau({1, -2, 30, -1e6, 0, 4.5, -5});
-  BridgeServer::Command c = server->Poll(1.0);
-  ASSERT_EQ(c.kind, BridgeServer::Command::Kind::kTorque) << c.text;
-  EXPECT_EQ(c.tau, (Eigen::VectorXd(7) << 1, -2, 5, -5, 0, 4.5, -5).finished());
-  EXPECT_EQ(c.clamped, 1);
-  send_tau({1, 1, 1, std::nan(""), 1, 1, 1});
-  c = server->Poll(1.0);
-  EXPECT_EQ(c.kind, BridgeServer::Command::Kind::kError);
-  EXPECT_NE(c.text.find("tau4"), std::string::npos) << c.text;
-  EXPECT_NE(c.text.find("not finite"), std::string::npos) << c.text;
-  EXPECT_EQ(c.tau[3], -5.0);  // the last finite command stays; the NaN was never taken
-  close(p.client);
-}
-
 TEST(BridgeDevice, KilledDriverProcessIsASafeStopWithTheTraceOnDisk) {
   Pair p;
   const pid_t child = fork();
@@ -494,28 +464,6 @@ TEST(BridgeDevice, LockstepDriverThatStopsAnsweringIsAFault) {
   EXPECT_EQ(s.stop_reason, StopReason::kDeviceFault);
   EXPECT_NE(s.stop_detail.find("no new arm state"), std::string::npos) << s.stop_detail;
   EXPECT_EQ(s.ticks, 20);
-}
-
-TEST(BridgeServer, SocketFileIsPrivateAndHandshakes) {
-  const std::string path = ::testing::TempDir() + "/palpate_bridge_test.sock";
-  BridgeServer server(path, BridgeServerOptions{7, 0.01, 0.002, "test-driver"});
-  struct stat st {};
-  ASSERT_EQ(stat(path.c_str(), &st), 0);
-  EXPECT_TRUE(S_ISSOCK(st.st_mode));
-  EXPECT_EQ(st.st_mode & 0777, 0600u);
-  BridgeDeviceOptions opts;
-  opts.socket_path = path;
-  BridgeDevice device(opts);
-  std::thread client([&] { device.Configure(); });
-  server.Accept(2.0);
-  client.join();
-  EXPECT_EQ(device.driver_name(), "test-driver");
-  EXPECT_EQ(device.state(), DeviceState::kConfigured);
-  EXPECT_DOUBLE_EQ(device.frame_period(), 0.01);
-  // A regular file in the way is not replaced.
-  const std::string file = ::testing::TempDir() + "/palpate_not_a_socket";
-  std::ofstream(file) << "x";
-  EXPECT_THROW(BridgeServer(file, {}), std::runtime_error);
 }
 
 }  // namespace

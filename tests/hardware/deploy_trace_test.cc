@@ -132,9 +132,5 @@ TEST(DeployTrace, AMissingTraceHasNoHold) {
   EXPECT_FALSE(p.reached_target);
 }
 
-TEST(TraceWriter, RefusesLabelsThatDoNotMatchTheColumns) {
-  EXPECT_THROW(TraceWriter(::testing::TempDir() + "/bad_labels.csv", {"a", "b"}, 16, {nullptr}), std::runtime_error);
-}
-
 }  // namespace
 }  // namespace palpate

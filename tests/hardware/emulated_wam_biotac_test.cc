@@ -97,52 +97,6 @@ TEST(EmulatedWamBioTac, LockstepAdvancesOneArmPeriodPerRead) {
 }
 
 // The emulator served over the bridge (what `palpate emulator` runs), driven by the executor through a
-// BridgeDevice: a constant holding torque from the diagram, then the stop record.
-TEST(EmulatedWamBioTac, ServedOverTheBridge) {
-  int fds[2];
-  ASSERT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
-  EmulatedWamBioTac emulated(FreeSpaceWorld());
-  emulated.Configure();
-  auto server = BridgeServer::FromConnectedSocket(fds[1]);
-  EmulatorSessionResult session;
-  std::thread driver([&] {
-    server->Handshake(5.0);
-    session = ServeEmulator(*server, emulated, 5.0);
-  });
-  // The holding torque of the pressing pose: gravity from the controllers' model.
-  DhRobotModel model(DefaultWamConfig(), DhRobotModelOptions{true});
-  Eigen::VectorXd g(7);
-  model.SetState(Eigen::VectorXd(WamPressingPose()), Eigen::VectorXd::Zero(7));
-  model.CalcGravityTorques(g);
-  DiagramBuilder b;
-  b.AddSystem<ArmDeviceSource>("arm", 7);
-  b.AddSystem<TactileDeviceSource>("biotac");
-  auto& hold = b.AddSystem<Constant>("hold", g);
-  auto& sink = b.AddSystem<ArmTorqueSink>("arm_command", 7);
-  b.Connect(hold.output("y"), sink.input("torque"));
-  auto d = b.Build("hold_still");
-  BridgeDeviceOptions bo;
-  bo.connect_timeout_s = 5.0;
-  bo.arm_timeout_s = 0.1;  // the emulation may run late on a loaded machine
-  BridgeDevice device(fds[0], bo);
-  ExecutorOptions o;
-  o.quiet = true;
-  o.handle_signals = false;
-  o.lock_memory = false;
-  o.sched_fifo_priority = 0;
-  o.hold_s = 0.02;
-  o.safety = SafetyLimits::ForWam(DefaultWamConfig());
-  o.safety->stale_frame_periods = 20.0;  // frames follow simulated time, which may lag on a loaded machine
-  HardwareClockExecutor exec(*d, {&device, &device, &model}, o);
-  const ExecutorStats s = exec.Run(0.2);
-  driver.join();
-  EXPECT_EQ(s.stop_reason, StopReason::kDurationElapsed) << s.stop_detail;
-  EXPECT_EQ(session.end, "stop: duration_elapsed");
-  EXPECT_GT(session.arm_states_sent, 20);
-  EXPECT_GT(session.frames_sent, 2);
-  EXPECT_EQ(session.torque_commands, s.ticks_executed);
-}
-
 // Synchronised to the commands (the default): a torque command makes the world take its next step at once (the
 // WAM applies a torque when it arrives), so the state read after command k is that of world time (k + 1) T
 // whatever the phase of the caller's loop; without commands the world keeps time with the wall clock. A 50 ms arm

@@ -105,6 +105,27 @@ class TurnsBad : public OdeSystem {
   bool report_failure_;
 };
 
+/// Integrates x' = -x from x = 1 over `windows` windows of 10 ms, each ended exactly (tstop = its end), with or
+/// without a Restart() at every window's end (what a 100 Hz discrete update does); returns the stats and, in *x1,
+/// x at the end.
+inline IntegratorStats RunDecayWindows(const std::string& name, int windows, bool restart, double* x1,
+                                       double rtol = 1e-8) {
+  ExponentialDecay ode(1.0);
+  std::vector<double> x = {1.0};
+  auto integrator = MakeIntegrator(name);
+  IntegratorSettings s;
+  s.rtol = rtol;
+  s.atol = 1e-2 * rtol;
+  integrator->Initialize(&ode, 0.0, x.data(), s, {});
+  for (int w = 1; w <= windows; ++w) {
+    const double t = 0.01 * w;
+    if (integrator->Advance(t, t).status != AdvanceStatus::kReachedTime) return {};
+    if (restart) integrator->Restart(t);
+  }
+  *x1 = x[0];
+  return integrator->stats();
+}
+
 inline const std::vector<std::string>& VariableStepNames() {
   static const std::vector<std::string> names = {"cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk"};
   return names;
