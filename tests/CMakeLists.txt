@@ -31,6 +31,11 @@ add_test(NAME examples.custom_diagram
   COMMAND custom_diagram ${CMAKE_CURRENT_BINARY_DIR}/custom_diagram.csv)
 set_tests_properties(examples.custom_diagram PROPERTIES TIMEOUT 300)
 
+# Every library source file has its mirrored test (docs/conventions.md, "Tests mirror the sources").
+add_test(NAME lint.test_layout
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckLayout.cmake)
+set_tests_properties(lint.test_layout PROPERTIES LABELS lint)
+
 # The sources match .clang-format. clang-format 14 (Debian 12's, which dev.sh installs) defines the layout; another
 # version formats some constructs differently, so the check is registered only with 14. In CI its absence is an error.
 find_program(PALPATE_CLANG_FORMAT NAMES clang-format-14 clang-format)
