@@ -23,3 +23,36 @@ foreach(_src ${_bench_srcs})
   target_compile_definitions(${_name} PRIVATE PALPATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PALPATE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endforeach()
+
+# A smoke run of each benchmark under ctest (label "benchmark"; `ctest -L benchmark`): each program once, briefly
+# (Google Benchmark's --benchmark_min_time, or its own quick options), and the test fails unless it exits 0 and
+# prints its table. Timings are never asserted. Programs that run whole presses get the smallest press they take.
+set(_gbench_args --benchmark_min_time=0.001)
+set(_gbench_table "Benchmark +Time +CPU +Iterations")
+set(palpate_smoke_controller_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_framework_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_integrator_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_multibody_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_robot_model_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_sensor_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_simulator_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_skin_contact_benchmark ${_gbench_args} ${_gbench_table})
+set(palpate_smoke_executor_benchmark 0.05 "cmp_p50.*jit_p99")
+set(palpate_smoke_press_benchmark --materials aluminum --patches 200 --plants fast "material +\\| +sim s")
+set(palpate_smoke_sweep_benchmark --presses 5 --press short ${_gbench_args} "sweep/5_presses/short")
+set(palpate_smoke_mujoco_peer_benchmark --materials aluminum --plants fast "rt")
+foreach(_src ${_bench_srcs})
+  get_filename_component(_name ${_src} NAME_WE)
+  if(NOT TARGET ${_name})
+    continue()
+  endif()
+  if(NOT DEFINED palpate_smoke_${_name})
+    message(FATAL_ERROR "tests/benchmarks/CMakeLists.txt: ${_name} has no smoke run (set palpate_smoke_${_name})")
+  endif()
+  set(_args ${palpate_smoke_${_name}})
+  list(POP_BACK _args _expect)
+  add_test(NAME bench.${_name}
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${_name}> "-DARGS=${_args}" "-DEXPECT=${_expect}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
+  set_tests_properties(bench.${_name} PROPERTIES LABELS benchmark TIMEOUT 300)
+endforeach()
