@@ -52,7 +52,7 @@ TEST(ViewFramesTest, APressWritesTruePosesAndTheSkinContactAgainAtThem) {
     while (row + 1 < r.rows.size() && r.rows[row].t < t - 1e-6) ++row;
     ASSERT_NEAR(r.rows[row].t, t, 1e-4) << "a frame that is not a trace row";
     worst_ik = std::max(worst_ik, f["ik_error_m"].get<double>());
-    if (t < 1.0) EXPECT_TRUE(f["patches"].empty()) << "contact during the reach at t = " << t;
+    if (t < 1.0) { EXPECT_TRUE(f["patches"].empty()) << "contact during the reach at t = " << t; }
     if (std::abs(r.rows[row].phase - 3.0) < 0.5) {
       hold_model += f["F_model_N"].get<double>();
       hold_true += r.rows[row].F_true_P.z();

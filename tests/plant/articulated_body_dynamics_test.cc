@@ -53,7 +53,7 @@ TEST_P(ArticulatedBodyDynamicsTest, MatchesSimbodyAtRandomStates) {
   EXPECT_NEAR(abd.gravity().z(), -c.gravity, 1e-15);
   // The model's applied-force channel acts on the BioTac body; the bare arm has none (frame -1: no force).
   const int force_frame = c.include_hand ? abd.FrameIndex("biotac") : -1;
-  if (force_frame >= 0) ASSERT_EQ(model.frames()[static_cast<std::size_t>(force_frame)].X_BF.p().norm(), 0.0);
+  if (force_frame >= 0) { ASSERT_EQ(model.frames()[static_cast<std::size_t>(force_frame)].X_BF.p().norm(), 0.0); }
 
   std::mt19937 rng(11);
   double worst_M = 0, worst_h = 0, worst_aba = 0, worst_crb = 0, worst_pose = 0, worst_J = 0, worst_V = 0,
