@@ -14,7 +14,7 @@ palpate_add_test(DIR robot DEPS palpate_robot orocos-kdl)
 palpate_add_test(DIR sensors DEPS palpate_sensors palpate_analysis palpate_primitives)
 palpate_add_test(DIR controllers DEPS palpate_controllers palpate_primitives palpate_analysis)
 palpate_add_test(DIR perception DEPS palpate_perception)
-palpate_add_test(DIR plant DEPS palpate_plant palpate_analysis orocos-kdl)
+palpate_add_test(DIR plant DEPS palpate_plant palpate_analysis palpate_primitives orocos-kdl)
 palpate_add_test(DIR hardware DEPS palpate_hardware palpate_hardware_emulated)
 palpate_add_test(DIR diagrams DEPS palpate_diagrams)
 palpate_add_test(DIR integration DEPS palpate_diagrams palpate_hardware palpate_hardware_emulated)
@@ -58,6 +58,11 @@ if(NOT PALPATE_SANITIZE)
   # It compiles a small project (about a minute on two cores) and runs two short simulations.
   set_tests_properties(install.downstream PROPERTIES TIMEOUT 900 PROCESSORS 2)
 endif()
+
+# Every library source file has its mirrored test (docs/conventions.md, "Tests mirror the sources").
+add_test(NAME lint.test_layout
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/PalpateCheckLayout.cmake)
+set_tests_properties(lint.test_layout PROPERTIES LABELS lint)
 
 # The sources match .clang-format. clang-format 14 (Debian 12's, which dev.sh installs) defines the layout; another
 # version formats some constructs differently, so the check is registered only with 14. In CI its absence is an error.

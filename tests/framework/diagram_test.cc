@@ -1,4 +1,4 @@
-// Diagram evaluation: values, evaluate-once, nesting, independent contexts, zero allocation, Graphviz.
+// Diagram evaluation: values, evaluate-once, nesting, independent contexts, zero allocation.
 #include "systems/framework/diagram.h"
 
 #include <cstdio>
@@ -165,54 +165,6 @@ TEST(DiagramTest, MixedDiagramEvaluationAndUpdatesAllocateNothing) {
   }
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(std::isfinite(sum));
-}
-
-// Node ids come from the systems' paths, not their addresses: two diagrams built alike (at other addresses) print
-// the same graph, and a nested block is named by its path.
-TEST(DiagramTest, GraphvizNodeIdsAreTheSystemPaths) {
-  auto a = test::MakeMixedDiagram();
-  auto b = test::MakeMixedDiagram();
-  ASSERT_NE(a.get(), b.get());
-  const std::string dot = a->GetGraphvizString();
-  EXPECT_EQ(dot, b->GetGraphvizString());
-  const std::string root = a->name();
-  EXPECT_NE(dot.find("subgraph \"cluster_" + root + "/limiter\" {"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("\"" + root + "/limiter/gain\" [shape=plaintext"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("\"" + root + "/g1\":y0 -> \"" + root + "/add\":u0;"), std::string::npos) << dot;
-  EXPECT_NE(dot.find("\"" + root + "/add\":y0 -> \"" + root + "/limiter:u0\";"), std::string::npos) << dot;
-  EXPECT_EQ(dot.find("\"s1"), std::string::npos);
-}
-
-// A name holding the ids' separators is escaped, so it cannot be taken for a path or a port.
-TEST(DiagramTest, GraphvizEscapesSeparatorsInNames) {
-  DiagramBuilder b;
-  auto& c = b.AddSystem<Constant>("a/b:c\"d", Eigen::Vector2d(1, 2));
-  auto& g = b.AddSystem<Gain>("g", 2, 2.0);
-  b.Connect(c.output("y"), g.input("u"));
-  b.ExportOutput(g.output("y"), "y");
-  const std::string dot = b.Build("top")->GetGraphvizString();
-  EXPECT_NE(dot.find("\"top/a%2Fb%3Ac%22d\":y0 -> \"top/g\":u0;"), std::string::npos) << dot;
-}
-
-TEST(DiagramTest, GraphvizOfNestedDiagramIsValidDot) {
-  auto d = test::MakeMixedDiagram();
-  const std::string dot = d->GetGraphvizString();
-  EXPECT_NE(dot.find("subgraph \"cluster_"), std::string::npos);
-  EXPECT_NE(dot.find("label=\"limiter\""), std::string::npos);  // the nested diagram is a cluster
-  const std::string path = testing::TempDir() + "/mixed.dot";
-  std::ofstream(path) << dot;
-  const std::string cmd = "dot -Tsvg " + path + " -o " + path + ".svg 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buf[512];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  const int rc = pclose(pipe);
-  EXPECT_EQ(rc, 0) << "dot rejected the graph: " << out << "\n" << dot;
-  std::ifstream svg(path + ".svg");
-  std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
-  EXPECT_NE(svg_text.find("limiter"), std::string::npos);
-  EXPECT_NE(svg_text.find("integrator"), std::string::npos);
 }
 
 }  // namespace
