@@ -16,7 +16,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config libsimbody-dev libsundials-dev libeigen3-dev libfmt-dev libyaml-cpp-dev
   libcli11-dev zlib1g-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev liborocos-kdl-dev
-  graphviz gnuplot-nox clang-format)
+  liburdfdom-dev liburdfdom-headers-dev graphviz gnuplot-nox clang-format)
 # node and npm for the viewer (viewer/): Debian's, unless the machine has them already (NodeSource's nodejs ships its
 # own npm and conflicts with Debian's npm package).
 command -v node >/dev/null && command -v npm >/dev/null || PACKAGES+=(nodejs npm)

@@ -9,6 +9,9 @@ find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# urdfdom 3.0 (Debian's liburdfdom-dev): the robot description reader. Its CMake config (no version file) defines
+# urdfdom::urdfdom_model, which brings urdfdom_headers, console_bridge and TinyXML along.
+find_package(urdfdom REQUIRED)
 if(PALPATE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(orocos_kdl REQUIRED)

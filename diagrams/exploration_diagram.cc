@@ -16,6 +16,7 @@
 #include "plant/wam_multibody.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/robot/dh_robot_model.h"
+#include "systems/robot/urdf_robot_description.h"
 #include "systems/robot/wam_parameters.h"
 
 namespace palpate {
@@ -130,8 +131,10 @@ ForceCalibration SensorCalibration(const Scenario& s) {
   }
 }
 
+WamConfig ScenarioRobot(const Scenario& s) { return s.robot.empty() ? DefaultWamConfig() : LoadUrdfRobot(s.robot); }
+
 std::unique_ptr<Diagram> BuildControllerForDeployment(const Scenario& s, std::shared_ptr<const RobotModel>* model) {
-  auto robot = std::make_shared<DhRobotModel>(DefaultWamConfig());
+  auto robot = std::make_shared<DhRobotModel>(ScenarioRobot(s));
   if (model) *model = robot;
   return MakeExplorationController(MakeControllerConfig(s, MakeExplorationGeometry(s)), robot);
 }
@@ -143,6 +146,7 @@ ExplorationDiagram BuildExplorationDiagram(const Scenario& s, const std::string&
   e.calibration = SensorCalibration(s);
 
   WamBioTacPlantConfig plant_config;
+  plant_config.arm = ScenarioRobot(s);
   plant_config.object = MakeObject(s, e.geometry.X_WO);
   plant_config.mesh.num_patches = s.patches;
   plant_config.dynamics_patches = s.dynamics_patches;

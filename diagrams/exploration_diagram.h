@@ -37,6 +37,10 @@ struct ExplorationGeometry {
   Eigen::Isometry3d X_WP_approach;  ///< the a priori approach pose given to the supervisor
 };
 ExplorationGeometry MakeExplorationGeometry(const Scenario& s);
+/// The robot of the scenario: the built-in WAM (DefaultWamConfig) when field robot is empty, else that URDF and its
+/// drive file (LoadUrdfRobot; a bad file throws std::invalid_argument naming the file and element). The plant and
+/// the controller's model are both built from it.
+WamConfig ScenarioRobot(const Scenario& s);
 
 /// The object of the scenario at pose X_WO. Throws std::invalid_argument naming the field on a bad value.
 std::shared_ptr<CompliantObject> MakeObject(const Scenario& s, const Eigen::Isometry3d& X_WO);

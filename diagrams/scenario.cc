@@ -22,7 +22,7 @@ namespace {
 
 // What values a field allows (the `allowed` column of PALPATE_SCENARIO_FIELDS).
 struct Rule {
-  enum class Kind { kRange, kWhole, kUnsigned, kOneOf, kObject, kKnotRate, kFlag };
+  enum class Kind { kRange, kWhole, kUnsigned, kOneOf, kObject, kKnotRate, kFlag, kRobotFile };
   Kind kind = Kind::kRange;
   ValueRange range;                                 // kRange: the number, or each number of a pair
   std::int64_t lo = 0, hi = 0;                      // kWhole
@@ -70,6 +70,11 @@ Rule KnotRate() {
   rule.range = ValueRange::Closed(0.0, 100.0 * BioTacSensor::kMaxKnotsPerFrame);
   return rule;
 }
+Rule RobotFile() {
+  Rule rule;
+  rule.kind = Rule::Kind::kRobotFile;
+  return rule;
+}
 Rule Flag() {
   Rule rule;
   rule.kind = Rule::Kind::kFlag;
@@ -101,6 +106,18 @@ void CheckObject(const std::string& o, double thickness_mm, std::string_view wha
                         what, Num(spec.radius_mm), Num(spec.depth_mm), Num(thickness_mm)));
       return;
   }
+}
+
+// A robot description: empty, or a .urdf path; `readable` also asks that the file can be opened (the file itself is
+// read when the press is built, and a bad one is a bad input file).
+void CheckRobotFile(const std::string& path, std::string_view what, bool readable) {
+  if (path.empty()) return;
+  const std::string ext = ".urdf";
+  const bool urdf = path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+  if (!urdf || std::any_of(path.begin(), path.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
+    throw ParseError(fmt::format("{}: '{}' is not the path of a .urdf file", what, path));
+  if (readable && !std::ifstream(path).good())
+    throw ParseError(fmt::format("{}: '{}' cannot be read (a URDF, with its .drives.yaml beside it)", what, path));
 }
 
 void CheckKnotRate(double v, std::string_view what, const ValueRange& range) {
@@ -157,6 +174,8 @@ struct Field {
         return fmt::format("0, or a multiple of 100 up to {}", 100 * BioTacSensor::kMaxKnotsPerFrame);
       case Rule::Kind::kFlag:
         return "true | false";
+      case Rule::Kind::kRobotFile:
+        return "empty, or the path of a .urdf file";
     }
     return "";
   }
@@ -166,6 +185,9 @@ struct Field {
     if (text) {
       if (rule.kind == Rule::Kind::kObject) {
         CheckObject(std::string(value), s.thickness_mm, what);
+        s.*text = std::string(value);
+      } else if (rule.kind == Rule::Kind::kRobotFile) {
+        CheckRobotFile(std::string(value), what, false);
         s.*text = std::string(value);
       } else {
         s.*text = ParseChoice(value, what, rule.names());
@@ -195,6 +217,8 @@ struct Field {
     if (text) {
       if (rule.kind == Rule::Kind::kObject)
         CheckObject(s.*text, s.thickness_mm, what);
+      else if (rule.kind == Rule::Kind::kRobotFile)
+        CheckRobotFile(s.*text, what, true);
       else
         ParseChoice(s.*text, what, rule.names());
     } else if (number) {
@@ -447,6 +471,11 @@ Scenario LoadScenario(const std::string& path) {
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp throws while walking the document becomes an error naming the file and line.
     throw std::invalid_argument(fmt::format("{}:{}: cannot read the scenario: {}", path, e.mark.line + 1, e.msg));
+  }
+  // A relative robot file is the scenario file's neighbour, wherever the program runs.
+  if (!s.robot.empty() && s.robot.front() != '/') {
+    const std::size_t slash = path.rfind('/');
+    if (slash != std::string::npos) s.robot = path.substr(0, slash + 1) + s.robot;
   }
   try {
     ValidateScenario(s);

@@ -32,7 +32,8 @@ using ScenarioPair = std::array<double, 2>;
 // F(group, type, name, default, unit, allowed, doc). `allowed` is a rule evaluated only in scenario.cc: Range(r) for
 // numbers and each number of a pair (r a ValueRange), Whole(lo, hi) for integers, AnyUnsigned() for the seed,
 // OneOf(list or function) for names, ObjectShape() for the object, KnotRate() for pac_knot_rate_hz, Flag() for
-// true | false.
+// true | false, RobotFile() for a robot description file (a relative path in a scenario file is taken from the
+// file's folder).
 #define PALPATE_SCENARIO_FIELDS(F)                                                                                  \
   F(object, std::string, material, "polyurethane_30a", "", OneOf(KnownMaterialNames),                               \
     "the object's material, one of the paper's five (used when modulus_MPa is 0)")                                  \
@@ -68,6 +69,9 @@ using ScenarioPair = std::array<double, 2>;
     "patches of the coarser mesh the mechanics use: 0 the sensor's mesh, else in [50, patches]")                    \
   F(simulation, std::string, plant, "fast", "", OneOf({"fast", "simbody"}),                                         \
     "who computes the arm's link dynamics: fast (the recursion compiled from the Simbody model) or simbody itself") \
+  F(simulation, std::string, robot, "", "", RobotFile(),                                                            \
+    "the arm, hand and BioTac: a URDF with its .drives.yaml beside it (docs/robot-description.md); empty: the "     \
+    "built-in WAM, which robots/wam7_bh280_biotac.urdf describes")                                                  \
   F(simulation, std::string, integrator, "arkode-erk", "", OneOf(IntegratorNames), "the integrator of the plant")   \
   F(simulation, double, rtol, 1e-5, "", Range(ValueRange{0.0, 0.1, true, true}),                                    \
     "the integrator's relative tolerance")                                                                          \

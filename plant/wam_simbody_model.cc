@@ -1,6 +1,7 @@
 #include "plant/wam_simbody_model.h"
 
 #include <stdexcept>
+#include <utility>
 
 namespace palpate {
 namespace {
@@ -74,19 +75,22 @@ WamSimbodyModel::WamSimbodyModel(const WamConfig& c)
     parent = pin;
   }
   biotac_body_ = SimTK::GroundIndex;
-  SimTK::MobilizedBodyIndex hand, distal;
+  std::vector<std::pair<std::string, SimTK::MobilizedBodyIndex>> tool_bodies;
   for (const auto& b : WamToolBodies(c)) {
     SimTK::Body::Rigid body(ToSimTK(b.inertia));
     SimTK::MobilizedBody::Weld weld(links_.back(), ToSimTK(b.X_LB), body, SimTK::Transform());
-    if (b.name == "hand") hand = weld.getMobilizedBodyIndex();
-    if (b.name == "finger_distal") distal = weld.getMobilizedBodyIndex();
+    tool_bodies.emplace_back(b.name, weld.getMobilizedBodyIndex());
     if (b.name == "biotac") biotac_body_ = weld.getMobilizedBodyIndex();
   }
-  if (c.include_hand) {
-    frames_.push_back({"hand", hand, SimTK::Transform()});
-    frames_.push_back({"finger_tip", distal, ToSimTK(FingerTipInDistal(c.finger))});
-    frames_.push_back({"biotac", biotac_body_, SimTK::Transform()});
-    frames_.push_back({"facet", biotac_body_, ToSimTK(FacetInBioTac(c))});
+  for (const ToolFrame& f : WamToolFramesOnBodies(c)) {
+    SimTK::MobilizedBodyIndex on = f.body.empty() ? links_.back().getMobilizedBodyIndex() : SimTK::MobilizedBodyIndex();
+    for (const auto& [name, index] : tool_bodies)
+      if (name == f.body) on = index;
+    if (!on.isValid()) {
+      throw std::invalid_argument("WamSimbodyModel (plant/wam_simbody_model.cc): tool frame '" + f.name +
+                                  "' is on body '" + f.body + "', which is not one of the tool's bodies");
+    }
+    frames_.push_back({f.name, on, ToSimTK(f.X_BF)});
   }
   SimTK::Force::Gravity(forces_, matter_, SimTK::UnitVec3(-SimTK::ZAxis), c.gravity);
   SimTK::Force::Custom(forces_, new AppliedForceImpl(applied_, biotac_body_));

@@ -10,7 +10,9 @@ if(NOT _integrators_type STREQUAL "INTERFACE_LIBRARY")
   target_link_libraries(palpate_integrators PRIVATE palpate_sundials_static)
 endif()
 palpate_add_library(NAME palpate_analysis DIR analysis DEPS palpate_framework palpate_integrators)
-palpate_add_library(NAME palpate_robot DIR robot DEPS Eigen3::Eigen fmt::fmt)
+# The robot's parameters, its Eigen model and the URDF reader (urdfdom, the drive file through yaml-cpp).
+palpate_add_library(NAME palpate_robot DIR robot DEPS Eigen3::Eigen fmt::fmt palpate_common urdfdom::urdfdom_model
+  yaml-cpp)
 palpate_add_library(NAME palpate_sensors DIR sensors DEPS palpate_framework ZLIB::ZLIB nlohmann_json::nlohmann_json)
 palpate_add_library(NAME palpate_controllers DIR controllers DEPS palpate_framework palpate_robot palpate_sensors)
 palpate_add_library(NAME palpate_perception DIR perception DEPS palpate_framework palpate_sensors)

@@ -45,6 +45,7 @@ struct ExperimentOptions {
   /// wrist cables' stretch along the facet normal, most of the encoder indentation, changes with the pose.
   std::array<double, 2> tilt_deg{6.0, -4.0};
   std::array<double, 2> offset_mm{3.0, -2.0};
+  std::string robot;  ///< Scenario::robot of every press (empty: the built-in WAM)
 };
 
 /// `palpate experiment`: the five materials, from an orientation the controller does not know.

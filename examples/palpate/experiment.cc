@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "diagrams/exploration_diagram.h"
 #include "examples/palpate/commands.h"
 #include "examples/palpate/figures.h"
 
@@ -46,6 +47,7 @@ int RunExperiment(const ExperimentOptions& options) {
     s.source = "palpate experiment";
     s.material = materials[i];
     s.integrator = options.integrator;
+    s.robot = options.robot;
     for (int k = 0; k < 2; ++k) {
       s.tilt_deg[k] = options.tilt_deg[k];
       s.offset_mm[k] = options.offset_mm[k];
@@ -60,6 +62,7 @@ int RunExperiment(const ExperimentOptions& options) {
                       options.offset_mm[1], options.integrator, e.what()));
     }
   }
+  if (!options.robot.empty()) ScenarioRobot(scenarios.front());  // a bad robot file is refused before any press
   std::filesystem::create_directories(options.out);
   std::vector<PressSummary> summaries(materials.size());
   std::vector<std::string> errors(materials.size());

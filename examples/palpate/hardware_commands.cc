@@ -59,6 +59,7 @@ struct WorldOptions {
   std::string material = "polyurethane_30a";
   std::vector<double> tilt, offset;
   std::string integrator;  ///< empty: the scenario's (as the simulated press)
+  std::string robot;       ///< empty: the built-in WAM; else a URDF (Scenario::robot)
 };
 
 struct DeployOptions {
@@ -91,6 +92,7 @@ Scenario WorldScenario(const WorldOptions& w) {
   if (w.tilt.size() == 2) s.tilt_deg[0] = w.tilt[0], s.tilt_deg[1] = w.tilt[1];
   if (w.offset.size() == 2) s.offset_mm[0] = w.offset[0], s.offset_mm[1] = w.offset[1];
   if (!w.integrator.empty()) s.integrator = w.integrator;
+  s.robot = w.robot;
   ValidateScenario(s);
   return s;
 }
@@ -125,6 +127,7 @@ void AddWorldOptions(CLI::App* cmd, WorldOptions* w) {
       ->check(NumberIn(ValueRange::Any()));
   cmd->add_option("--integrator", w->integrator,
                   "the emulated world's integrator (default: the scenario's, as `palpate press` uses)");
+  cmd->add_option("--robot", w->robot, ScenarioFieldHelp("robot"))->check(CLI::ExistingFile);
 }
 
 // The driver's ground truth (ServeEmulator's truth CSV: drv_t_s and the emulated world's trace columns) merged into
@@ -205,11 +208,13 @@ int Deploy(const DeployOptions& o) {
     arm = bridge.get();
     tactile = bridge.get();
   }
-  DhRobotModel gravity(DefaultWamConfig());
+  const WamConfig robot = ScenarioRobot(s);
+  DhRobotModel gravity(robot);
   ExecutorOptions options;
   options.period_s = o.period_ms * 1e-3;
   options.trace_csv_path = (std::filesystem::path(o.out) / "trace.csv").string();
   options.force_output = "force_P";
+  options.safety = SafetyLimits::ForWam(robot);  // the torque limits and hold gains of the robot deployed
   // The supervisor's phase and stop reason, numbers and names, as `palpate press` traces them: the hold is taken
   // from the hold phase below.
   options.trace_outputs = {{"phase", &PhaseName},
@@ -232,6 +237,7 @@ int Deploy(const DeployOptions& o) {
   j["offset_mm"] = {s.offset_mm[0], s.offset_mm[1]};
   j["target_force_N"] = s.target_force_N;
   j["lockstep"] = o.lockstep;
+  j["robot"] = s.robot.empty() ? "built-in WAM" : s.robot;
   DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
   if (bridge && !o.truth.empty()) j["truth"] = MergeDriverTruth(o.truth, options.period_s, &trace);
   const DeployPress press = AnalyzeDeployTrace(trace, s.target_force_N);

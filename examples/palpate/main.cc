@@ -77,16 +77,11 @@ struct FieldOption {
 
 struct PressOptions {
   std::string scenario_file;
-  std::vector<FieldOption> fields = {{"--material", "material"},
-                                     {"--modulus", "modulus_MPa"},
-                                     {"--object", "object"},
-                                     {"--tilt-deg", "tilt_deg"},
-                                     {"--offset-mm", "offset_mm"},
-                                     {"--target-force", "target_force_N"},
-                                     {"--integrator", "integrator"},
-                                     {"--rtol", "rtol"},
-                                     {"--seed", "seed"},
-                                     {"--plant", "plant"}};
+  std::vector<FieldOption> fields = {
+      {"--material", "material"},     {"--modulus", "modulus_MPa"}, {"--object", "object"},
+      {"--tilt-deg", "tilt_deg"},     {"--offset-mm", "offset_mm"}, {"--target-force", "target_force_N"},
+      {"--integrator", "integrator"}, {"--rtol", "rtol"},           {"--seed", "seed"},
+      {"--plant", "plant"},           {"--robot", "robot"}};
   std::string out;
 };
 
@@ -136,10 +131,10 @@ std::vector<std::string> SplitList(const std::vector<std::string>& occurrences) 
 
 // The experiment's options as given on the command line, parsed after CLI11 has split them.
 struct ExperimentArguments {
-  std::string integrator, tilt, offset, jobs;
+  std::string integrator, tilt, offset, jobs, robot;
   std::vector<std::string> materials;
   CLI::Option *integrator_given = nullptr, *tilt_given = nullptr, *offset_given = nullptr, *jobs_given = nullptr,
-              *materials_given = nullptr;
+              *materials_given = nullptr, *robot_given = nullptr;
 };
 
 void ParseExperimentArguments(const ExperimentArguments& a, ExperimentOptions* o) {
@@ -150,6 +145,8 @@ void ParseExperimentArguments(const ExperimentArguments& a, ExperimentOptions* o
   if (a.integrator_given->count() > 0) SetFromOption(s, "integrator", "--integrator", a.integrator);
   if (a.tilt_given->count() > 0) SetFromOption(s, "tilt_deg", "--tilt-deg", a.tilt);
   if (a.offset_given->count() > 0) SetFromOption(s, "offset_mm", "--offset-mm", a.offset);
+  if (a.robot_given->count() > 0) SetFromOption(s, "robot", "--robot", a.robot);
+  o->robot = s.robot;
   o->integrator = s.integrator;
   o->tilt_deg = {s.tilt_deg[0], s.tilt_deg[1]};
   o->offset_mm = {s.offset_mm[0], s.offset_mm[1]};
@@ -204,6 +201,9 @@ int main(int argc, char** argv) {
       fmt::format("X,Y: the object's offset in the horizontal plane (mm); {}; default {},{}",
                   ScenarioFieldByName("offset_mm").allowed, experiment.offset_mm[0], experiment.offset_mm[1]));
 
+  exp_args.robot_given = exp_cmd->add_option("--robot", exp_args.robot, "every press's: " + ScenarioFieldHelp("robot"))
+                             ->check(CLI::ExistingFile);
+
   PressOptions graph;
   auto* graph_cmd = app.add_subcommand("graph", "print the exploration diagram as Graphviz DOT");
   AddPressOptions(graph_cmd, &graph, false);
@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
   try {
     if (*press_cmd) {
       const Scenario s = MakeScenario(press);
+      if (!s.robot.empty()) ScenarioRobot(s);  // a bad robot file is refused before the output folder is made
       fmt::print("palpate press: {} ({}), tilt {},{} deg, offset {},{} mm, target {} N, {}\n",
                  s.modulus_MPa > 0 ? fmt::format("E = {} MPa", s.modulus_MPa) : s.material, s.object, s.tilt_deg[0],
                  s.tilt_deg[1], s.offset_mm[0], s.offset_mm[1], s.target_force_N, s.integrator);

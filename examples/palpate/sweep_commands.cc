@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "diagrams/exploration_diagram.h"
 #include "diagrams/sweep.h"
 #include "examples/palpate/commands.h"
 #include "plant/materials.h"
@@ -22,8 +23,8 @@ struct SweepCommandOptions {
   std::vector<std::string> materials, moduli, tilts, offsets, objects;
   int repeats = 1, jobs = 0;
   // Scenario fields of every press, as text: parsed by the field's rule when given (an empty text is not given).
-  std::string target_force, rtol, integrator;
-  CLI::Option *target_force_given = nullptr, *rtol_given = nullptr, *integrator_given = nullptr;
+  std::string target_force, rtol, integrator, robot;
+  CLI::Option *target_force_given = nullptr, *rtol_given = nullptr, *integrator_given = nullptr, *robot_given = nullptr;
   std::string out, shard = "1/1";
 };
 
@@ -160,6 +161,12 @@ int Sweep(const SweepCommandOptions& o) {
   spec.offsets_mm = ParsePoses(o.offsets, "offset_mm", "--offsets");
   spec.objects = ParseNames(o.objects, spec.base, "object", "--objects");
   spec.repeats = o.repeats;
+  if (o.robot_given->count() > 0) {
+    try {
+      SetScenarioField(spec.base, "robot", o.robot, "--robot");
+    } catch (const ParseError& e) { throw CommandLineError(e.what()); }
+  }
+  if (!spec.base.robot.empty()) ScenarioRobot(spec.base);  // a bad robot file is refused before any press
   {
     // The overrides, checked by their fields' rules; ExpandSweep applies them to every press.
     Scenario s = spec.base;
@@ -225,6 +232,8 @@ void RegisterSweepCommands(CLI::App& app, CommandRegistry* registry) {
   sweep.integrator_given =
       s->add_option("--integrator", sweep.integrator, "every press's: " + ScenarioFieldHelp("integrator"));
   sweep.rtol_given = s->add_option("--rtol", sweep.rtol, "every press's: " + ScenarioFieldHelp("rtol"));
+  sweep.robot_given =
+      s->add_option("--robot", sweep.robot, "every press's: " + ScenarioFieldHelp("robot"))->check(CLI::ExistingFile);
   s->add_option("--shard", sweep.shard, "k/K: run only the runs with index % K == k-1 (e.g. a Slurm array task)");
   s->add_option("--out", sweep.out, "output directory (resumed if it holds this sweep)")->required();
   registry->Add(s, [] { return Sweep(sweep); });

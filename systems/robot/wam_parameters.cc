@@ -74,6 +74,8 @@ WamConfig DefaultWamConfig() {
   // wam7_kinematics.csv q_min_rad / q_max_rad (manual Table 6, libbarrett autotension.conf jp_stop_*).
   c.q_min = {-2.6, -2.0, -2.8, -0.9, -4.76, -1.6, -3.0};
   c.q_max = {2.6, 2.0, 2.8, 3.1, 1.24, 1.6, 3.0};
+  // wam7_kinematics.csv urdf_jhu_velocity_rad_s (jhu-lcsr/barrett_model components.urdf.xacro).
+  c.velocity_limit = {2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0};
   // wam7_inertia.csv rows libbarrett_wam7w_tensor (libbarrett wam7w.conf, off-diagonals negated from the printed
   // SolidWorks products of inertia into tensor elements): mass, COM and inertia about the COM in DH frame i.
   // Sym(xx, yy, zz, xy, xz, yz).
@@ -182,6 +184,7 @@ Eigen::Isometry3d FacetInBioTac(const WamConfig& c) {
 std::vector<WeldedBody> WamToolBodies(const WamConfig& c) {
   std::vector<WeldedBody> bodies;
   if (!c.include_hand) return bodies;
+  if (c.tool) return c.tool->bodies;
   Eigen::Isometry3d X_H2, X_H3;
   FingerFrames(c.finger, &X_H2, &X_H3);
   const double link_radius = 0.010;  // m, about the BH8-280 finger's half width
@@ -201,6 +204,22 @@ std::vector<WeldedBody> WamToolBodies(const WamConfig& c) {
 std::vector<FixedFrame> WamToolFrames(const WamConfig& c) {
   std::vector<FixedFrame> frames;
   if (!c.include_hand) return frames;
+  if (c.tool) {
+    for (const ToolFrame& f : c.tool->frames) {
+      if (f.body.empty()) {  // on link 7 itself
+        frames.push_back({f.name, 7, f.X_BF});
+        continue;
+      }
+      const WeldedBody* body = nullptr;
+      for (const WeldedBody& b : c.tool->bodies)
+        if (b.name == f.body) body = &b;
+      if (!body)
+        throw std::invalid_argument("WamConfig.tool: frame '" + f.name + "' is on body '" + f.body +
+                                    "', which is not one of the tool's bodies");
+      frames.push_back({f.name, 7, body->X_LB * f.X_BF});
+    }
+    return frames;
+  }
   const Eigen::Isometry3d X_7D = c.X_7H * FingerDistalPose(c.finger);
   const Eigen::Isometry3d X_7B = X_7D * BioTacInDistal(c);
   frames.push_back({"hand", 7, c.X_7H});
@@ -208,6 +227,15 @@ std::vector<FixedFrame> WamToolFrames(const WamConfig& c) {
   frames.push_back({"biotac", 7, X_7B});
   frames.push_back({"facet", 7, X_7B * FacetInBioTac(c)});
   return frames;
+}
+
+std::vector<ToolFrame> WamToolFramesOnBodies(const WamConfig& c) {
+  if (!c.include_hand) return {};
+  if (c.tool) return c.tool->frames;
+  return {{"hand", "hand", Eigen::Isometry3d::Identity()},
+          {"finger_tip", "finger_distal", FingerTipInDistal(c.finger)},
+          {"biotac", "biotac", Eigen::Isometry3d::Identity()},
+          {"facet", "biotac", FacetInBioTac(c)}};
 }
 
 RigidBodyParameters CombineBodies(const RigidBodyParameters& base, const std::vector<WeldedBody>& bodies) {

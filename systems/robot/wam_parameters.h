@@ -1,7 +1,8 @@
 #pragma once
 // WamConfig: every number of the Barrett WAM 7-DOF + BH8-280 hand + BioTac fingertip that the plant and the
 // controllers need, as C++ data with defaults (DefaultWamConfig()). The sources of each number are cited next to
-// it in wam_parameters.cc (rows of ../shared/data/wam/*.csv and ../shared/data/biotac/*).
+// it in wam_parameters.cc (rows of ../shared/data/wam/*.csv and ../shared/data/biotac/*). The same robot as a URDF:
+// robots/wam7_bh280_biotac.urdf, read by LoadUrdfRobot (systems/robot/urdf_robot_description.h).
 //
 // Frames (monogram notation):
 //   0 / W   the arm base (shoulder, where the J1/J2 axes meet); gravity along -z_W.
@@ -15,6 +16,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,10 +75,26 @@ struct BioTacMountConfig {
   double length = 0.028;           ///< m, outer skin length (biotac README)
 };
 
+/// A named frame fixed to one of the tool's bodies (WeldedBody::name; empty: link 7), its pose in that body's frame.
+struct ToolFrame {
+  std::string name;
+  std::string body;
+  Eigen::Isometry3d X_BF = Eigen::Isometry3d::Identity();
+};
+
+/// The tool as a robot description file gives it (systems/robot/urdf_robot_description.h): the bodies welded to link
+/// 7 (X_LB in frame 7) and the named frames on them. Frames the plant and controllers look up: "biotac" (at the
+/// "biotac" body's origin) and "facet"; "hand" and "finger_tip" when the description has them.
+struct WamToolDescription {
+  std::vector<WeldedBody> bodies;
+  std::vector<ToolFrame> frames;
+};
+
 struct WamConfig {
   // --- arm (7 joints) ---
   std::array<DhRow, 7> dh{};
   std::array<double, 7> q_min{}, q_max{};
+  std::array<double, 7> velocity_limit{};  ///< rad/s, the description's joint speed limit (not enforced in simulation)
   std::array<RigidBodyParameters, 7> links{};  ///< libbarrett set, DH link frames
   std::array<double, 7> reflected_inertia{};   ///< kg m^2 at the joint
   std::array<double, 7> viscous_friction{};    ///< N m s/rad (Sousa 2014)
@@ -96,6 +114,9 @@ struct WamConfig {
   BioTacMountConfig biotac;
   // --- facet frame P in B (docs/conventions.md) ---
   Eigen::Vector3d p_BP = Eigen::Vector3d(3.031e-3, 0.0, -3.330e-3);
+  /// Set (by a robot description file): the tool's bodies and frames exactly as given, and X_7H, palm, finger,
+  /// biotac and p_BP are not used for the dynamics. Unset: they are computed from those parameters.
+  std::optional<WamToolDescription> tool;
 };
 
 /// The defaults, with the sources cited in wam_parameters.cc.
@@ -129,6 +150,8 @@ Eigen::Isometry3d FacetInBioTac(const WamConfig& c);
 std::vector<WeldedBody> WamToolBodies(const WamConfig& c);
 /// The fixed frames on link 7: "hand", "finger_tip", "biotac", "facet" (none if !include_hand).
 std::vector<FixedFrame> WamToolFrames(const WamConfig& c);
+/// The same frames, each on the tool body that carries it (what a multibody model welds them to).
+std::vector<ToolFrame> WamToolFramesOnBodies(const WamConfig& c);
 
 /// Mass properties of the bodies combined, expressed in frame L (each given with X_LB).
 RigidBodyParameters CombineBodies(const RigidBodyParameters& base, const std::vector<WeldedBody>& bodies);
