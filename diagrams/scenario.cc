@@ -140,7 +140,7 @@ struct Field {
 
   // The value of s as text: a pair as "A,B" (option syntax) or "[A, B]" (YAML).
   std::string Text(const Scenario& s, bool yaml) const {
-    if (text) return s.*text;
+    if (text) return yaml && (s.*text).empty() ? "\"\"" : s.*text;  // YAML reads a bare empty value as null
     if (number) return Num(s.*number);
     if (pair) return fmt::format(yaml ? "[{}, {}]" : "{},{}", Num((s.*pair)[0]), Num((s.*pair)[1]));
     if (integer) return fmt::format("{}", s.*integer);

@@ -260,6 +260,7 @@ TEST(ScenarioTest, EveryFieldOfTheTableIsReadIntoItsMember) {
   other.estimator_pdc_fusion = false;
   other.dynamics_patches = 100;
   other.plant = "simbody";
+  other.robot = std::string(PALPATE_SOURCE_DIR) + "/robots/wam7_bh280_biotac.urdf";
   other.integrator = "cvode-bdf";
   other.rtol = 1e-6;
   other.atol = 1e-8;
