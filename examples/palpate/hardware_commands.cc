@@ -61,6 +61,7 @@ struct WorldOptions {
   std::string material = "polyurethane_30a";
   std::vector<double> tilt, offset;
   std::string integrator;  ///< empty: the scenario's (as the simulated press)
+  std::string robot;       ///< empty: the built-in WAM; else a URDF (Scenario::robot)
 };
 
 // A deploy option that sets one scenario field, over the scenario file's value (as `palpate press`'s): read as
@@ -90,7 +91,8 @@ struct DeployOptions {
       {"--material", "material", "emulated world: "},
       {"--tilt-deg", "tilt_deg", "emulated world: "},
       {"--offset-mm", "offset_mm", "emulated world: "},
-      {"--integrator", "integrator", "emulated world: "}};
+      {"--integrator", "integrator", "emulated world: "},
+      {"--robot", "robot", "the robot deployed (its gravity model and torque limits, and the emulated arm): "}};
   CLI::Option *duration_given = nullptr, *period_given = nullptr;
 };
 
@@ -113,6 +115,7 @@ Scenario WorldScenario(const WorldOptions& w) {
   if (w.tilt.size() == 2) s.tilt_deg[0] = w.tilt[0], s.tilt_deg[1] = w.tilt[1];
   if (w.offset.size() == 2) s.offset_mm[0] = w.offset[0], s.offset_mm[1] = w.offset[1];
   if (!w.integrator.empty()) s.integrator = w.integrator;
+  s.robot = w.robot;
   ValidateScenario(s);
   return s;
 }
@@ -148,6 +151,7 @@ void AddWorldOptions(CLI::App* cmd, WorldOptions* w) {
       ->check(NumberIn(ValueRange::Any()));
   cmd->add_option("--integrator", w->integrator,
                   "the emulated world's integrator (default: the scenario's, as `palpate press` uses)");
+  cmd->add_option("--robot", w->robot, ScenarioFieldHelp("robot"))->check(CLI::ExistingFile);
 }
 
 // The driver's ground truth (ServeEmulator's truth CSV: drv_t_s and the emulated world's trace columns) merged into
@@ -345,11 +349,13 @@ int Deploy(const DeployOptions& o) {
     tactile = bridge.get();
   }
   if (replay) tactile = replay.get();
-  DhRobotModel gravity(DefaultWamConfig());
+  const WamConfig robot = ScenarioRobot(s);
+  DhRobotModel gravity(robot);
   ExecutorOptions options;
   options.period_s = period_ms * 1e-3;
   options.trace_csv_path = (std::filesystem::path(o.out) / "trace.csv").string();
   options.force_output = "force_P";
+  options.safety = SafetyLimits::ForWam(robot);  // the torque limits and hold gains of the robot deployed
   // The supervisor's phase and stop reason, numbers and names, as `palpate press` traces them: the hold is taken
   // from the hold phase below.
   options.trace_outputs = {{"phase", &PhaseName},
@@ -397,6 +403,7 @@ int Deploy(const DeployOptions& o) {
   // The resolved scenario, without the fields this deploy did not use (the world's on a bridge).
   j["scenario"] = ScenarioToJson(s, is_bridge ? WorldFields() : std::vector<std::string>{});
   j["calibration"] = calibration_json;
+  j["robot"] = s.robot.empty() ? "built-in WAM" : s.robot;
   DeployTrace trace = ReadDeployTrace(options.trace_csv_path);
   if (bridge && !o.truth.empty()) j["truth"] = MergeDriverTruth(o.truth, options.period_s, &trace);
   const DeployPress press = AnalyzeDeployTrace(trace, s.target_force_N);
