@@ -6,6 +6,8 @@ target_include_directories(palpate_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(palpate_test_support PUBLIC GTest::gtest)
 
 palpate_add_test(DIR common DEPS palpate_common)
+# version_test compares the built version with the top CMakeLists.txt's project(VERSION).
+target_compile_definitions(common_tests PRIVATE PALPATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 palpate_add_test(DIR framework DEPS palpate_framework palpate_primitives)
 palpate_add_test(DIR primitives DEPS palpate_primitives)
 palpate_add_test(DIR analysis/integrators DEPS palpate_integrators palpate::simbody)

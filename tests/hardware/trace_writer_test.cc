@@ -91,7 +91,10 @@ TEST(TraceWriter, TooManyColumnsOrAnUnwritablePathIsRefused) {
     TraceWriter w(::testing::TempDir() + "/trace_writer_many.csv", many, 16);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("65 columns, at most 64"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(TraceWriter::kMaxColumns + 1) + " columns, at most " +
+                                         std::to_string(TraceWriter::kMaxColumns)),
+              std::string::npos)
+        << e.what();
   }
   const std::string bad = ::testing::TempDir() + "/no_such_dir/trace.csv";
   try {
