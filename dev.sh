@@ -79,6 +79,13 @@ fuzz() {
   mkdir -p "$dir/crashes" "$dir/logs"
   local targets=() pids=() failed=()
   mapfile -t targets < "$dir/fuzz_targets.txt"
+  if [ -n "${FUZZ_TARGETS:-}" ]; then  # a subset, by name
+    local known=" ${targets[*]} "
+    for t in $FUZZ_TARGETS; do
+      [[ $known == *" $t "* ]] || { echo "palpate fuzz: FUZZ_TARGETS: no target '$t' (targets:${known% })" >&2; exit 2; }
+    done
+    read -r -a targets <<<"$FUZZ_TARGETS"
+  fi
   local at_once=${FUZZ_JOBS:-$JOBS}
   for t in "${targets[@]}"; do
     mkdir -p "$dir/corpus/$t"

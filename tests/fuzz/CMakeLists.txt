@@ -45,16 +45,19 @@ add_library(palpate_fuzz_code STATIC
   ${_s}/hardware/bridge_server.cc
   ${_s}/hardware/bridge_device.cc
   ${_s}/hardware/stop_reason.cc
-  ${_s}/hardware/realtime_platform.cc)
+  ${_s}/hardware/realtime_platform.cc
+  # The robot description reader.
+  ${_s}/systems/robot/urdf_robot_description.cc
+  ${_s}/systems/robot/wam_parameters.cc)
 target_include_directories(palpate_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(palpate_fuzz_code SYSTEM PRIVATE
   $<TARGET_PROPERTY:SUNDIALS::cvode_static,INTERFACE_INCLUDE_DIRECTORIES>
   $<TARGET_PROPERTY:SUNDIALS::arkode_static,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(palpate_fuzz_code PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp ZLIB::ZLIB
-  nlohmann_json::nlohmann_json Threads::Threads)
+  nlohmann_json::nlohmann_json Threads::Threads urdfdom::urdfdom_model)
 
 set(PALPATE_FUZZ_TARGETS recording_fuzzer scenario_fuzzer trace_csv_fuzzer sweep_dir_fuzzer calibration_fuzzer
-  bridge_server_fuzzer bridge_client_fuzzer)
+  bridge_server_fuzzer bridge_client_fuzzer urdf_fuzzer)
 foreach(_t ${PALPATE_FUZZ_TARGETS})
   add_executable(${_t} ${_t}.cc)
   target_link_libraries(${_t} PRIVATE palpate_fuzz_code)

@@ -1,10 +1,12 @@
 // `palpate experiment` (examples/palpate/experiment.cc) refuses a surface pose the arm cannot follow, or an unknown
 // material, before any press runs: exit code 2 (the command line is wrong), a message that names the option, the value
-// and what is allowed, and no output directory.
+// and what is allowed, and no output directory. A run of some of the materials says so in its results.
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -49,6 +51,20 @@ TEST(ExperimentCommand, UnknownMaterialIsRefusedBeforeAnyPress) {
   EXPECT_NE(out.find("--materials: 'jelly' is not one of"), std::string::npos) << out;
   EXPECT_NE(out.find("polyurethane_30oo"), std::string::npos) << out;  // the known ones are listed
   EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+// Wording follows what ran: two materials are "two of the seed paper's five", the index "orders both", and no
+// sentence claims all five.
+TEST(ExperimentCommand, TwoMaterialsAreReportedAsTwo) {
+  std::string dir, out;
+  const int code =
+      RunExperimentCommand("experiment_two_materials", "--materials polyurethane_30oo,aluminum --jobs 2", &dir, &out);
+  ASSERT_EQ(code, 0) << out;
+  std::ifstream in(dir + "/results.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("two of the seed paper's five materials"), std::string::npos) << md;
+  EXPECT_NE(md.find("the compliance index orders both: "), std::string::npos) << md;
+  EXPECT_EQ(md.find("all five"), std::string::npos) << md;
 }
 
 }  // namespace
