@@ -10,7 +10,8 @@
 #                             under TSan (build-tsan/); quick: only the parsers', the hardware's and the bad-input
 #                             tests under ASan+UBSan (what CI runs); SANITIZE_TSAN=0 leaves TSan out
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), FUZZ_JOBS (fuzz targets run at once,
-# default JOBS), CI (true: the build has -Wpedantic -Werror, PALPATE_WERROR).
+# default JOBS), FUZZ_TARGETS (fuzz only these targets, by name, space-separated), CI (true: the build has
+# -Wpedantic -Werror, PALPATE_WERROR).
 set -euo pipefail
 cd "$(dirname "$0")"
 
