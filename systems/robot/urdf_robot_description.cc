@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -245,6 +246,48 @@ void CheckNumbers(const std::string& file, const std::string& owner, const TiXml
   if (n != count) throw std::invalid_argument(fmt::format("{}: {} numbers where {} are needed", where, n, count));
 }
 
+// The joints' tree, checked before urdfdom sees it: a link that two joints take as their child, a joint that is its
+// own parent or a loop of joints is refused here naming the joint (urdfdom's tree of shared pointers would close
+// the loop and never free it).
+void CheckTreeOfFile(const std::string& file, const TiXmlElement& robot) {
+  struct Edge {
+    std::string joint, parent;
+    int row = 0;
+  };
+  std::map<std::string, Edge> parent_of;  // child link -> the joint that holds it
+  for (const TiXmlElement* j = robot.FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    if (!p || !c || !p->Attribute("link") || !c->Attribute("link")) continue;  // urdfdom names what is missing
+    const std::string joint = j->Attribute("name") ? j->Attribute("name") : "";
+    const std::string parent = p->Attribute("link"), child = c->Attribute("link");
+    const std::string where = fmt::format("{}:{}: <joint name=\"{}\">", file, j->Row(), joint);
+    if (parent == child)
+      throw std::invalid_argument(fmt::format("{}: <parent link=\"{}\"> is its own child", where, parent));
+    const auto [it, added] = parent_of.emplace(child, Edge{joint, parent, j->Row()});
+    if (!added) {
+      throw std::invalid_argument(
+          fmt::format("{}: <child link=\"{}\">: the link is already the child of <joint "
+                      "name=\"{}\"> (line {}); a link has one parent joint",
+                      where, child, it->second.joint, it->second.row));
+    }
+  }
+  // Up from every link: a walk that comes back to where it started is a loop (a link below a loop walks around it
+  // without coming back; the loop's own links find it).
+  for (const auto& [start, edge] : parent_of) {
+    std::string link = start;
+    for (std::size_t steps = 0; steps <= parent_of.size() && parent_of.count(link) > 0; ++steps) {
+      link = parent_of.at(link).parent;
+      if (link == start) {
+        throw std::invalid_argument(
+            fmt::format("{}:{}: <joint name=\"{}\">: <parent link=\"{}\"> closes a loop of "
+                        "joints back to link \"{}\"; a URDF is a tree",
+                        file, edge.row, edge.joint, edge.parent, start));
+      }
+    }
+  }
+}
+
 void CheckNumbersOfFile(const std::string& file, const std::string& xml) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
@@ -279,6 +322,7 @@ void CheckNumbersOfFile(const std::string& file, const std::string& xml) {
     if (const TiXmlElement* i = child(*in, "inertia"))
       for (const char* name : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) CheckNumbers(file, owner, *i, name, 1);
   }
+  CheckTreeOfFile(file, *robot);
 }
 
 // --- the drive file ---

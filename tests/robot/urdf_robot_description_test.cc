@@ -379,6 +379,25 @@ TEST(UrdfRobotDescriptionTest, BadUrdfsAreRefusedNamingTheElementAndAttribute) {
        "<limits",
        {"no_limit.urdf: not a URDF that urdfdom can read", "wam_j6"}},
       {"not_xml", "<robot", "<robot", "<robot <", {"not_xml.urdf:", "not XML"}},
+      // The joints must form a tree (urdfdom would build the loop and never free it).
+      {"loop",
+       "<joint name=\"wam_j4\"",
+       "<parent link=\"wam_link3\"/>",
+       "<parent link=\"wam_link6\"/>",
+       {"loop.urdf:",
+        "<joint name=\"wam_j4\">: <parent link=\"wam_link6\"> closes a loop of joints back to link "
+        "\"wam_link4\""}},
+      {"two_parents",
+       "<joint name=\"finger_tip_frame\"",
+       "<child link=\"finger_tip\"/>",
+       "<child link=\"biotac\"/>",
+       {"two_parents.urdf:", "<child link=\"biotac\">: the link is already the child of <joint name=\"",
+        "a link has one parent joint"}},
+      {"own_parent",
+       "<joint name=\"wam_j2\"",
+       "<child link=\"wam_link2\"/>",
+       "<child link=\"wam_link1\"/>",
+       {"own_parent.urdf:", "<joint name=\"wam_j2\">: <parent link=\"wam_link1\"> is its own child"}},
   };
   for (const BadUrdf& c : cases) {
     SCOPED_TRACE(c.name);
