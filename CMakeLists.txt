@@ -37,14 +37,13 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initi
 option(PALPATE_WERROR "Compile palpate's own code with -Wall -Wextra -Wpedantic -Werror" OFF)
 if(PALPATE_WERROR)
   add_compile_options(-Wpedantic -Werror)
-endif()
-# GCC 12 at -O3 reports -Wstringop-overflow inside fmt 9's fill_t::operator= (fmt/core.h) wherever it inlines fmt's
-# parsing of format specs: a false positive in fmt's code. A target that uses fmt heavily adds these options, so
-# that it stays a warning there and does not stop the -Werror build.
-set(PALPATE_FMT_WARNING_OPTIONS)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
-   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set(PALPATE_FMT_WARNING_OPTIONS -Wno-error=stringop-overflow)
+  # GCC 12 at -O3 reports -Wstringop-overflow inside fmt 9's fill_t::operator= (fmt/core.h) wherever it inlines
+  # fmt's parsing of format specs: a false positive in fmt's code, which stays a warning here and does not stop the
+  # build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-error=stringop-overflow)
+  endif()
 endif()
 
 # One library per folder of the design card (systems/ has one per sub-folder).

@@ -1,10 +1,3 @@
-// GCC 12 at -O3 reports -Wstringop-overflow inside fmt 9's fill_t::operator= (fmt/core.h) when it inlines fmt's
-// parsing of format specs into this file: a false positive in fmt's code, silenced for this file only (it would
-// stop the -Werror build).
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wstringop-overflow"
-#endif
-
 #include "diagrams/scenario.h"
 
 #include "diagrams/object_spec.h"

@@ -3,7 +3,6 @@
 file(GLOB _palpate_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/palpate/*.cc)
 add_executable(palpate ${_palpate_srcs})
 target_include_directories(palpate PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(palpate PRIVATE ${PALPATE_FMT_WARNING_OPTIONS})
 target_link_libraries(palpate PRIVATE palpate_diagrams palpate_primitives palpate_analysis palpate_perception
   palpate_hardware palpate_hardware_emulated CLI11::CLI11 Threads::Threads)
 

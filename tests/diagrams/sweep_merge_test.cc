@@ -1,11 +1,6 @@
 // MergeSweepResults (diagrams/sweep.h, diagrams/sweep_merge.cc): the shards of one sweep merged into the unsharded
 // sweep's rows in run order, and shards that do not belong together, rows that do not belong to their shard and
 // edited cells or metadata refused naming the file, line and field.
-// GCC 12 at -O3 reports -Wstringop-overflow inside fmt 9's fill_t::operator= (fmt/core.h) when it inlines fmt's
-// parsing of format specs into this file: a false positive in fmt's code, silenced for this file only.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wstringop-overflow"
-#endif
 
 #include <filesystem>
 #include <fstream>
