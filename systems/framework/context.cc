@@ -320,7 +320,7 @@ void Context::ThrowReentry(int o) const {
   for (int k = first; k < eval_depth_; ++k) {
     const EvalFrame& f = eval_stack_[static_cast<std::size_t>(k)];
     if (f.output >= 0) chain.push_back(f.output);
-    const bool next_is_wanted = k + 1 < eval_depth_ && eval_stack_[static_cast<std::size_t>(k + 1)].output == f.wants;
+    const bool next_is_wanted = k + 1 < eval_depth_ && eval_stack_[static_cast<std::size_t>(k) + 1].output == f.wants;
     if (f.wants >= 0 && f.wants != o && !next_is_wanted) chain.push_back(f.wants);
   }
   std::string cycle;

@@ -36,14 +36,14 @@ class DiagramBuilder {
   S& AddSystem(std::string name, Args&&... args) {
     auto system = std::make_unique<S>(std::forward<Args>(args)...);
     S& ref = *system;
-    AddOwned(std::move(system), std::move(name));
+    AddOwned(std::unique_ptr<System>(std::move(system)), std::move(name));
     return ref;
   }
   /// Adds an existing system (a block or a built Diagram) under a name.
   template <typename S>
   S& AddSystem(std::unique_ptr<S> system, std::string name) {
     S& ref = *system;
-    AddOwned(std::move(system), std::move(name));
+    AddOwned(std::unique_ptr<System>(std::move(system)), std::move(name));
     return ref;
   }
 

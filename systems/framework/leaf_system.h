@@ -128,7 +128,8 @@ class LeafSystem : public System {
   /// Appends a named slice of N doubles to the discrete state vector (N fixed, or Eigen::Dynamic).
   template <int N>
   DiscreteStateSlot<N> DeclareDiscreteState(std::string name, const Eigen::Matrix<double, N, 1>& initial) {
-    const int offset = AppendDiscreteState(std::move(name), initial);
+    // Converted here, so that the call names the non-template AppendDiscreteState (a temporary for a fixed N).
+    const int offset = AppendDiscreteState(std::move(name), static_cast<const Eigen::VectorXd&>(initial));
     return DiscreteStateSlot<N>(offset, static_cast<int>(initial.size()));
   }
   /// Appends one named double.
