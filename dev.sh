@@ -4,6 +4,8 @@
 #   ./dev.sh test         install what is missing, build, run the whole test suite (ctest)
 #   ./dev.sh build        install what is missing and build only
 #   ./dev.sh format       rewrite the C++ sources to .clang-format (the suite's lint.clang_format test checks them)
+#   ./dev.sh tidy [FOLDER...] clang-tidy (.clang-tidy's checks) on the library sources of each FOLDER (default
+#                             TIDY_FOLDERS below, what CI checks), with the headers of the tree; fails on any finding
 #   ./dev.sh fuzz [SECONDS]   build the fuzz targets (clang, build-fuzz/) and run each SECONDS (default 300);
 #                             fails if any finds a crash (its input is kept in build-fuzz/crashes/)
 #   ./dev.sh sanitize [quick] build under ASan+UBSan (build-asan/) and run the test suite, then the hardware tests
@@ -16,11 +18,14 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config libsimbody-dev libsundials-dev libeigen3-dev libfmt-dev libyaml-cpp-dev
   libcli11-dev zlib1g-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev liborocos-kdl-dev
-  graphviz gnuplot-nox clang-format
+  graphviz gnuplot-nox clang-format clang-tidy
   munge slurmctld slurmd slurm-client)  # the last four: the real-Slurm test (tests/integration/slurm_cluster_test.sh)
 # node and npm for the viewer (viewer/): Debian's, unless the machine has them already (NodeSource's nodejs ships its
 # own npm and conflicts with Debian's npm package).
 command -v node >/dev/null && command -v npm >/dev/null || PACKAGES+=(nodejs npm)
+# The folders `./dev.sh tidy` checks when given none (CI's): the framework, its blocks and solvers, the parsers and
+# the sensor models, whose files include no Simbody and are cheap to analyse (.ci/run says what the step costs).
+TIDY_FOLDERS=(systems/framework systems/common systems/primitives systems/analysis systems/sensors)
 # The fuzz targets' compiler, linker and runtime (clang's libFuzzer and sanitizers), and its symbolizer.
 FUZZ_PACKAGES=(clang lld libclang-rt-14-dev llvm-14)
 BUILD_DIR=${BUILD_DIR:-build}
@@ -54,6 +59,52 @@ build() {
   install_npm_packages
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+# tidy [FOLDER...]: clang-tidy on every .cc of the FOLDERs that the build's compile database holds, JOBS at a time,
+# each file's report printed whole. Findings in the tree's own headers count, Debian's headers' do not.
+tidy() {
+  install_packages
+  local folders=("${@%/}")
+  [ ${#folders[@]} -eq 0 ] && folders=("${TIDY_FOLDERS[@]}")
+  local f sources=()
+  for f in "${folders[@]}"; do
+    if [ ! -d "$f" ]; then
+      echo "palpate tidy: no folder $f in $(pwd)" >&2
+      return 2
+    fi
+  done
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+  # systems/common/version.cc includes the generated palpate_version.h.
+  cmake --build "$BUILD_DIR" --target palpate_version_header >/dev/null
+  local known=() files=()
+  mapfile -t known < <(sed -n 's/^ *"file": "\(.*\)",\{0,1\}$/\1/p' "$BUILD_DIR/compile_commands.json" | sort -u)
+  mapfile -t sources < <(git ls-files "${folders[@]/%//*.cc}")
+  for f in "${sources[@]}"; do
+    if printf '%s\n' "${known[@]}" | grep -qxF "$(pwd)/$f"; then
+      files+=("$f")
+    else
+      echo "palpate tidy: $f is not in $BUILD_DIR/compile_commands.json (not built by this configuration); skipped"
+    fi
+  done
+  if [ ${#files[@]} -eq 0 ]; then
+    echo "palpate tidy: no built source file in ${folders[*]}" >&2
+    return 2
+  fi
+  local clang_tidy
+  clang_tidy=$(command -v clang-tidy-14 || command -v clang-tidy)
+  local t0=$SECONDS
+  # One clang-tidy per file; its output is held until it ends, so two files' reports never interleave.
+  if ! printf '%s\n' "${files[@]}" | xargs -P "$JOBS" -I{} bash -c '
+      out=$("$0" -p "$1" --quiet --warnings-as-errors="*" --header-filter="^$(pwd)/(systems|plant|hardware|diagrams|examples|tests)/" "$2" 2>&1)
+      rc=$?
+      [ -z "$out" ] || printf "%s\n" "$out" | grep -vE "^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$" || true
+      [ $rc -eq 0 ] || echo "palpate tidy: $2: findings (above)"
+      exit $rc' "$clang_tidy" "$BUILD_DIR" {}; then
+    echo "palpate tidy: FAILED: findings in ${folders[*]} (each file's are above)" >&2
+    return 1
+  fi
+  echo "palpate tidy: ${#files[@]} files of ${folders[*]} clean ($((SECONDS - t0)) s)"
 }
 
 # The sanitizers' reports are fatal (a test that triggers one fails) and name the source line.
@@ -155,6 +206,10 @@ case "${1:-}" in
     install_packages
     git ls-files '*.cc' '*.h' | xargs "$(command -v clang-format-14 || command -v clang-format)" -i
     ;;
+  tidy)
+    shift
+    tidy "$@"
+    ;;
   fuzz)
     fuzz "${2:-300}"
     ;;
@@ -162,7 +217,7 @@ case "${1:-}" in
     sanitize "${2:-}"
     ;;
   *)
-    echo "usage: ./dev.sh experiment | test | build | format | fuzz [SECONDS] | sanitize [quick]" >&2
+    echo "usage: ./dev.sh experiment | test | build | format | tidy [FOLDER...] | fuzz [SECONDS] | sanitize [quick]" >&2
     exit 2
     ;;
 esac
