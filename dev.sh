@@ -98,9 +98,11 @@ tidy() {
   local clang_tidy
   clang_tidy=$(command -v clang-tidy-14 || command -v clang-tidy)
   local t0=$SECONDS
-  # One clang-tidy per file; its output is held until it ends, so two files' reports never interleave.
+  # One clang-tidy per file; its output is held until it ends, so two files' reports never interleave. GCC-only
+  # options of the compile database (the -Werror build's -Wno-error=stringop-overflow) are unknown to clang's
+  # front end: -Wno-unknown-warning-option keeps them from being reported as findings.
   if ! printf '%s\n' "${files[@]}" | xargs -P "$JOBS" -I{} bash -c '
-      out=$("$0" -p "$1" --quiet --warnings-as-errors="*" --header-filter="^$(pwd)/(systems|plant|hardware|diagrams|examples|tests)/" "$2" 2>&1)
+      out=$("$0" -p "$1" --quiet --extra-arg=-Wno-unknown-warning-option --warnings-as-errors="*" --header-filter="^$(pwd)/(systems|plant|hardware|diagrams|examples|tests)/" "$2" 2>&1)
       rc=$?
       [ -z "$out" ] || printf "%s\n" "$out" | grep -vE "^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$" || true
       [ $rc -eq 0 ] || echo "palpate tidy: $2: findings (above)"
