@@ -9,23 +9,25 @@ double Material::effusivity() const { return std::sqrt(thermal_conductivity * de
 
 namespace {
 
-// Mechanical columns: ../shared/data/materials/materials.csv (E_MPa_suggested, poisson, friction_static,
-// friction_dynamic, the middle of loss_factor_tan_delta). Thermal columns are handbook values, not in the csv:
+// Mechanical numbers: a suggested Young's modulus within the range that datasheets and the durometer relations give
+// (Gent 1958 and BS 903 for Shore A; Shore 00 has no standard relation, so the 00 samples' moduli are estimates),
+// Poisson's ratio, static and dynamic friction against silicone skin and the middle of the loss factor's range.
+// Thermal numbers are handbook values:
 //  - aluminium plate (6061-T6 class): k 167-237 W/mK, take 200; rho 2700; c 900 -> effusivity ~2.2e4.
 //  - neoprene (polychloroprene) rubber: k 0.19-0.25, take 0.21; rho 1230; c 2100 -> ~740.
 //  - cast polyurethane elastomers (Shore A and 00 grades): k 0.15-0.25, take 0.20 (30A), 0.18 (soft 00 gels);
 //    rho 1100 / 1050; c 1800 / 1900 -> ~630 / ~600.
 std::vector<Material> MakePaperMaterials() {
   std::vector<Material> m;
-  // csv row "aluminum": E 68900 MPa, nu 0.33, mu 0.7 / 0.6, tan delta 0.0001.
+  // aluminum: E 68900 MPa, nu 0.33, mu 0.7 / 0.6, tan delta 0.0001.
   m.push_back({"aluminum", 68900e6, 0.33, 0.7, 0.6, 1e-4, 200.0, 2700.0, 900.0});
-  // csv row "neoprene_50a": E 2.5 MPa (2.2-3.4), nu 0.49, mu 1.0 / 0.8, tan delta 0.08-0.20 -> 0.14.
+  // neoprene_50a: E 2.5 MPa (2.2-3.4), nu 0.49, mu 1.0 / 0.8, tan delta 0.08-0.20 -> 0.14.
   m.push_back({"neoprene_50a", 2.5e6, 0.49, 1.0, 0.8, 0.14, 0.21, 1230.0, 2100.0});
-  // csv row "polyurethane_30a": E 0.9 MPa (0.7-1.5), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
+  // polyurethane_30a: E 0.9 MPa (0.7-1.5), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
   m.push_back({"polyurethane_30a", 0.9e6, 0.49, 1.0, 0.8, 0.12, 0.20, 1100.0, 1800.0});
-  // csv row "polyurethane_50oo": E 0.15 MPa (0.14-0.24), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
+  // polyurethane_50oo: E 0.15 MPa (0.14-0.24), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
   m.push_back({"polyurethane_50oo", 0.15e6, 0.49, 1.0, 0.8, 0.12, 0.18, 1050.0, 1900.0});
-  // csv row "polyurethane_30oo": E 0.08 MPa (0.035-0.12), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
+  // polyurethane_30oo: E 0.08 MPa (0.035-0.12), nu 0.49, mu 1.0 / 0.8, tan delta 0.05-0.20 -> 0.12.
   m.push_back({"polyurethane_30oo", 0.08e6, 0.49, 1.0, 0.8, 0.12, 0.18, 1050.0, 1900.0});
   return m;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The object materials of the seed paper (Su et al. 2012, Section III: an aluminium plate and four one-inch rubber
-// samples) and the durometer-to-modulus relation used to place them. Mechanical numbers from
-// ../shared/data/materials/materials.csv (one row each, cited in materials.cc); thermal numbers from handbooks.
+// samples) and the durometer-to-modulus relation used to place them. The sources of the mechanical and thermal
+// numbers are cited in materials.cc, one material each.
 
 #include <string>
 #include <string_view>

@@ -6,8 +6,8 @@
 
 namespace palpate {
 
-/// The joints' continuous torques (N m), wam7_transmission.csv via ../shared/data/wam/README.md item 8, from the
-/// motors' continuous torques and the drive ratios. (libbarrett's PID limits 25 20 15 15 5 5 5 are one
+/// The joints' continuous torques (N m), from the WAM motors' continuous torques and the drive ratios (Barrett's
+/// WAM manual; wam_parameters.cc). (libbarrett's PID limits 25 20 15 15 5 5 5 are one
 /// controller's limits, below what gravity alone needs at J2.)
 Vector7d WamContinuousTorques();
 

@@ -1,7 +1,8 @@
 #pragma once
 // WamConfig: every number of the Barrett WAM 7-DOF + BH8-280 hand + BioTac fingertip that the plant and the
 // controllers need, as C++ data with defaults (DefaultWamConfig()). The sources of each number are cited next to
-// it in wam_parameters.cc (rows of ../shared/data/wam/*.csv and ../shared/data/biotac/*). The same robot as a URDF:
+// it in wam_parameters.cc (Barrett's manuals, libbarrett, published identifications, the BioTac's published dimensions).
+// The same robot as a URDF:
 // robots/wam7_bh280_biotac.urdf, read by LoadUrdfRobot (systems/robot/urdf_robot_description.h).
 //
 // Frames (monogram notation):
