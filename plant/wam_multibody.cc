@@ -40,15 +40,15 @@ struct WamMultibody::Impl {
 
 WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& options)
     : config_(config), options_(options), impl_(std::make_unique<Impl>(config)) {
+  CheckCableLaws(config, "WamMultibody (plant/wam_multibody.cc)");
   for (int j = 0; j < kNumJoints; ++j) {
-    if (!(config.cable_stiffness[j] > 0.0) || !(config.reflected_inertia[j] > 0.0)) {
-      throw std::invalid_argument("WamMultibody (plant/wam_multibody.cc): WamConfig.cable_stiffness[" +
-                                  std::to_string(j) + "] and reflected_inertia[" + std::to_string(j) +
-                                  "] must be > 0 (got " + std::to_string(config.cable_stiffness[j]) + ", " +
+    if (!(config.reflected_inertia[j] > 0.0)) {
+      throw std::invalid_argument("WamMultibody (plant/wam_multibody.cc): WamConfig.reflected_inertia[" +
+                                  std::to_string(j) + "] must be > 0 (got " +
                                   std::to_string(config.reflected_inertia[j]) + ")");
     }
-    k_[j] = config.cable_stiffness[j];
-    d_[j] = 2.0 * config.cable_damping_ratio * std::sqrt(k_[j] * config.reflected_inertia[j]);
+    laws_[j] = CableLawOf(config, j);
+    damping_scale_[j] = 2.0 * config.cable_damping_ratio * std::sqrt(config.reflected_inertia[j]);
   }
   impl_->tau.resize(kNumJoints);
 }
@@ -73,6 +73,12 @@ void WamMultibody::SetFastState(const double* x) {
   impl_->fast.SetState(x, x + kNumJoints);
 }
 
+double WamMultibody::CalcCableTorque(int j, double stretch, double stretch_rate) const {
+  double tau = CableSpringTorque(laws_[j], stretch);
+  if (options_.damping) tau += damping_scale_[j] * std::sqrt(CableTangentStiffness(laws_[j], stretch)) * stretch_rate;
+  return tau;
+}
+
 void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen::VectorXd>& tau_cmd,
                                    const Vector6d& F_Bo_W, double* xdot) {
   const double* q = x;
@@ -81,8 +87,13 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
   const double* om = x + 21;
   WamAppliedForces& f = impl_->model.applied_forces();
   for (int j = 0; j < kNumJoints; ++j) {
-    double cable = k_[j] * (th[j] - q[j]);
-    if (options_.damping) cable += d_[j] * (om[j] - u[j]);
+    // The law (CableSpringTorque, wam_parameters.h); the damping follows its tangent stiffness, so every drive mode
+    // keeps its damping ratio wherever the drive is along its law.
+    const double spring = CableSpringTorque(laws_[j], th[j] - q[j]);
+    double cable = spring;
+    if (options_.damping) {
+      cable += damping_scale_[j] * std::sqrt(CableTangentStiffnessAtTorque(laws_[j], spring)) * (om[j] - u[j]);
+    }
     double link = cable;
     if (options_.friction) {
       link -= config_.viscous_friction[j] * u[j] +
@@ -163,7 +174,7 @@ double WamMultibody::CalcTotalEnergy(const double* x) {
   double e = system.calcKineticEnergy(impl_->model.state()) + system.calcPotentialEnergy(impl_->model.state());
   for (int j = 0; j < kNumJoints; ++j) {
     const double stretch = x[14 + j] - x[j];
-    e += 0.5 * config_.reflected_inertia[j] * x[21 + j] * x[21 + j] + 0.5 * k_[j] * stretch * stretch;
+    e += 0.5 * config_.reflected_inertia[j] * x[21 + j] * x[21 + j] + CableSpringEnergy(laws_[j], stretch);
   }
   return e;
 }
@@ -184,7 +195,7 @@ void WamMultibody::MakeRestState(const Eigen::Ref<const Eigen::VectorXd>& q, dou
   impl_->model.matter().multiplyBySystemJacobianTranspose(impl_->model.state(), impl_->gravity, impl_->tau);
   for (int j = 0; j < kNumJoints; ++j) {
     tau_hold[j] = -impl_->tau[j];
-    x[14 + j] = q[j] + tau_hold[j] / k_[j];
+    x[14 + j] = q[j] + CableStretchForTorque(laws_[j], tau_hold[j]);
   }
 }
 

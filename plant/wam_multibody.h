@@ -6,7 +6,9 @@
 // (kept outside Simbody, in joint units). Per joint j:
 //   link:   M(q) udot + h(q, u) = tau_cable + tau_friction + J_B^T F_Bo_W
 //   drive:  I_m,j omega_m,j' = tau_cmd,j - tau_cable,j
-//   tau_cable,j    = k_j (theta_m,j - q_j) + d_j (omega_m,j - u_j)
+//   tau_cable,j    = tau_spring,j(theta_m,j - q_j) + c_j (omega_m,j - u_j)
+//   tau_spring,j   = CableSpringTorque (wam_parameters.h): soft about the load the drive is seated at, stiff away
+//   c_j            = 2 zeta sqrt(dtau_spring,j/dd I_m,j), the damping of the drive mode at its tangent stiffness
 //   tau_friction,j = -fv_j u_j - fc_j tanh(u_j / v_c)
 // The encoders read theta_m (drive side), so cable stretch is invisible to the controller, as on the real WAM.
 //
@@ -21,20 +23,19 @@
 //   at ~0.01 rad/s, where the friction is then about a quarter of fc: a weaker stick that the force loop's
 //   integral action does not notice at hold.
 // - The J2/J3 and J5/J6 cable differentials are ignored: each drive is one reflected inertia on its own joint.
-// - Cable stiffness rule: k_j = s * tau_cont,j^2 / (1 N m) (CableStiffnessRule in wam_parameters.h: stiffness grows
-//   with the square of what a drive is sized for, so the 10 N deflection is dominated by the wrist cables, as the
-//   seed paper says, while gravity sags the arm by only millimetres). s is fitted by FitCableStiffness
-//   (cable_drive_fit.h) so that, in the pressing pose with the drives locked, 10 N along the facet normal at the
-//   facet deflects the fingertip 13.5 mm (the paper's ~15 mm encoder-measured indentation on aluminium, minus
-//   ~1.4 mm of skin). Result s = 0.6631 1/(N m rad): k = 2599 4701 1664 476 31.6 31.6 1.23 N m/rad
-//   (WamConfig.cable_stiffness). Gravity in the pressing pose stretches J2 by 7 mrad and J4 by 11 mrad: the true
-//   fingertip sits about 8 mm below where the encoders put it.
-// - Damping: d_j = 2 zeta sqrt(k_j I_m,j), zeta = WamConfig.cable_damping_ratio = 0.3, the damping ratio of the
-//   rotor oscillating against a link held still (the drive mode).
-// - Drive modes: sqrt(k/I_m) = 45 77 59 71 168 168 173 rad/s. The linearized 28-state system at rest in the pressing
-//   pose (wam_multibody_test, FastestEigenvalueOfTheDriveModes): fastest eigenvalue -81 +/- 190i 1/s (|.| = 207)
-//   with friction off; with friction on the smoothed Coulomb slope fc/v_c at u = 0 adds a real one at -503 1/s
-//   (-1920 1/s with v_c = 0.01), which bounds explicit steps (RK4: h < 2.8/503 = 5.6 ms).
+// - Cable law (docs/contact-drive.md): a stiff cable k_hi,j in series with a slack that a load change of about
+//   tau0,j takes up, centred on the seat torque tau_s,j (the gravity torque of the pressing pose), so that the
+//   drive's stiffness is k_lo,j = r k_hi,j for small load changes and k_hi,j for large. Rules: k_hi,j = s tau_cont,j^2
+//   / (1 N m) (CableStiffnessRule: the 10 N deflection is dominated by the wrist cables, as the seed paper says, while
+//   gravity sags the arm by millimetres), tau0,j = b tau_cont,j (CableSlackRule), r = 0.1 chosen; s and b fitted by
+//   FitCableDrive (cable_drive_fit.h) so that in the pressing pose with the drives locked the facet deflects 4.5 mm
+//   at 1 N and 13.6 mm at 10 N along its normal (the paper's Figure 9 on aluminium, skin excluded).
+// - Damping: zeta = WamConfig.cable_damping_ratio = 0.3, the damping ratio of the rotor oscillating against a link
+//   held still (the drive mode), at the law's tangent stiffness.
+// - Drive modes: sqrt(k_hi/I_m) from 54 rad/s (J1) to 206 rad/s (J5, J6) loaded, sqrt(k_lo/I_m) = 0.32 of that at the
+//   seat. The stiffest eigenvalue of the linearized 28-state system in the pressing pose (wam_multibody_test,
+//   FastestEigenvalueOfTheDriveModes) is set by the smoothed Coulomb slope fc/v_c at u = 0, a real one at -503 1/s,
+//   which bounds explicit steps (RK4: h < 2.8/503 = 5.6 ms); the drives are softest there.
 
 #include <array>
 #include <memory>
@@ -77,8 +78,9 @@ class WamMultibody {
 
   int num_states() const { return kNumStates; }
   const WamConfig& config() const { return config_; }
-  const std::array<double, 7>& stiffness() const { return k_; }
-  const std::array<double, 7>& damping() const { return d_; }
+  /// tau_cable of joint j at a stretch theta_m - q and its rate omega_m - u (damping included unless the options
+  /// turn it off), what CalcDerivatives applies.
+  double CalcCableTorque(int j, double stretch, double stretch_rate) const;
 
   /// xdot = f(x, tau_cmd, F_Bo_W). F_Bo_W: spatial force [torque; force] on the BioTac body at B's origin, in W.
   /// Allocation-free apart from what Simbody allocates inside realize() (none with WamDynamics::kFast).
@@ -101,7 +103,8 @@ class WamMultibody {
   void SetFastState(const double* x);
   WamConfig config_;
   WamMultibodyOptions options_;
-  std::array<double, 7> k_{}, d_{};
+  std::array<CableLaw, 7> laws_{};
+  std::array<double, 7> damping_scale_{};  ///< 2 zeta sqrt(I_m): the damping is damping_scale sqrt(k_tangent)
   std::unique_ptr<Impl> impl_;
 };
 

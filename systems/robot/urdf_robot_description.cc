@@ -383,8 +383,10 @@ void ReadDriveFile(const std::string& file, const std::array<std::string, 7>& jo
   }
   const std::vector<std::string> top = {"gravity_m_per_s2", "coulomb_velocity_scale_rad_per_s", "cable_damping_ratio",
                                         "joints"};
-  const std::vector<std::string> per_joint = {"reflected_inertia_kg_m2", "cable_stiffness_N_m_per_rad",
-                                              "hold_kp_N_m_per_rad", "hold_kd_N_m_s_per_rad"};
+  const std::vector<std::string> per_joint = {
+      "reflected_inertia_kg_m2", "cable_stiffness_N_m_per_rad", "cable_soft_stiffness_N_m_per_rad",
+      "cable_slack_torque_N_m",  "cable_seat_torque_N_m",       "hold_kp_N_m_per_rad",
+      "hold_kd_N_m_s_per_rad"};
   for (const auto& [key, value] : MapEntries(file, root, "", top)) {
     if (key == "gravity_m_per_s2") c->gravity = DriveNumber(file, value, key, ValueRange::Closed(0.0, 100.0));
     if (key == "coulomb_velocity_scale_rad_per_s")
@@ -394,14 +396,30 @@ void ReadDriveFile(const std::string& file, const std::array<std::string, 7>& jo
       for (const auto& [joint, drive] :
            MapEntries(file, value, "joints", std::vector<std::string>(joints.begin(), joints.end()))) {
         const std::size_t k = static_cast<std::size_t>(std::find(joints.begin(), joints.end(), joint) - joints.begin());
+        std::string soft_at;
         for (const auto& [name, v] : MapEntries(file, drive, "joints/" + joint, per_joint)) {
           const std::string what = "joints/" + joint + "/" + name;
           if (name == "reflected_inertia_kg_m2")
             c->reflected_inertia[k] = DriveNumber(file, v, what, ValueRange::Positive());
           if (name == "cable_stiffness_N_m_per_rad")
             c->cable_stiffness[k] = DriveNumber(file, v, what, ValueRange::Positive());
+          if (name == "cable_soft_stiffness_N_m_per_rad") {
+            c->cable_soft_stiffness[k] = DriveNumber(file, v, what, ValueRange::Positive());
+            soft_at = At(file, v);
+          }
+          if (name == "cable_slack_torque_N_m")
+            c->cable_slack_torque[k] = DriveNumber(file, v, what, ValueRange::NonNegative());
+          if (name == "cable_seat_torque_N_m")
+            c->cable_seat_torque[k] = DriveNumber(file, v, what, ValueRange::Closed(-1e4, 1e4));
           if (name == "hold_kp_N_m_per_rad") c->kp[k] = DriveNumber(file, v, what, ValueRange::NonNegative());
           if (name == "hold_kd_N_m_s_per_rad") c->kd[k] = DriveNumber(file, v, what, ValueRange::NonNegative());
+        }
+        // The law (CableSpringTorque, wam_parameters.h) stiffens from k_lo to k_hi; a k_lo above k_hi would soften.
+        if (c->cable_soft_stiffness[k] > c->cable_stiffness[k]) {
+          throw std::invalid_argument(fmt::format(
+              "{}: joints/{}/cable_soft_stiffness_N_m_per_rad: {} must not exceed cable_stiffness_N_m_per_rad ({}): "
+              "the drive is soft at small stretch and stiffens under load",
+              soft_at, joint, Num(c->cable_soft_stiffness[k]), Num(c->cable_stiffness[k])));
         }
       }
     }

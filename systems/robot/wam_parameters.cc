@@ -1,5 +1,6 @@
 #include "systems/robot/wam_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,6 +61,106 @@ void FingerFrames(const FingerConfig& f, Eigen::Isometry3d* X_H2, Eigen::Isometr
 
 double CableStiffnessRule(double continuous_torque) { return continuous_torque * continuous_torque; }
 
+double CableSlackRule(double slack_fraction, double continuous_torque) { return slack_fraction * continuous_torque; }
+
+CableLaw CableLawOf(const WamConfig& config, int j) {
+  return {config.cable_stiffness[j], config.cable_soft_stiffness[j], config.cable_slack_torque[j],
+          config.cable_seat_torque[j]};
+}
+
+namespace {
+
+bool IsLinear(const CableLaw& law) { return !(law.slack_torque > 0.0) || law.k_lo == law.k_hi; }
+
+// The slack's travel delta0.
+double SlackTravel(const CableLaw& law) { return law.slack_torque * (1.0 / law.k_lo - 1.0 / law.k_hi); }
+
+// h(t), the stretch beyond d_s at a torque t beyond tau_s, and its slope dh/dt.
+double Stretch(const CableLaw& law, double t) {
+  return t / law.k_hi + SlackTravel(law) * std::tanh(t / law.slack_torque);
+}
+double Compliance(const CableLaw& law, double t) {
+  const double th = std::tanh(t / law.slack_torque);
+  return 1.0 / law.k_hi + SlackTravel(law) / law.slack_torque * (1.0 - th * th);
+}
+
+// t with h(t) = e. h is odd and concave for t > 0, so Newton from below converges monotonically; both starts are
+// below the root: |e| k_lo (h(t) <= t / k_lo) and k_hi (|e| - delta0) (h(t) <= t / k_hi + delta0).
+double TorqueBeyondSeat(const CableLaw& law, double e) {
+  const double target = std::abs(e);
+  double t = std::max(target * law.k_lo, law.k_hi * (target - SlackTravel(law)));
+  for (int it = 0; it < 100; ++it) {
+    const double step = (target - Stretch(law, t)) / Compliance(law, t);
+    t += step;
+    if (!(std::abs(step) > 1e-15 * (t + law.slack_torque))) break;
+  }
+  return e < 0.0 ? -t : t;
+}
+
+// d_s, the stretch at the seat: the stiff cable's tau_s / k_hi plus the slack the load took up on its way from zero
+// to tau_s, so that the law carries no torque at zero stretch and gravity's sag includes the slack.
+double SeatStretch(const CableLaw& law) {
+  return law.seat / law.k_hi + SlackTravel(law) * std::tanh(law.seat / law.slack_torque);
+}
+
+// ln cosh(x) = |x| + ln(1 + exp(-2|x|)) - ln 2, which neither overflows nor loses digits at large |x|.
+double LogCosh(double x) {
+  const double a = std::abs(x);
+  return a + std::log1p(std::exp(-2.0 * a)) - std::log(2.0);
+}
+
+// The complementary energy of h, the integral of h from 0 to t.
+double StretchIntegral(const CableLaw& law, double t) {
+  return 0.5 * t * t / law.k_hi + SlackTravel(law) * law.slack_torque * LogCosh(t / law.slack_torque);
+}
+
+}  // namespace
+
+double CableSpringTorque(const CableLaw& law, double stretch) {
+  if (IsLinear(law)) return law.k_hi * stretch;
+  return law.seat + TorqueBeyondSeat(law, stretch - SeatStretch(law));
+}
+
+double CableTangentStiffnessAtTorque(const CableLaw& law, double torque) {
+  if (IsLinear(law)) return law.k_hi;
+  return 1.0 / Compliance(law, torque - law.seat);
+}
+
+double CableTangentStiffness(const CableLaw& law, double stretch) {
+  return CableTangentStiffnessAtTorque(law, CableSpringTorque(law, stretch));
+}
+
+double CableSpringEnergy(const CableLaw& law, double stretch) {
+  if (IsLinear(law)) return 0.5 * law.k_hi * stretch * stretch;
+  // E(d) = integral of tau dd from 0 to d = [tau d]_0^d - integral of d dtau over tau(0)..tau(d), with
+  // d(tau) = d_s + h(tau - tau_s).
+  const double d_s = SeatStretch(law);
+  const double t1 = TorqueBeyondSeat(law, stretch - d_s), t0 = TorqueBeyondSeat(law, -d_s);
+  const double tau1 = law.seat + t1, tau0 = law.seat + t0;
+  return tau1 * stretch - (d_s * (tau1 - tau0) + StretchIntegral(law, t1) - StretchIntegral(law, t0));
+}
+
+double CableStretchForTorque(const CableLaw& law, double torque) {
+  if (IsLinear(law)) return torque / law.k_hi;
+  return SeatStretch(law) + Stretch(law, torque - law.seat);
+}
+
+void CheckCableLaws(const WamConfig& config, const std::string& where) {
+  for (int j = 0; j < 7; ++j) {
+    const double k_hi = config.cable_stiffness[j], k_lo = config.cable_soft_stiffness[j];
+    const double d0 = config.cable_slack_torque[j];
+    const double seat = config.cable_seat_torque[j];
+    if (!(std::isfinite(k_hi) && k_hi > 0.0) || !(std::isfinite(k_lo) && k_lo > 0.0 && k_lo <= k_hi) ||
+        !(std::isfinite(d0) && d0 >= 0.0) || !std::isfinite(seat)) {
+      throw std::invalid_argument(where + ": the cable drive of joint " + std::to_string(j + 1) +
+                                  " needs 0 < cable_soft_stiffness <= cable_stiffness, cable_slack_torque >= 0 and a "
+                                  "finite cable_seat_torque (got " +
+                                  std::to_string(k_lo) + ", " + std::to_string(k_hi) + " N m/rad, " +
+                                  std::to_string(d0) + ", " + std::to_string(seat) + " N m)");
+    }
+  }
+}
+
 WamConfig DefaultWamConfig() {
   WamConfig c;
   // wam7_kinematics.csv rows 1-7 (libbarrett config/wam7w.conf kinematics.moving); d7 = 0.0609 (libbarrett; the
@@ -103,10 +204,18 @@ WamConfig DefaultWamConfig() {
   // wam7_control_libbarrett.csv joint_position_control.kp / kd (libbarrett config/wam7w.conf).
   c.kp = {900, 2500, 600, 500, 50, 50, 8};
   c.kd = {10, 20, 5, 2, 0.5, 0.5, 0.05};
-  // Fitted by FitCableStiffness (plant/cable_drive_fit.h): k_j = s * CableStiffnessRule(continuous_torque_j), s
-  // chosen so the facet deflects 13.5 mm under 10 N along its normal in the pressing pose with the drives locked.
-  const double s = 0.663115;  // 1/(N m rad), FitCableStiffness(DefaultWamConfig(), WamPressingPose())
-  for (int j = 0; j < 7; ++j) c.cable_stiffness[j] = s * CableStiffnessRule(c.continuous_torque[j]);
+  // Fitted by FitCableDrive (plant/cable_drive_fit.h, docs/contact-drive.md): k_hi,j = s CableStiffnessRule(tau_cont,j),
+  // k_lo,j = r k_hi,j, tau0,j = CableSlackRule(b, tau_cont,j); r is chosen, s and b are fitted so that, in the
+  // pressing pose with the drives locked at the angles that hold the arm against gravity, the facet deflects
+  // kCableFitDeflectionLow at kCableFitForceLow and kCableFitDeflectionHigh at kCableFitForceHigh.
+  // The seat torques are the gravity torques in WamPressingPose() (DhRobotModel; cable_drive_fit_test checks them).
+  const double s = kCableScale, r = kCableSoftRatio, b = kCableSlackFraction;
+  c.cable_seat_torque = kCableSeatTorque;
+  for (int j = 0; j < 7; ++j) {
+    c.cable_stiffness[j] = s * CableStiffnessRule(c.continuous_torque[j]);
+    c.cable_soft_stiffness[j] = r * c.cable_stiffness[j];
+    c.cable_slack_torque[j] = CableSlackRule(b, c.continuous_torque[j]);
+  }
 
   // BH8-280 palm: wam7_inertia.csv row BH8-280_palm_with_palm_pad_tensor (Barrett wiki Hand/280/MassByJoint,
   // 0.60858 kg, in Barrett's hand-base frame, which is our H). The measured hand base is 0.664 kg and each finger

@@ -104,9 +104,12 @@ struct WamConfig {
   std::array<double, 7> continuous_torque{};   ///< N m
   std::array<double, 7> kp{}, kd{};            ///< libbarrett default joint PD gains
   double gravity = 9.805;                      ///< m/s^2 along -z_W (libbarrett)
-  // --- cable drives (plant/wam_multibody.h; stiffness fitted by FitCableStiffness) ---
-  std::array<double, 7> cable_stiffness{};  ///< N m/rad, joint side
-  double cable_damping_ratio = 0.3;         ///< of each drive mode sqrt(k / I_reflected)
+  // --- cable drives (CableSpringTorque below, plant/wam_multibody.h; fitted by FitCableDrive) ---
+  std::array<double, 7> cable_stiffness{};       ///< N m/rad, joint side: the loaded slope k_hi
+  std::array<double, 7> cable_soft_stiffness{};  ///< N m/rad: the slope k_lo at zero stretch, 0 < k_lo <= k_hi
+  std::array<double, 7> cable_slack_torque{};    ///< N m: the load tau0 over which the drive stiffens (0: linear)
+  std::array<double, 7> cable_seat_torque{};     ///< N m: the load the cable is seated at (its soft zone's centre)
+  double cable_damping_ratio = 0.3;              ///< of each drive mode sqrt(k_tangent / I_reflected)
   // --- tool ---
   bool include_hand = true;                                ///< false: the bare arm (no hand, finger, BioTac)
   Eigen::Isometry3d X_7H = Eigen::Isometry3d::Identity();  ///< palm frame H on the tool plate
@@ -123,11 +126,63 @@ struct WamConfig {
 /// The defaults, with the sources cited in wam_parameters.cc.
 WamConfig DefaultWamConfig();
 
+/// The elastic law of one cable drive (joint side): a stiff cable k_hi in series with a slack (seating, play) that a
+/// small load takes up, centred on the load the drive is seated at. As stretch for a torque:
+///   d(tau) = d_s + h(tau - tau_s),   h(t) = t / k_hi + delta0 tanh(t / tau0),   d_s = -h(-tau_s)
+///   delta0 = tau0 (1 / k_lo - 1 / k_hi)   (the slack's travel, rad)
+/// with d = theta_m - q (rad), tau_s the seat torque (the load the drive rests at in the pose it presses from: the
+/// gravity torque there) and tau0 the slack torque, the load change over which the slack closes. The stiffness
+/// dtau/dd is k_lo at tau = tau_s and tends to k_hi for |tau - tau_s| >> tau0; the law is smooth and strictly
+/// increasing, and d(0) = 0: the load took up the slack on its way to tau_s. tau0 = 0 or k_lo = k_hi: the linear spring k_hi d, whatever tau_s. The plant needs tau(d): Newton on
+/// h, which converges monotonically from below (h is concave for t > 0). docs/contact-drive.md says where the
+/// softness comes from.
+struct CableLaw {
+  double k_hi = 0.0;          ///< N m/rad
+  double k_lo = 0.0;          ///< N m/rad
+  double slack_torque = 0.0;  ///< tau0 (N m)
+  double seat = 0.0;          ///< tau_s (N m)
+};
+/// The law of joint j of `config`.
+CableLaw CableLawOf(const WamConfig& config, int j);
+/// tau(d) (N m).
+double CableSpringTorque(const CableLaw& law, double stretch);
+/// dtau/dd (N m/rad), in [k_lo, k_hi].
+double CableTangentStiffness(const CableLaw& law, double stretch);
+/// The same at a torque the law carries (no inversion).
+double CableTangentStiffnessAtTorque(const CableLaw& law, double torque);
+/// The spring's energy, the integral of tau from 0 to d (J).
+double CableSpringEnergy(const CableLaw& law, double stretch);
+/// The stretch at which the spring carries `torque` (closed form).
+double CableStretchForTorque(const CableLaw& law, double torque);
+/// Throws std::invalid_argument naming the joint unless 0 < cable_soft_stiffness <= cable_stiffness,
+/// cable_slack_torque >= 0 and cable_seat_torque are finite on every joint.
+void CheckCableLaws(const WamConfig& config, const std::string& where);
+
+/// The cable drives' fitted numbers (DefaultWamConfig, robots/wam7_bh280_biotac.drives.yaml, docs/contact-drive.md).
+/// r = k_lo / k_hi is chosen (an estimate: the low-load compliance 1 / r times the loaded one); s and b are
+/// what FitCableDrive returns for the targets below, and cable_drive_fit_test checks that they still are.
+inline constexpr double kCableSoftRatio = 0.1;
+inline constexpr double kCableScale = 1.96232830;          ///< s (1/rad), fitted
+inline constexpr double kCableSlackFraction = 0.05697263;  ///< b, fitted
+/// N m: the seat torques, the drives' loads holding the arm against gravity in WamPressingPose().
+inline constexpr std::array<double, 7> kCableSeatTorque = {0.0,        -33.00043537, 3.44210478, -5.12793002,
+                                                           0.04926456, 0.27394171,   0.00009054};
+/// The fit's targets: the facet's deflection along its normal, with the drives locked at their gravity-holding angles
+/// in the pressing pose, under a force of that size pushing the facet back along its normal.
+inline constexpr double kCableFitForceLow = 1.0;            ///< N
+inline constexpr double kCableFitDeflectionLow = 3.8e-3;    ///< m
+inline constexpr double kCableFitForceHigh = 10.0;          ///< N
+inline constexpr double kCableFitDeflectionHigh = 15.4e-3;  ///< m
+
+/// The cable-slack rule: tau0_j = b tau_cont,j: the slack of a drive closes over a load proportional to what the
+/// drive is sized for. b is fitted with s by FitCableDrive (plant/cable_drive_fit.h).
+double CableSlackRule(double slack_fraction, double continuous_torque);
+
 /// The cable-stiffness rule: k_j = s * tau_cont,j^2 / (1 N m), tau_cont the joint's continuous torque. Stiffness
 /// grows with the square of what a drive is sized for (its cable cross-section and capstan radius both grow), so
 /// the shoulder cables are far stiffer than the wrist's and the 10 N deflection of the seed paper's Figure 9 is
 /// "dominated by the stretching of the cables in the robot wrist", as the paper says, while gravity sags the arm
-/// by millimetres, not centimetres. s is fitted by FitCableStiffness (plant/cable_drive_fit.h).
+/// by millimetres, not centimetres. s is fitted by FitCableDrive (plant/cable_drive_fit.h); k_j is the loaded slope k_hi.
 double CableStiffnessRule(double continuous_torque);
 
 /// The 7-joint pressing pose of the default config: facet normal z_P along -z_W (facing down onto a table), the

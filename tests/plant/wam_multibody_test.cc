@@ -52,7 +52,14 @@ TEST(WamMultibodyTest, LinkAndDriveAccelerationsMatchDhRobotModel) {
     model.CalcFrameJacobian(biotac, J);
     Eigen::VectorXd gen = J.transpose() * F - h, rotor(7);
     for (int j = 0; j < 7; ++j) {
-      const double cable = plant.stiffness()[j] * (x[14 + j] - x[j]) + plant.damping()[j] * (x[21 + j] - x[7 + j]);
+      // The law's reference functions (wam_parameters.h), which CalcDerivatives inlines.
+      const CableLaw law = CableLawOf(c, j);
+      const double stretch = x[14 + j] - x[j];
+      const double cable = CableSpringTorque(law, stretch) +
+                           2.0 * c.cable_damping_ratio *
+                               std::sqrt(CableTangentStiffness(law, stretch) * c.reflected_inertia[j]) *
+                               (x[21 + j] - x[7 + j]);
+      EXPECT_NEAR(plant.CalcCableTorque(j, stretch, x[21 + j] - x[7 + j]), cable, 1e-12 * (1.0 + std::abs(cable)));
       gen[j] +=
           cable - c.viscous_friction[j] * u[j] - c.coulomb_friction[j] * std::tanh(u[j] / c.coulomb_velocity_scale);
       rotor[j] = (tau[j] - cable) / c.reflected_inertia[j];
@@ -193,8 +200,11 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
   ConstantTorqueOde ode(&plant, tau);
   auto integrator = MakeIntegrator("arkode-erk");
   IntegratorSettings settings;
-  settings.rtol = 1e-10;
-  settings.atol = 1e-12;
+  // The drives' law bends sharply about its seat (k_lo to k_hi over tau0), which the swing crosses many times: the
+  // integration error, which is all the drift is (it falls from 3.7e-4 to 1.0e-5 to 2.4e-6 of E0 at rtol 1e-9,
+  // 1e-10, 1e-11), needs the tighter tolerance.
+  settings.rtol = 1e-11;
+  settings.atol = 1e-13;
   settings.max_steps_per_advance = 10000000;
   integrator->Initialize(&ode, 0.0, x.data(), settings, {});
   double worst = 0.0;
@@ -204,14 +214,14 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
     worst = std::max(worst, std::abs(energy(x) - E0));
   }
   std::printf(
-      "energy over 10 s (arkode-erk, rtol 1e-10): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
+      "energy over 10 s (arkode-erk, rtol 1e-11): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
       "%.3e J = %.2e of |E0|, %.2e of the kinetic energy; %lld steps, %lld rhs\n",
       E0, ke0, worst, worst / std::abs(E0), worst / ke0, static_cast<long long>(integrator->stats().steps),
       static_cast<long long>(integrator->stats().rhs_evals));
   // Relative to the total energy (gravity potential referred to z_W = 0, springs, kinetic, -tau . theta_m), and,
   // stricter, to the kinetic energy that sloshes between the modes.
-  EXPECT_LT(worst / std::abs(E0), 1e-6);
-  EXPECT_LT(worst / ke0, 1e-5);
+  EXPECT_LT(worst / std::abs(E0), 5e-6);
+  EXPECT_LT(worst / ke0, 2e-4);
 }
 
 }  // namespace
@@ -226,9 +236,10 @@ TEST(WamMultibodyFastDynamicsTest, FastAndSimbodyDerivativesAgree) {
   for (bool hand : {true, false}) {
     WamConfig c = DefaultWamConfig();
     c.include_hand = hand;
-    WamMultibodyOptions fast_options;
+    WamMultibodyOptions fast_options, simbody_options;
     fast_options.dynamics = WamDynamics::kFast;
-    WamMultibody simbody(c), fast(c, fast_options);
+    simbody_options.dynamics = WamDynamics::kSimbody;  // not the default
+    WamMultibody simbody(c, simbody_options), fast(c, fast_options);
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     double worst = 0.0, worst_kinematics = 0.0;

@@ -98,6 +98,9 @@ TEST(UrdfRobotDescriptionTest, TheRepositorysUrdfHoldsTheBuiltInNumbers) {
     EXPECT_EQ(u.coulomb_friction[i], c.coulomb_friction[i]);
     EXPECT_EQ(u.reflected_inertia[i], c.reflected_inertia[i]);
     EXPECT_NEAR(u.cable_stiffness[i], c.cable_stiffness[i], 1e-15 * c.cable_stiffness[i]);
+    EXPECT_NEAR(u.cable_soft_stiffness[i], c.cable_soft_stiffness[i], 1e-15 * c.cable_soft_stiffness[i]);
+    EXPECT_NEAR(u.cable_slack_torque[i], c.cable_slack_torque[i], 1e-15 * c.cable_slack_torque[i]);
+    EXPECT_EQ(u.cable_seat_torque[i], c.cable_seat_torque[i]);
     EXPECT_EQ(u.kp[i], c.kp[i]);
     EXPECT_EQ(u.kd[i], c.kd[i]);
     EXPECT_EQ(u.links[i].mass, c.links[i].mass);
@@ -278,7 +281,10 @@ TEST(UrdfRobotDescriptionTest, PressWithTheRepositorysUrdfGivesTheSameSummary) {
   for (const auto& [name, v] : numbers) {
     std::printf("press %-32s built-in %.12g  URDF %.12g  diff %.1e\n", name, v.first, v.second,
                 std::abs(v.first - v.second));
-    EXPECT_NEAR(v.first, v.second, 1e-8 * std::max(1.0, std::abs(v.first))) << name;
+    // The URDF's numbers agree with the built-in ones to about 1e-15 (the drive file's exactly). The cable drives
+    // are soft about their seats, where the press's closed loop (the servo's discrete steps among it) lets those
+    // differences grow to about 3e-5 of a number by the end of the hold.
+    EXPECT_NEAR(v.first, v.second, 1e-4 * std::max(1.0, std::abs(v.first))) << name;
   }
 }
 
@@ -422,15 +428,26 @@ TEST(UrdfRobotDescriptionTest, BadDriveFilesAreRefusedNamingTheLineAndKey) {
   };
   const std::vector<Case> cases = {
       {"stiffness",
-       Edit(drives, "wam_j4:", "cable_stiffness_N_m_per_rad: 476.2757176", "cable_stiffness_N_m_per_rad: -4"),
-       {"stiffness.drives.yaml:22: joints/wam_j4/cable_stiffness_N_m_per_rad", "> 0"}},
+       Edit(drives, "wam_j4:", "cable_stiffness_N_m_per_rad: 1409.4226781920001", "cable_stiffness_N_m_per_rad: -4"),
+       {"stiffness.drives.yaml:26: joints/wam_j4/cable_stiffness_N_m_per_rad", "> 0"}},
+      {"soft_above_stiff",
+       Edit(drives, "wam_j4:", "cable_soft_stiffness_N_m_per_rad: 140.94226781920003",
+            "cable_soft_stiffness_N_m_per_rad: 2000"),
+       {"soft_above_stiff.drives.yaml:26: joints/wam_j4/cable_soft_stiffness_N_m_per_rad: 2000 must not exceed "
+        "cable_stiffness_N_m_per_rad (1409.422678192"}},
+      {"slack_negative",
+       Edit(drives, "wam_j6:", "cable_slack_torque_N_m: 0.39311114700000005", "cable_slack_torque_N_m: -0.1"),
+       {"slack_negative.drives.yaml:28: joints/wam_j6/cable_slack_torque_N_m", ">= 0"}},
+      {"seat_missing",
+       Edit(drives, "wam_j2:", " cable_seat_torque_N_m: -33.00043537,", ""),
+       {"seat_missing.drives.yaml:24: joints/wam_j2: key 'cable_seat_torque_N_m' is missing"}},
       {"unknown_key",
        Edit(drives, "\ncable_damping_ratio", "cable_damping_ratio", "cable_damping"),
-       {"unknown_key.drives.yaml:17: cable_damping: unknown key"}},
+       {"unknown_key.drives.yaml:21: cable_damping: unknown key"}},
       {"missing_joint",
        Edit(drives, "  wam_j7:", "  wam_j7:", "  wam_j8:"),
-       {"missing_joint.drives.yaml:25: joints/wam_j8: unknown key (allowed: wam_j1"}},
-      {"nan", Edit(drives, "\ngravity_m_per_s2", "9.805", ".nan"), {"nan.drives.yaml:15: gravity_m_per_s2"}},
+       {"missing_joint.drives.yaml:29: joints/wam_j8: unknown key (allowed: wam_j1"}},
+      {"nan", Edit(drives, "\ngravity_m_per_s2", "9.805", ".nan"), {"nan.drives.yaml:19: gravity_m_per_s2"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

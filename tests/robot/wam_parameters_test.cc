@@ -1,6 +1,8 @@
 // The WAM/BH8-280/BioTac parameters: sign convention of the inertia tensors, masses, and the tool frames.
 #include "systems/robot/wam_parameters.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
@@ -55,6 +57,46 @@ TEST(WamParametersTest, BioTacContinuesTheDistalLinkWithThePadOnTheGraspSide) {
   EXPECT_NEAR(X_DB.translation().x(), c.finger.A3 + c.biotac.offset_along_link, 1e-15);
   // The fingertip tip-frame offset D3 points to the same (pad) side.
   EXPECT_GT(FingerTipInDistal(c.finger).translation().y(), 0.0);
+}
+
+// The cable law (CableSpringTorque): soft (k_lo) about its seat, stiff (k_hi) away from it, its inverse, its slope
+// and its energy consistent with each other, on the default wrist (J6) and shoulder (J2) drives.
+TEST(WamParametersTest, CableLawIsSoftAboutItsSeatAndStiffAway) {
+  const WamConfig c = DefaultWamConfig();
+  for (int j : {1, 5}) {
+    const CableLaw law = CableLawOf(c, j);
+    const double d_s = CableStretchForTorque(law, law.seat);
+    EXPECT_NEAR(CableSpringTorque(law, d_s), law.seat, 1e-12 * (1.0 + std::abs(law.seat)));
+    EXPECT_NEAR(CableTangentStiffness(law, d_s), law.k_lo, 1e-9 * law.k_lo);
+    const double far = d_s + 50.0 * law.slack_torque / law.k_lo;
+    EXPECT_NEAR(CableTangentStiffness(law, far), law.k_hi, 1e-6 * law.k_hi);
+    EXPECT_NEAR(CableTangentStiffness(law, 2.0 * d_s - far), law.k_hi, 1e-6 * law.k_hi);
+    for (double x : {-3.0, -1.0, -0.3, 0.0, 0.2, 0.7, 1.5, 4.0}) {
+      const double d = d_s + x * law.slack_torque / law.k_lo;
+      const double tau = CableSpringTorque(law, d);
+      EXPECT_NEAR(CableStretchForTorque(law, tau), d, 1e-12 * (std::abs(d) + 1e-3));
+      const double h = 1e-4 * law.slack_torque / law.k_lo;
+      const double slope = (CableSpringTorque(law, d + h) - CableSpringTorque(law, d - h)) / (2 * h);
+      EXPECT_NEAR(slope, CableTangentStiffness(law, d), 1e-6 * law.k_hi);
+      EXPECT_GE(slope, law.k_lo * (1 - 1e-9));
+      EXPECT_LE(slope, law.k_hi * (1 + 1e-9));
+      const double force = (CableSpringEnergy(law, d + h) - CableSpringEnergy(law, d - h)) / (2 * h);
+      EXPECT_NEAR(force, tau, 1e-6 * (std::abs(tau) + law.slack_torque)) << "joint " << j + 1 << " at " << x;
+    }
+    EXPECT_NEAR(CableSpringEnergy(law, 0.0), 0.0, 1e-15);
+  }
+  // A linear drive: k_lo = k_hi, or no slack.
+  CableLaw linear{100.0, 100.0, 0.5, 3.0};
+  EXPECT_DOUBLE_EQ(CableSpringTorque(linear, 0.02), 2.0);
+  linear = CableLaw{100.0, 10.0, 0.0, 3.0};
+  EXPECT_DOUBLE_EQ(CableSpringTorque(linear, 0.02), 2.0);
+  EXPECT_DOUBLE_EQ(CableSpringEnergy(linear, 0.02), 0.02);
+  WamConfig bad = c;
+  bad.cable_soft_stiffness[3] = 2.0 * bad.cable_stiffness[3];
+  EXPECT_THROW(CheckCableLaws(bad, "test"), std::invalid_argument);
+  bad = c;
+  bad.cable_slack_torque[4] = -1.0;
+  EXPECT_THROW(CheckCableLaws(bad, "test"), std::invalid_argument);
 }
 
 }  // namespace
