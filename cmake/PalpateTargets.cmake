@@ -40,7 +40,9 @@ endfunction()
 
 # palpate_add_test(DIR <tests/sub-folder> DEPS ...)
 #   One GoogleTest program per test folder (tests/<dir>/*_test.cc), registered with CTest test by test. A folder
-#   without tests is an error: a registration that builds nothing would pass unnoticed.
+#   without tests is an error: a registration that builds nothing would pass unnoticed. Each build tree gives its
+#   tests a temporary folder of its own (TEST_TMPDIR, what testing::TempDir() returns), so two build trees testing at
+#   once on one machine do not write into each other's files.
 function(palpate_add_test)
   cmake_parse_arguments(ARG "" "DIR;NAME" "DEPS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/*_test.cc)
@@ -58,5 +60,7 @@ function(palpate_add_test)
     PALPATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PALPATE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     PALPATE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-tmp)
+  gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    ENVIRONMENT "TEST_TMPDIR=${PROJECT_BINARY_DIR}/test-tmp")
 endfunction()

@@ -21,6 +21,7 @@
 #include "hardware/hardware_clock_executor.h"
 #include "systems/robot/wam_parameters.h"
 #include "tests/hardware/executor_test_options.h"
+#include "tests/hardware/hardware_test_support.h"
 #include "tests/hardware/mock_devices.h"
 
 namespace palpate {
@@ -174,15 +175,7 @@ ExecutorOptions Options(const std::string& trace) {
   return o;
 }
 
-struct Pair {
-  int client = -1, server = -1;
-  Pair() {
-    int fds[2];
-    if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) throw std::runtime_error("socketpair");
-    client = fds[0];
-    server = fds[1];
-  }
-};
+using Pair = test::SocketPair;
 
 ExecutorStats RunAgainstThreadServer(Inject inject, double duration, ServerResult* result,
                                      const std::string& trace = "") {

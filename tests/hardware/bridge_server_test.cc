@@ -12,25 +12,18 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "hardware/bridge_device.h"
+#include "tests/hardware/hardware_test_support.h"
 
 namespace palpate {
 namespace {
 
-// Two connected ends: the client's (the test) and the server's.
-struct Pair {
-  int client = -1, server = -1;
-  Pair() {
-    int fds[2];
-    if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds) != 0) throw std::runtime_error("socketpair");
-    client = fds[0];
-    server = fds[1];
-  }
-};
+using Pair = test::SocketPair;
 
 // The driver side refuses a torque command that is not finite (an error, never applied) and clamps finite ones
 // to its torque limits, as the arm's own safety would.
@@ -105,7 +98,8 @@ TEST(BridgeServer, SendsArmStatesTheClientDecodes) {
 }
 
 TEST(BridgeServer, SocketFileIsPrivateAndHandshakes) {
-  const std::string path = ::testing::TempDir() + "/palpate_bridge_test.sock";
+  // Under /tmp, not the build tree's test folder: a socket's path must fit sun_path's 108 bytes.
+  const std::string path = "/tmp/palpate_bridge_test_" + std::to_string(::getpid()) + ".sock";
   BridgeServer server(path, BridgeServerOptions{7, 0.01, 0.002, "test-driver"});
   struct stat st {};
   ASSERT_EQ(stat(path.c_str(), &st), 0);

@@ -19,24 +19,13 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant.h"
 #include "systems/robot/dh_robot_model.h"
+#include "tests/hardware/hardware_test_support.h"
 #include "tests/support/alloc_counter.h"
 
 namespace palpate {
 namespace {
 
-// The arm at its pressing pose, an aluminium plate 0.3 m below the facet: no contact.
-EmulatedWamBioTacConfig FreeSpaceWorld() {
-  auto plant = std::make_shared<WamBioTacPlantConfig>();
-  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-  X_WO.translation() = Eigen::Vector3d(0.5, 0.0, -0.5);
-  plant->object = std::make_shared<AluminumPlate>(X_WO);
-  EmulatedWamBioTacConfig c;
-  c.plant = plant;
-  // The lag is measured but not a fault: a host that stalls this VM made a 0.8 ms step come 10.8 ms late in CI.
-  // FallingBehindRealTimeIsAFault sets its own limit.
-  c.max_lag_s = 0.0;
-  return c;
-}
+using test::FreeSpaceWorld;
 
 ArmReading EmptyArmReading() {
   ArmReading a;

@@ -22,22 +22,12 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant.h"
 #include "systems/robot/dh_robot_model.h"
+#include "tests/hardware/hardware_test_support.h"
 
 namespace palpate {
 namespace {
 
-// The arm at its pressing pose, an aluminium plate 0.3 m below the facet: no contact. The lag behind real time is
-// not a fault here (a loaded machine).
-EmulatedWamBioTacConfig FreeSpaceWorld() {
-  auto plant = std::make_shared<WamBioTacPlantConfig>();
-  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-  X_WO.translation() = Eigen::Vector3d(0.5, 0.0, -0.5);
-  plant->object = std::make_shared<AluminumPlate>(X_WO);
-  EmulatedWamBioTacConfig c;
-  c.plant = plant;
-  c.max_lag_s = 0.0;
-  return c;
-}
+using test::FreeSpaceWorld;
 
 // BridgeDevice: a constant holding torque from the diagram, then the stop record.
 TEST(EmulatorSession, ServesTheEmulatedArmToABridgeDeviceUntilItsStop) {

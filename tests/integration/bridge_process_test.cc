@@ -35,25 +35,11 @@ using test_support::Since;
 using Child = test_support::PalpateChild;
 
 bool WaitForFile(const std::string& path, double timeout_s) {
-  const auto t0 = Clock::now();
-  while (Since(t0) < timeout_s) {
-    if (fs::exists(path)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
+  return test_support::WaitFor([&] { return fs::exists(path); }, timeout_s);
 }
 
-// A short temporary directory (socket paths must fit sun_path's 108 bytes), removed at the end.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/pbpXXXXXX";
-    const char* p = mkdtemp(tmpl);
-    path = p != nullptr ? p : "";
-  }
-  ~TempDir() {
-    if (!path.empty() && std::getenv("PALPATE_KEEP_TMP") == nullptr) fs::remove_all(path);
-  }
+struct TempDir : test_support::ShortTempDir {
+  TempDir() : ShortTempDir("pbp") {}
 };
 
 nlohmann::json ReadJson(const std::string& path) {

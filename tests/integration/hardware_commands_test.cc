@@ -41,26 +41,10 @@ using test_support::Clock;
 using test_support::Since;
 using Child = test_support::PalpateChild;
 
-bool WaitFor(const std::function<bool()>& ready, double timeout_s) {
-  const auto t0 = Clock::now();
-  while (Since(t0) < timeout_s) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
+using test_support::WaitFor;
 
-// A short temporary folder (socket paths must fit sun_path's 108 bytes), removed at the end.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/phcXXXXXX";
-    const char* p = mkdtemp(tmpl);
-    path = p != nullptr ? p : "";
-  }
-  ~TempDir() {
-    if (!path.empty()) fs::remove_all(path);
-  }
+struct TempDir : test_support::ShortTempDir {
+  TempDir() : ShortTempDir("phc") {}
 };
 
 nlohmann::json ReadJson(const std::string& path) {

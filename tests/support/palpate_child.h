@@ -8,7 +8,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -23,6 +26,32 @@ namespace palpate::test_support {
 using Clock = std::chrono::steady_clock;
 
 inline double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Polls `ready` every 20 ms for up to timeout_s; whether it became true.
+inline bool WaitFor(const std::function<bool()>& ready, double timeout_s) {
+  const auto t0 = Clock::now();
+  while (Since(t0) < timeout_s) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+/// A short temporary folder /tmp/<prefix>XXXXXX (a Unix socket's path must fit sun_path's 108 bytes), removed at
+/// the end unless PALPATE_KEEP_TMP is set.
+struct ShortTempDir {
+  std::string path;
+  explicit ShortTempDir(const std::string& prefix) {
+    std::string tmpl = "/tmp/" + prefix + "XXXXXX";
+    const char* p = mkdtemp(tmpl.data());
+    path = p != nullptr ? p : "";
+  }
+  ~ShortTempDir() {
+    if (!path.empty() && std::getenv("PALPATE_KEEP_TMP") == nullptr) std::filesystem::remove_all(path);
+  }
+  ShortTempDir(const ShortTempDir&) = delete;
+  ShortTempDir& operator=(const ShortTempDir&) = delete;
+};
 
 /// `palpate args...` in the background, its stdout and stderr to `log`; killed (SIGKILL) if still running when
 /// destroyed.
