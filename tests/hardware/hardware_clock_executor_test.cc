@@ -467,6 +467,9 @@ TEST(HardwareClockExecutor, TracesTheRawFrameAsABioTacRecording) {
 TEST(HardwareClockExecutor, ReportsProgressFromTheCallingThread) {
   auto d = CounterDiagram();
   ExecutorOptions o = QuietOptions(0.002);
+  // Every tick runs, late ones too: under kSkip a host that stalls this VM skips tick numbers, and the counters
+  // (one update per tick run) then trail the tick index the report carries.
+  o.overrun_policy = OverrunPolicy::kCatchUp;
   o.tick_hook = &CountingHook;
   o.trace_outputs = {{"count", nullptr}, {"slow", nullptr}};
   o.progress_period_s = 0.05;
