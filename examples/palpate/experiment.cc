@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "diagrams/exploration_diagram.h"
+#include "diagrams/paper_findings.h"
 #include "examples/palpate/commands.h"
 #include "examples/palpate/figures.h"
 #include "systems/common/version.h"
@@ -97,6 +98,7 @@ int RunExperiment(const ExperimentOptions& options) {
   std::filesystem::create_directories(options.out);
   std::vector<PressSummary> summaries(materials.size());
   std::vector<std::string> errors(materials.size());
+  std::vector<PressMeasurement> measurements(materials.size());  // the paper's findings, per press
   std::atomic<int> next{0}, done{0};
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
@@ -108,7 +110,9 @@ int RunExperiment(const ExperimentOptions& options) {
     for (int i = next++; i < static_cast<int>(materials.size()); i = next++) {
       const Scenario& s = scenarios[i];
       try {
-        summaries[i] = RunPress(s, (std::filesystem::path(options.out) / s.material).string()).summary;
+        const PressResult press = RunPress(s, (std::filesystem::path(options.out) / s.material).string());
+        summaries[i] = press.summary;
+        measurements[i] = MeasurePress(s.material, press.summary.modulus_MPa, s.target_force_N, press.rows);
       } catch (const std::exception& e) { errors[i] = e.what(); }
       std::lock_guard<std::mutex> lock(print);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -126,6 +130,16 @@ int RunExperiment(const ExperimentOptions& options) {
   for (auto& t : threads) t.join();
 
   WriteResultsTable(options.out, summaries, errors);
+  {
+    // The paper's findings beside this run's, after the table and the findings' checklist (diagrams/paper_findings.h).
+    std::vector<PressMeasurement> ran;
+    for (std::size_t i = 0; i < materials.size(); ++i)
+      if (errors[i].empty()) ran.push_back(measurements[i]);
+    const std::string path = (std::filesystem::path(options.out) / "results.md").string();
+    std::ofstream md(path, std::ios::app);
+    md << PaperFindingsMarkdown(ComparePaperFindings(ran));
+    if (!md) throw std::runtime_error(fmt::format("cannot write {}", path));
+  }
   const int figures = DrawFigures(options.out, materials);
   fmt::print("wrote {}/results.md, results.csv and {} figures\n", options.out, figures);
   // A 3D page per press (`palpate view`); without the viewer's assets the experiment's results stand, the pages
