@@ -65,6 +65,17 @@ TEST(ExperimentCommand, TwoMaterialsAreReportedAsTwo) {
   EXPECT_NE(md.find("two of the seed paper's five materials"), std::string::npos) << md;
   EXPECT_NE(md.find("the compliance index orders both: "), std::string::npos) << md;
   EXPECT_EQ(md.find("all five"), std::string::npos) << md;
+  // The paper's findings beside this run's (diagrams/paper_findings.h), after the table: aluminium is pressed, so
+  // the servo's row on it has a verdict.
+  EXPECT_NE(md.find("## Paper vs this run"), std::string::npos) << md;
+  EXPECT_LT(md.find("the compliance index orders both"), md.find("## Paper vs this run")) << md;
+  const std::size_t servo = md.find("| servo | settles in the hold (aluminium) |");
+  ASSERT_NE(servo, std::string::npos) << md;
+  const std::string row = md.substr(servo, md.find('\n', servo) - servo);
+  const auto ends_with = [&](const std::string& tail) {
+    return row.size() >= tail.size() && row.compare(row.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  EXPECT_TRUE(ends_with("| yes |") || ends_with("| no |")) << row;
 }
 
 }  // namespace
