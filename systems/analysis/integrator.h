@@ -86,8 +86,8 @@ class Integrator {
   virtual const std::string& error_message() const = 0;
 };
 
-/// Names: "cvode-bdf", "cvode-adams", "arkode-erk" (adaptive explicit 4(5)), "arkode-dirk" (implicit, for stiff
-/// problems), "euler", "rk4". Throws std::invalid_argument naming the unknown name and listing the known ones.
+/// Names: "cvode-bdf", "cvode-adams", "arkode-erk" (adaptive explicit 5(4)), "arkode-erk3" (adaptive explicit 3(2)),
+/// "arkode-dirk" (implicit, for stiff problems), "euler", "rk4". Throws std::invalid_argument naming the unknown name and listing the known ones.
 std::unique_ptr<Integrator> MakeIntegrator(const std::string& name);
 /// The names MakeIntegrator accepts.
 const std::vector<std::string>& IntegratorNames();

@@ -7,7 +7,32 @@
 
 namespace palpate {
 
-ArkodeErkIntegrator::ArkodeErkIntegrator() : SundialsIntegrator("arkode-erk") {}
+namespace {
+
+const char* TableauName(ArkodeErkIntegrator::Tableau t) {
+  switch (t) {
+    case ArkodeErkIntegrator::Tableau::kBogackiShampine32:
+      return "arkode-erk3";
+    case ArkodeErkIntegrator::Tableau::kDormandPrince54:
+      break;
+  }
+  return "arkode-erk";
+}
+
+ARKODE_ERKTableID TableauId(ArkodeErkIntegrator::Tableau t) {
+  switch (t) {
+    case ArkodeErkIntegrator::Tableau::kBogackiShampine32:
+      return ARKODE_BOGACKI_SHAMPINE_4_2_3;
+    case ArkodeErkIntegrator::Tableau::kDormandPrince54:
+      break;
+  }
+  return ARKODE_DORMAND_PRINCE_7_4_5;
+}
+
+}  // namespace
+
+ArkodeErkIntegrator::ArkodeErkIntegrator(Tableau tableau)
+    : SundialsIntegrator(TableauName(tableau)), tableau_(tableau) {}
 
 ArkodeErkIntegrator::~ArkodeErkIntegrator() { FreeSolver(); }
 
@@ -22,7 +47,7 @@ void ArkodeErkIntegrator::CreateSolver(double t0) {
   CheckNotNull(mem_, "ERKStepCreate");
   Check(ERKStepSetErrHandlerFn(mem_, &SundialsIntegrator::ErrorHandler, this), "ERKStepSetErrHandlerFn");
   Check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
-  Check(ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+  Check(ERKStepSetTableNum(mem_, TableauId(tableau_)), "ERKStepSetTableNum");
   // A cubic Hermite interpolant needs only the right-hand sides at the step's ends, which the FSAL method has;
   // the default (degree 5 for a 5th-order method) evaluates the right-hand side six more times inside each step
   // that ends at an output or stop time, which at 500 Hz restarts nearly doubled the cost of a press. Dense output

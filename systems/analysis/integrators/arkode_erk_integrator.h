@@ -5,12 +5,19 @@
 
 namespace palpate {
 
-/// "arkode-erk": SUNDIALS ARKODE's ERKStep with the adaptive explicit Dormand-Prince 5(4) pair (7 stages, FSAL),
-/// for non-stiff problems. One-step: Restart is ERKStepReset, which keeps the current step size (a full
-/// ERKStepReInit would re-estimate it at a cost of about 25 right-hand sides per 2 ms window).
+/// SUNDIALS ARKODE's ERKStep with an adaptive explicit Runge-Kutta pair, for non-stiff problems:
+///   "arkode-erk"   Dormand-Prince 5(4): 7 stages, first same as last (FSAL), 6 right-hand sides per step;
+///   "arkode-erk3"  Bogacki-Shampine 3(2): 4 stages, FSAL, 3 right-hand sides per step.
+/// (ARKODE's Heun-Euler 2(1) is not offered: SUNDIALS 6.4 takes one right-hand side per step with it, reusing the
+/// last stage, taken at the Euler predictor, as the next step's first, which is not the Heun method.)
+/// Where the step is bounded by the events (a 500 Hz controller restarts the integrator every 2 ms) rather than by
+/// the error test, the lower-order pairs take as many steps at a fraction of the right-hand sides. One-step:
+/// Restart is ERKStepReset, which keeps the current step size (a full ERKStepReInit would re-estimate it at a cost
+/// of about 25 right-hand sides per 2 ms window).
 class ArkodeErkIntegrator final : public SundialsIntegrator {
  public:
-  ArkodeErkIntegrator();
+  enum class Tableau { kDormandPrince54, kBogackiShampine32 };
+  explicit ArkodeErkIntegrator(Tableau tableau);
   ~ArkodeErkIntegrator() override;
   bool is_one_step() const override { return true; }
 
@@ -26,6 +33,7 @@ class ArkodeErkIntegrator final : public SundialsIntegrator {
   void RestartSolver(double t) override;
   std::string FlagName(int flag) const override;
 
+  Tableau tableau_;
   void* mem_ = nullptr;
 };
 

@@ -11,7 +11,7 @@
 namespace palpate {
 
 const std::vector<std::string>& IntegratorNames() {
-  static const std::vector<std::string> names = {"cvode-bdf",   "cvode-adams", "arkode-erk",
+  static const std::vector<std::string> names = {"cvode-bdf",   "cvode-adams", "arkode-erk", "arkode-erk3",
                                                  "arkode-dirk", "euler",       "rk4"};
   return names;
 }
@@ -19,7 +19,10 @@ const std::vector<std::string>& IntegratorNames() {
 std::unique_ptr<Integrator> MakeIntegrator(const std::string& name) {
   if (name == "cvode-bdf") return std::make_unique<CvodeIntegrator>(CvodeIntegrator::Method::kBdf);
   if (name == "cvode-adams") return std::make_unique<CvodeIntegrator>(CvodeIntegrator::Method::kAdams);
-  if (name == "arkode-erk") return std::make_unique<ArkodeErkIntegrator>();
+  if (name == "arkode-erk")
+    return std::make_unique<ArkodeErkIntegrator>(ArkodeErkIntegrator::Tableau::kDormandPrince54);
+  if (name == "arkode-erk3")
+    return std::make_unique<ArkodeErkIntegrator>(ArkodeErkIntegrator::Tableau::kBogackiShampine32);
   if (name == "arkode-dirk") return std::make_unique<ArkodeDirkIntegrator>();
   if (name == "euler") return std::make_unique<FixedStepIntegrator>(FixedStepIntegrator::Method::kEuler);
   if (name == "rk4") return std::make_unique<FixedStepIntegrator>(FixedStepIntegrator::Method::kRk4);

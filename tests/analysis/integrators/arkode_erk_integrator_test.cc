@@ -1,5 +1,6 @@
 // ArkodeErkIntegrator (systems/analysis/integrators/arkode_erk_integrator.h) through MakeIntegrator: "arkode-erk",
-// the explicit Dormand-Prince 5(4) pair (7 stages, first same as last), no Jacobian; a Restart keeps the step size.
+// the explicit Dormand-Prince 5(4) pair (7 stages, first same as last), "arkode-erk3", Bogacki-Shampine 3(2) (4
+// stages, first same as last); no Jacobian; a Restart keeps the step size.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,6 +50,55 @@ TEST(ArkodeErkIntegratorTest, ARestartKeepsTheStepSize) {
   EXPECT_EQ(restarted.restarts, 100);
   // The same steps; a reset costs at most the one evaluation at the new start (the FSAL stage), not a new
   // first-step estimate.
+  EXPECT_LE(restarted.steps, kept.steps + 5);
+  EXPECT_LE(restarted.rhs_evals, kept.rhs_evals + 2 * 100);
+}
+
+// The lower-order pair: its right-hand sides per step, and an error that falls with the tolerance at the rate of
+// their order (the global error of a pair run at tolerance tol scales about as tol, whatever the order; the steps
+// it takes for that grow as tol^(-1/p)).
+TEST(ArkodeErkIntegratorTest, BogackiShampineTakesThreeRightHandSidesPerStep) {
+  struct Case {
+    const char* name;
+    int order;
+    double rhs_per_step;  // new evaluations per attempted step
+  };
+  for (const Case& c : {Case{"arkode-erk3", 3, 3.0}}) {
+    auto integrator = MakeIntegrator(c.name);
+    EXPECT_EQ(integrator->name(), c.name);
+    EXPECT_TRUE(integrator->is_one_step());
+    long steps[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      test::HarmonicOscillator ode(M_PI);
+      std::vector<double> x = {1.0, 0.0};
+      IntegratorSettings s;
+      s.rtol = k == 0 ? 1e-6 : 1e-8;
+      s.atol = s.rtol * 1e-2;
+      integrator->Initialize(&ode, 0.0, x.data(), s, {});
+      ASSERT_EQ(integrator->Advance(10.0, 10.0).status, AdvanceStatus::kReachedTime) << c.name;
+      const IntegratorStats& st = integrator->stats();
+      std::printf("%s oscillator [0, 10] s, rtol %g: %ld steps, %ld rejected, %ld rhs, x(10) - 1 = %.2e\n", c.name,
+                  s.rtol, (long)st.steps, (long)st.rejected_steps, (long)st.rhs_evals, x[0] - 1.0);
+      EXPECT_NEAR(x[0], 1.0, 5e3 * s.rtol) << c.name;  // cos(10 pi)
+      EXPECT_EQ(st.jacobian_evals, 0);
+      const long attempts = st.steps + st.rejected_steps;
+      EXPECT_GE(st.rhs_evals, static_cast<long>(c.rhs_per_step * st.steps) - 1) << c.name;
+      EXPECT_LE(st.rhs_evals, static_cast<long>((c.rhs_per_step + 1) * attempts) + 12) << c.name;
+      steps[k] = st.steps;
+    }
+    // 100 times tighter: about 100^(1/order) times the steps (4.6 for order 3).
+    const double ratio = static_cast<double>(steps[1]) / steps[0];
+    EXPECT_GT(ratio, 0.6 * std::pow(100.0, 1.0 / c.order)) << c.name;
+    EXPECT_LT(ratio, 1.6 * std::pow(100.0, 1.0 / c.order)) << c.name;
+  }
+}
+
+TEST(ArkodeErkIntegratorTest, BogackiShampineRestartKeepsTheStepSize) {
+  double x_restarted = 0, x_kept = 0;
+  const IntegratorStats restarted = test::RunDecayWindows("arkode-erk3", 100, true, &x_restarted);
+  const IntegratorStats kept = test::RunDecayWindows("arkode-erk3", 100, false, &x_kept);
+  EXPECT_NEAR(x_restarted, std::exp(-1.0), 1e-6);
+  EXPECT_EQ(restarted.restarts, 100);
   EXPECT_LE(restarted.steps, kept.steps + 5);
   EXPECT_LE(restarted.rhs_evals, kept.rhs_evals + 2 * 100);
 }

@@ -10,7 +10,7 @@ namespace palpate {
 namespace {
 
 TEST(IntegratorFactoryTest, EveryNameMakesItsIntegrator) {
-  ASSERT_EQ(IntegratorNames().size(), 6u);
+  ASSERT_EQ(IntegratorNames().size(), 7u);
   for (const std::string& name : IntegratorNames()) {
     auto integrator = MakeIntegrator(name);
     ASSERT_NE(integrator, nullptr);
