@@ -1,74 +1,48 @@
-// deps: palpate_diagrams
-// Speed and memory of one simulated press: for each material, the press of
-// `palpate press` (the paper's scenario defaults, no files written) is simulated in 0.25 s chunks on one thread, and
-// the table reports, per phase group (free motion before contact, and in contact), the simulated seconds, the
-// thread's CPU seconds, the integrator steps and right-hand-side evaluations, and the cost of one right-hand side;
-// then the press's realtime factor on CPU time and on wall time, and the process's peak resident memory.
+// deps: palpate_diagrams nlohmann_json::nlohmann_json mujoco-optional
+// Speed and memory of one simulated press: for each material, the press of `palpate press` (the paper's scenario
+// defaults, no files written) is simulated in 0.25 s chunks on one thread (tests/benchmarks/press_timing.h), and the
+// table reports, per phase group (free motion before contact, and in contact), the simulated seconds, the thread's
+// CPU seconds, the integrator steps and right-hand-side evaluations per control tick, and the cost of one
+// right-hand side; then the press's real-time factor on CPU time and on wall time, the hold forces, and the
+// process's peak resident memory. Where MuJoCo is installed, the MuJoCo peer's press (tests/benchmarks/mujoco_peer.h)
+// runs first in the same process, and the last line compares the median of the presses' real-time factors with it.
 //
 // CPU time (CLOCK_THREAD_CPUTIME_ID) is what the realtime factor means on a quiet core; wall time on this shared
 // machine also counts other processes. Run:
 //   build/tests/benchmarks/press_benchmark [--materials aluminum,pu_30oo] [--integrator arkode-erk] [--rtol 1e-5]
 //                                          [--patches 800] [--dynamics-patches 200] [--pac-knot-rates 500,0]
-//                                          [--plants simbody,fast]
+//                                          [--plants simbody,fast] [--peer on|off] [--json FILE]
 // --pac-knot-rates runs each material once per rate, one after the other (Scenario::pac_knot_rate_hz; 0: a contact
 // solve at every one of the sensor's 2200 Hz PAC samples), so that their ratio is measured side by side. --plants
 // does the same for Scenario::plant (who computes the arm's link dynamics: Simbody or the compiled recursion).
-#include <sys/resource.h>
-
-#include <chrono>
+// --json FILE also writes the results as JSON: the settings, per press (material, knot rate, plant) rt_cpu, rt_wall,
+// us_per_rhs, rhs_per_tick, steps_per_tick, peak_MB and the hold forces, the same for its free-motion and contact
+// parts, the median rt_cpu, and the peer's real-time factor (null without MuJoCo or with --peer off).
+// A malformed or out-of-range option, or a FILE that cannot be written, exits 2 before anything runs.
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
-#include <sstream>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
-#include "diagrams/exploration_diagram.h"
-#include "diagrams/press.h"
 #include "diagrams/scenario.h"
 #include "plant/wam_multibody.h"
-#include "systems/analysis/simulator.h"
+#include "systems/analysis/integrator.h"
+#include "systems/common/text_parse.h"
+#include "tests/benchmarks/press_timing.h"
+#ifdef PALPATE_BENCH_HAVE_MUJOCO
+#include "tests/benchmarks/mujoco_peer.h"
+#endif
 
 namespace palpate {
 namespace {
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-double WallSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double PeakRssMb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;  // kB on Linux
-}
-
-struct PhaseCost {
-  double sim_s = 0, cpu_s = 0;
-  long steps = 0, rhs = 0;
-};
-
-void Add(PhaseCost* c, double dt, double dcpu, long dsteps, long drhs) {
-  c->sim_s += dt;
-  c->cpu_s += dcpu;
-  c->steps += dsteps;
-  c->rhs += drhs;
-}
-
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
 
 // "pu_30oo" for "polyurethane_30oo": a row label that fits the table with its knot rate.
 std::string ShortName(const std::string& material) {
@@ -86,91 +60,214 @@ std::string RowLabel(const std::string& material, bool with_rate, double knot_ra
   return label;
 }
 
-int Main(int argc, char** argv) {
+nlohmann::json CostJson(const bench::PhaseCost& c, double rate_hz) {
+  return {{"sim_s", c.sim_s},
+          {"cpu_s", c.cpu_s},
+          {"rt_cpu", c.rt_cpu()},
+          {"us_per_rhs", c.us_per_rhs()},
+          {"rhs_per_tick", c.rhs_per_tick(rate_hz)},
+          {"steps_per_tick", c.steps_per_tick(rate_hz)}};
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Options {
   std::vector<std::string> materials = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
                                         "polyurethane_30oo"};
   Scenario base;
-  std::vector<double> knot_rates = {base.pac_knot_rate_hz};
-  std::vector<std::string> plants = {base.plant};
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
+  std::vector<double> knot_rates;
+  std::vector<std::string> plants;
+  bool peer = true;
+  std::string json_path;
+};
+
+const std::vector<std::string>& OptionNames() {
+  static const std::vector<std::string> names = {
+      "--materials",      "--integrator", "--rtol", "--patches", "--dynamics-patches",
+      "--pac-knot-rates", "--plants",     "--peer", "--json"};
+  return names;
+}
+
+// Reads the command line into *o; throws std::invalid_argument (ParseError included) naming the option.
+void ParseOptions(int argc, char** argv, Options* o) {
+  o->knot_rates = {o->base.pac_knot_rate_hz};
+  o->plants = {o->base.plant};
+  for (int i = 1; i < argc; i += 2) {
+    const std::string flag = argv[i];
+    const std::vector<std::string>& names = OptionNames();
+    if (std::find(names.begin(), names.end(), flag) == names.end())
+      throw std::invalid_argument(fmt::format("unknown option '{}' (options: {})", flag, fmt::join(names, ", ")));
+    if (i + 1 >= argc)
+      throw std::invalid_argument(
+          fmt::format("{} needs a value{}", flag, flag == "--json" ? " (the file to write)" : ""));
+    const std::string value = argv[i + 1];
     if (flag == "--materials") {
-      materials = Split(value);
+      o->materials = bench::SplitList(value);
+      if (o->materials.empty()) throw std::invalid_argument("--materials: no material given");
     } else if (flag == "--integrator") {
-      base.integrator = value;
+      o->base.integrator = ParseChoice(value, "--integrator", IntegratorNames());
     } else if (flag == "--rtol") {
-      base.rtol = std::stod(value);
+      o->base.rtol = ParseDouble(value, "--rtol", ValueRange::OpenClosed(0.0, 0.1));
     } else if (flag == "--patches") {
-      base.patches = std::stoi(value);
+      o->base.patches = static_cast<int>(ParseInteger(value, "--patches", 1, 1000000));
     } else if (flag == "--dynamics-patches") {
-      base.dynamics_patches = std::stoi(value);
+      o->base.dynamics_patches = static_cast<int>(ParseInteger(value, "--dynamics-patches", 0, 1000000));
     } else if (flag == "--pac-knot-rates") {
-      knot_rates.clear();
-      for (const std::string& r : Split(value)) knot_rates.push_back(std::stod(r));
+      o->knot_rates.clear();
+      for (const std::string& r : bench::SplitList(value))
+        o->knot_rates.push_back(ParseDouble(r, "--pac-knot-rates", ValueRange::NonNegative()));
+      if (o->knot_rates.empty()) throw std::invalid_argument("--pac-knot-rates: no rate given");
     } else if (flag == "--plants") {
-      plants = Split(value);
-    } else {
-      std::fprintf(stderr,
-                   "press_benchmark: unknown option %s (--materials, --integrator, --rtol, --patches, "
-                   "--dynamics-patches, --pac-knot-rates, --plants)\n",
-                   flag.c_str());
+      o->plants = bench::SplitList(value);
+      if (o->plants.empty()) throw std::invalid_argument("--plants: no plant given");
+      for (const std::string& p : o->plants) ParseWamDynamics(p, "--plants");
+    } else if (flag == "--peer") {
+      o->peer = ParseChoice(value, "--peer", {"on", "off"}) == "on";
+    } else if (flag == "--json") {
+      if (value.empty()) throw std::invalid_argument("--json needs a file name");
+      o->json_path = value;
+    }
+  }
+  // Every press's scenario is valid (its fields' ranges and the checks between them), before any of them runs.
+  for (const std::string& material : o->materials)
+    for (const double rate : o->knot_rates)
+      for (const std::string& plant : o->plants) {
+        Scenario s = o->base;
+        s.material = material;
+        s.pac_knot_rate_hz = rate;
+        s.plant = plant;
+        try {
+          ValidateScenario(s);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(fmt::format("the press of --materials {}, --pac-knot-rates {:g}, --plants {}: {}",
+                                                  material, rate, plant, e.what()));
+        }
+      }
+}
+
+int Main(int argc, char** argv) {
+  Options o;
+  try {
+    ParseOptions(argc, argv, &o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "press_benchmark: %s\n", e.what());
+    return 2;
+  }
+  // Opened now, so that a path that cannot be written stops the run before minutes of presses.
+  std::ofstream json_file;
+  if (!o.json_path.empty()) {
+    json_file.open(o.json_path, std::ios::out | std::ios::trunc);
+    if (!json_file) {
+      std::fprintf(stderr, "press_benchmark: --json %s: cannot open the file for writing: %s\n", o.json_path.c_str(),
+                   std::strerror(errno));
       return 2;
     }
   }
+  const Scenario& base = o.base;
+  nlohmann::json json = {{"benchmark", "press_benchmark"},
+                         {"integrator", base.integrator},
+                         {"rtol", base.rtol},
+                         {"atol", base.atol},
+                         {"patches", base.patches},
+                         {"dynamics_patches", base.dynamics_patches},
+                         {"control_rate_hz", base.control_rate_hz},
+                         {"cpu_time", "thread"},
+                         {"peer", nullptr}};
+  double peer_rt = 0.0;
+#ifdef PALPATE_BENCH_HAVE_MUJOCO
+  if (o.peer) {
+    const bench::PeerResult peer = bench::RunMujocoPeer();
+    peer_rt = peer.rt_cpu();
+    std::printf(
+        "MuJoCo %s peer press (one soft contact, model checked against palpate's to %.1e): %.1f s simulated in "
+        "%.3f s CPU, %.2f us per %g ms step, %.1fx real time, hold force %.3f N\n",
+        peer.mujoco_version.c_str(), std::max({peer.check.gravity, peer.check.mass_matrix, peer.check.facet_position}),
+        peer.run.sim_s, peer.run.cpu_s, peer.us_per_step(), 1e3 * peer.timestep_s, peer_rt, peer.run.hold_force_N);
+    json["peer"] = {{"simulator", "MuJoCo " + peer.mujoco_version},
+                    {"rt_cpu", peer_rt},
+                    {"us_per_step", peer.us_per_step()},
+                    {"timestep_s", peer.timestep_s},
+                    {"sim_s", peer.run.sim_s},
+                    {"cpu_s", peer.run.cpu_s},
+                    {"hold_force_N", peer.run.hold_force_N},
+                    {"warnings", peer.run.warnings},
+                    {"model_check",
+                     {{"gravity", peer.check.gravity},
+                      {"mass_matrix", peer.check.mass_matrix},
+                      {"facet_position", peer.check.facet_position}}}};
+  }
+#else
+  if (o.peer) std::printf("MuJoCo peer: not built (libmujoco-dev not found when configuring)\n");
+#endif
   std::printf(
       "press benchmark: integrator %s, rtol %g, %d sensor patches, %d dynamics patches; one thread; CPU = "
       "thread CPU time\n",
       base.integrator.c_str(), base.rtol, base.patches, base.dynamics_patches);
-  for (const std::string& plant : plants) ParseWamDynamics(plant, "--plants");
   std::printf("%-20s | %-34s | %-34s | %8s %8s %8s %8s | %7s\n", "", "free motion (reach, approach)",
               "in contact (press, hold)", "", "", "", "", "");
   std::printf("%-20s | %6s %6s %5s %5s %7s | %6s %6s %5s %5s %7s | %8s %8s %8s %8s | %7s\n", "material", "sim s",
               "cpu s", "st/t", "rhs/t", "us/rhs", "sim s", "cpu s", "st/t", "rhs/t", "us/rhs", "rt(cpu)", "rt(wall)",
               "F_true N", "F_est N", "peak MB");
-  for (const std::string& material : materials)
-    for (const double knot_rate : knot_rates)
-      for (const std::string& plant : plants) {
+  nlohmann::json presses = nlohmann::json::array();
+  std::vector<double> rts;
+  for (const std::string& material : o.materials)
+    for (const double knot_rate : o.knot_rates)
+      for (const std::string& plant : o.plants) {
         Scenario s = base;
         s.material = material;
         s.pac_knot_rate_hz = knot_rate;
         s.plant = plant;
-        ValidateScenario(s);
-        ExplorationDiagram e = BuildExplorationDiagram(s);
-        Simulator sim(*e.diagram, PressSimulatorOptions(s));
-        sim.Initialize();
-        PhaseCost free_motion, contact;
-        double cpu_prev = ThreadCpuSeconds(), t_prev = sim.time();
-        SimulatorStats st_prev = sim.stats();
-        const double sim_wall0 = WallSeconds(), sim_cpu0 = cpu_prev;
-        AdvancePress(s, e, sim, [&](double, double, double phase) {
-          const double cpu = ThreadCpuSeconds();
-          const SimulatorStats st = sim.stats();
-          Add(phase >= 2.0 ? &contact : &free_motion, sim.time() - t_prev, cpu - cpu_prev, st.steps - st_prev.steps,
-              st.rhs_evals - st_prev.rhs_evals);
-          cpu_prev = cpu;
-          t_prev = sim.time();
-          st_prev = st;
-        });
-        const double sim_cpu = ThreadCpuSeconds() - sim_cpu0, sim_wall = WallSeconds() - sim_wall0;
-        const PressSummary summary = Summarize(s, e.trace->rows(sim.context()));
-        auto us = [](const PhaseCost& c) { return c.rhs > 0 ? 1e6 * c.cpu_s / c.rhs : 0.0; };
-        auto per_tick = [&](const PhaseCost& c, long n) {
-          return c.sim_s > 0 ? n / (c.sim_s * s.control_rate_hz) : 0.0;
-        };
+        const bench::PressTiming t = bench::TimePress(s);
+        const double rate = t.control_rate_hz;
+        const bench::PhaseCost &f = t.free_motion, &c = t.contact;
         std::printf(
             "%-20s | %6.2f %6.2f %5.2f %5.1f %7.1f | %6.2f %6.2f %5.2f %5.1f %7.1f | %7.2fx %7.2fx %8.3f %8.3f | "
             "%7.1f\n",
-            RowLabel(material, knot_rates.size() > 1, knot_rate, plants.size() > 1, plant).c_str(), free_motion.sim_s,
-            free_motion.cpu_s, per_tick(free_motion, free_motion.steps), per_tick(free_motion, free_motion.rhs),
-            us(free_motion), contact.sim_s, contact.cpu_s, per_tick(contact, contact.steps),
-            per_tick(contact, contact.rhs), us(contact), sim.time() / sim_cpu, sim.time() / sim_wall,
-            summary.hold.normal_force_true_N, summary.hold.normal_force_est_N, PeakRssMb());
+            RowLabel(material, o.knot_rates.size() > 1, knot_rate, o.plants.size() > 1, plant).c_str(), f.sim_s,
+            f.cpu_s, f.steps_per_tick(rate), f.rhs_per_tick(rate), f.us_per_rhs(), c.sim_s, c.cpu_s,
+            c.steps_per_tick(rate), c.rhs_per_tick(rate), c.us_per_rhs(), t.total.rt_cpu(), t.rt_wall(),
+            t.hold_force_true_N, t.hold_force_est_N, t.peak_mb);
         std::fflush(stdout);
+        rts.push_back(t.total.rt_cpu());
+        nlohmann::json press = CostJson(t.total, rate);
+        press["material"] = material;
+        press["pac_knot_rate_hz"] = knot_rate;
+        press["plant"] = plant;
+        press["rt_wall"] = t.rt_wall();
+        press["peak_MB"] = t.peak_mb;
+        press["hold_force_true_N"] = t.hold_force_true_N;
+        press["hold_force_est_N"] = t.hold_force_est_N;
+        press["free_motion"] = CostJson(f, rate);
+        press["contact"] = CostJson(c, rate);
+        presses.push_back(std::move(press));
       }
+  const double median_rt = Median(rts);
   std::printf(
       "st/t, rhs/t: integrator steps and right-hand sides per control tick (%.0f Hz); rt: simulated s per CPU s / per "
-      "wall s\n",
+      "wall s; peak MB: the process's so far\n",
       base.control_rate_hz);
+  if (peer_rt > 0.0)
+    std::printf("median rt(cpu) %.2fx; MuJoCo peer %.1fx in the same run: median / peer = %.3f\n", median_rt, peer_rt,
+                median_rt / peer_rt);
+  else
+    std::printf("median rt(cpu) %.2fx\n", median_rt);
+  if (json_file.is_open()) {
+    json["presses"] = std::move(presses);
+    json["median_rt_cpu"] = median_rt;
+    json["median_rt_cpu_over_peer"] = peer_rt > 0.0 ? nlohmann::json(median_rt / peer_rt) : nlohmann::json(nullptr);
+    json_file << json.dump(2) << "\n";
+    json_file.close();
+    if (!json_file) {
+      std::fprintf(stderr, "press_benchmark: --json %s: writing the file failed\n", o.json_path.c_str());
+      return 1;
+    }
+    std::printf("wrote %s\n", o.json_path.c_str());
+  }
   return 0;
 }
 
