@@ -100,6 +100,8 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context, Sim
 
 Simulator::~Simulator() = default;
 
+OdeSystem& Simulator::diagram_ode() { return *ode_; }
+
 namespace {
 const EventDeclaration& Declaration(const CompiledModel& m, const EventRef& r) {
   return m.leaves[r.leaf].system->events()[r.event];

@@ -112,6 +112,10 @@ class Simulator {
   /// Steps, right-hand sides, Jacobians, rejected steps (from the integrator) and events of each kind.
   SimulatorStats stats() const;
   const Integrator& integrator() const { return *integrator_; }
+  /// The diagram as the integrator sees it: derivatives and witnesses of the whole diagram at an (t, x) the caller
+  /// passes, through the context (call context().ReleaseContinuousStateView() afterwards; the next AdvanceTo then
+  /// restarts the integrator). For measuring the cost of a right-hand side.
+  OdeSystem& diagram_ode();
 
  private:
   class DiagramOde;

@@ -11,13 +11,16 @@
 // machine also counts other processes. Run:
 //   build/tests/benchmarks/press_benchmark [--materials aluminum,pu_30oo] [--integrator arkode-erk] [--rtol 1e-5]
 //                                          [--patches 800] [--dynamics-patches 200] [--pac-knot-rates 500,0]
-//                                          [--plants simbody,fast] [--peer on|off] [--json FILE]
+//                                          [--plants simbody,fast] [--peer on|off] [--overhead on|off]
+//                                          [--json FILE]
 // --pac-knot-rates runs each material once per rate, one after the other (Scenario::pac_knot_rate_hz; 0: a contact
 // solve at every one of the sensor's 2200 Hz PAC samples), so that their ratio is measured side by side. --plants
 // does the same for Scenario::plant (who computes the arm's link dynamics: Simbody or the compiled recursion).
 // --json FILE also writes the results as JSON: the settings, per press (material, knot rate, plant) rt_cpu, rt_wall,
 // us_per_rhs, rhs_per_tick, steps_per_tick, peak_MB and the hold forces, the same for its free-motion and contact
-// parts, the median rt_cpu, and the peer's real-time factor (null without MuJoCo or with --peer off).
+// parts, the median rt_cpu, the peer's real-time factor (null without MuJoCo or with --peer off), and the framework
+// overhead. --overhead (on by default) runs one more press, of the first material, and measures at a free-motion
+// and at a contact state the cost of the plant's own derivatives against the diagram's right-hand side.
 // A malformed or out-of-range option, or a FILE that cannot be written, exits 2 before anything runs.
 #include <algorithm>
 #include <cerrno>
@@ -26,16 +29,22 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "diagrams/exploration_diagram.h"
+#include "diagrams/press.h"
 #include "diagrams/scenario.h"
+#include "plant/wam_biotac_plant.h"
 #include "plant/wam_multibody.h"
 #include "systems/analysis/integrator.h"
+#include "systems/analysis/simulator.h"
 #include "systems/common/text_parse.h"
+#include "systems/framework/compiled_model.h"
 #include "tests/benchmarks/press_timing.h"
 #ifdef PALPATE_BENCH_HAVE_MUJOCO
 #include "tests/benchmarks/mujoco_peer.h"
@@ -76,6 +85,97 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The framework's overhead on a right-hand side: the plant's own derivatives (WamBioTacPlant::CalcTimeDerivatives on
+// its leaf context, which reads the held torque through its input port) against the whole diagram's as the
+// integrator calls them (Simulator::diagram_ode(): every leaf with continuous state, through the context, with the
+// finiteness check), at one state of the press. Two states 1e-9 rad apart in the first joint angle are alternated,
+// so that the plant's evaluation cache (keyed on the state's values) misses at every call, as at the integrator's
+// stages. Each is timed in rounds of kCalls calls, the two interleaved; the least CPU time per call over the rounds is kept
+// (the machine is shared: the least is the one least disturbed).
+struct RhsOverhead {
+  double t = 0.0;
+  double raw_us = 0.0, diagram_us = 0.0;
+  double max_difference = 0.0;  ///< |xdot_diagram - xdot_plant| over the plant's states (both at the same state)
+  int plant_states = 0, diagram_states = 0;
+  double ratio() const { return raw_us > 0.0 ? diagram_us / raw_us : 0.0; }
+};
+
+RhsOverhead MeasureRhsOverhead(Simulator& sim, const ExplorationDiagram& e) {
+  constexpr int kRounds = 41, kCalls = 50;
+  Context& c = sim.context();
+  RhsOverhead r;
+  r.t = c.time();
+  const LeafSlot& slot = c.model().leaves[c.leaf_index(*e.plant)];
+  const Eigen::VectorXd xa = c.continuous_state();
+  Eigen::VectorXd xb = xa;
+  xb[slot.xc_offset] += 1e-9;
+  r.plant_states = slot.xc_size;
+  r.diagram_states = static_cast<int>(xa.size());
+  Eigen::VectorXd xdot_raw = Eigen::VectorXd::Zero(xa.size()), xdot_diagram = xdot_raw;
+  OdeSystem& ode = sim.diagram_ode();
+  const LeafContext& leaf = c.leaf_context(*e.plant);
+  bool ok = true;
+  auto raw = [&](const Eigen::VectorXd& x) {
+    c.SetTimeAndContinuousStateView(r.t, x.data());
+    e.plant->CalcTimeDerivatives(leaf, xdot_raw.segment(slot.xc_offset, slot.xc_size));
+  };
+  auto diagram = [&](const Eigen::VectorXd& x) { ok = ode.CalcDerivatives(r.t, x.data(), xdot_diagram.data()) && ok; };
+  r.raw_us = r.diagram_us = 1e300;
+  auto time_calls = [&](auto&& f) {
+    const double cpu0 = bench::ThreadCpuSeconds();
+    for (int k = 0; k < kCalls; ++k) f(k % 2 == 0 ? xa : xb);
+    return 1e6 * (bench::ThreadCpuSeconds() - cpu0) / kCalls;
+  };
+  for (int round = 0; round < kRounds; ++round) {
+    // Which goes first alternates, so that neither always runs on the other's warm caches.
+    const double first = round % 2 == 0 ? time_calls(raw) : time_calls(diagram);
+    const double second = round % 2 == 0 ? time_calls(diagram) : time_calls(raw);
+    r.raw_us = std::min(r.raw_us, round % 2 == 0 ? first : second);
+    r.diagram_us = std::min(r.diagram_us, round % 2 == 0 ? second : first);
+  }
+  raw(xa);
+  diagram(xa);
+  c.ReleaseContinuousStateView();
+  if (!ok) throw std::runtime_error("the diagram's derivatives failed at the overhead benchmark's state");
+  r.max_difference =
+      (xdot_diagram.segment(slot.xc_offset, slot.xc_size) - xdot_raw.segment(slot.xc_offset, slot.xc_size))
+          .cwiseAbs()
+          .maxCoeff();
+  return r;
+}
+
+// Runs the press of s and measures the overhead at the first chunk past 1 s of free motion and the first chunk of
+// the hold (ExplorationPhase 3). Its own press: the measurement touches the context, so the timed presses stay
+// untouched.
+std::pair<RhsOverhead, RhsOverhead> MeasureFrameworkOverhead(const Scenario& s) {
+  ExplorationDiagram e = BuildExplorationDiagram(s);
+  Simulator sim(*e.diagram, PressSimulatorOptions(s));
+  sim.Initialize();
+  RhsOverhead free_motion, contact;
+  bool have_free = false, have_contact = false;
+  AdvancePress(s, e, sim, [&](double t, double, double phase) {
+    if (!have_free && phase < 2.0 && t >= 1.0) {
+      free_motion = MeasureRhsOverhead(sim, e);
+      have_free = true;
+    } else if (!have_contact && phase == 3.0) {
+      contact = MeasureRhsOverhead(sim, e);
+      have_contact = true;
+    }
+  });
+  if (!have_free || !have_contact)
+    throw std::runtime_error(
+        fmt::format("the overhead press on {} reached no {}", s.material, have_free ? "hold" : "free motion past 1 s"));
+  return {free_motion, contact};
+}
+
+nlohmann::json OverheadJson(const RhsOverhead& r) {
+  return {{"t_s", r.t},
+          {"plant_us_per_rhs", r.raw_us},
+          {"diagram_us_per_rhs", r.diagram_us},
+          {"ratio", r.ratio()},
+          {"max_xdot_difference", r.max_difference}};
+}
+
 struct Options {
   std::vector<std::string> materials = {"aluminum", "neoprene_50a", "polyurethane_30a", "polyurethane_50oo",
                                         "polyurethane_30oo"};
@@ -83,6 +183,7 @@ struct Options {
   std::vector<double> knot_rates;
   std::vector<std::string> plants;
   bool peer = true;
+  bool overhead = true;
   std::string json_path;
 };
 
@@ -128,6 +229,8 @@ void ParseOptions(int argc, char** argv, Options* o) {
       for (const std::string& p : o->plants) ParseWamDynamics(p, "--plants");
     } else if (flag == "--peer") {
       o->peer = ParseChoice(value, "--peer", {"on", "off"}) == "on";
+    } else if (flag == "--overhead") {
+      o->overhead = ParseChoice(value, "--overhead", {"on", "off"}) == "on";
     } else if (flag == "--json") {
       if (value.empty()) throw std::invalid_argument("--json needs a file name");
       o->json_path = value;
@@ -256,6 +359,27 @@ int Main(int argc, char** argv) {
                 median_rt / peer_rt);
   else
     std::printf("median rt(cpu) %.2fx\n", median_rt);
+  if (o.overhead) {
+    Scenario s = base;
+    s.material = o.materials.front();
+    s.pac_knot_rate_hz = o.knot_rates.front();
+    s.plant = o.plants.front();
+    const auto [free_motion, contact] = MeasureFrameworkOverhead(s);
+    std::printf(
+        "framework overhead (%s, %s plant; least CPU per call over rounds): plant's own derivatives vs the diagram's "
+        "right-hand side (%d of %d states are the plant's)\n",
+        s.material.c_str(), s.plant.c_str(), free_motion.plant_states, free_motion.diagram_states);
+    for (const auto& [label, r] : {std::pair<const char*, const RhsOverhead&>{"free motion", free_motion},
+                                   std::pair<const char*, const RhsOverhead&>{"in contact", contact}}) {
+      std::printf(
+          "  %-11s t = %5.2f s: plant %7.2f us, diagram %7.2f us, diagram / plant = %.3f (xdot equal to %.1e)\n", label,
+          r.t, r.raw_us, r.diagram_us, r.ratio(), r.max_difference);
+    }
+    json["framework_overhead"] = {{"material", s.material},
+                                  {"plant", s.plant},
+                                  {"free_motion", OverheadJson(free_motion)},
+                                  {"contact", OverheadJson(contact)}};
+  }
   if (json_file.is_open()) {
     json["presses"] = std::move(presses);
     json["median_rt_cpu"] = median_rt;
