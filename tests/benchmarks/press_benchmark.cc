@@ -189,8 +189,8 @@ struct Options {
 
 const std::vector<std::string>& OptionNames() {
   static const std::vector<std::string> names = {
-      "--materials",      "--integrator", "--rtol", "--patches", "--dynamics-patches",
-      "--pac-knot-rates", "--plants",     "--peer", "--json"};
+      "--materials",      "--integrator", "--rtol", "--patches",  "--dynamics-patches",
+      "--pac-knot-rates", "--plants",     "--peer", "--overhead", "--json"};
   return names;
 }
 
