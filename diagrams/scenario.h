@@ -72,8 +72,9 @@ using ScenarioPair = std::array<double, 2>;
   F(simulation, std::string, robot, "", "", RobotFile(),                                                            \
     "the arm, hand and BioTac: a URDF with its .drives.yaml beside it (docs/robot-description.md); empty: the "     \
     "built-in WAM, which robots/wam7_bh280_biotac.urdf describes")                                                  \
-  F(simulation, std::string, integrator, "arkode-erk", "", OneOf(IntegratorNames), "the integrator of the plant")   \
-  F(simulation, double, rtol, 1e-5, "", Range(ValueRange{0.0, 0.1, true, true}),                                    \
+  F(simulation, std::string, integrator, "arkode-erk3", "", OneOf(IntegratorNames),                                 \
+    "the integrator of the plant (arkode-erk3: docs/integrator-choice.md)")                                         \
+  F(simulation, double, rtol, 1e-3, "", Range(ValueRange{0.0, 0.1, true, true}),                                    \
     "the integrator's relative tolerance")                                                                          \
   F(simulation, double, atol, 1e-7, "", Range(ValueRange::OpenClosed(0.0, 0.1)),                                    \
     "the integrator's absolute tolerance")                                                                          \

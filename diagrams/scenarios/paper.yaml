@@ -9,5 +9,5 @@ target_force_N: 10
 force_rate_N_per_s: 4
 hold_s: 2
 seed: 1
-integrator: arkode-erk
-rtol: 1.0e-5
+integrator: arkode-erk3
+rtol: 1.0e-3

@@ -37,7 +37,7 @@ class CommandRegistry {
 
 struct ExperimentOptions {
   std::string out;
-  std::string integrator = "arkode-erk";
+  std::string integrator = Scenario{}.integrator;
   std::vector<std::string> materials;
   int jobs = 0;  ///< 0: one per core
   /// The one surface pose every material is pressed from, unknown to the controller (Scenario's tilt_deg and

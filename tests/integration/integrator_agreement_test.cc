@@ -2,7 +2,9 @@
 // 10 N, hold) under CVODE BDF and ARKODE's explicit Dormand-Prince at rtol 1e-7 gives the same hold. The two runs
 // share every input (sensor seed, noise, controller); only the integration differs, and the closed loop with its
 // 12-bit counts and servo deadband amplifies small differences, so agreement is the test of both integrators and of
-// the restart logic at every control tick. The two presses run in parallel threads.
+// the restart logic at every control tick. The two presses run in parallel threads. The press's default scheme
+// (Scenario's integrator and rtol: Bogacki-Shampine 3(2) at 1e-3, docs/integrator-choice.md) must give the same hold
+// as CVODE BDF at 1e-7 too.
 #include <cstdio>
 #include <thread>
 
@@ -40,6 +42,31 @@ TEST(IntegratorAgreementTest, CvodeBdfAndArkodeGiveTheSameHoldForces) {
   // The true forces follow to about the same (measured 2026-12-18: 0.002 N on 11.3 N; 0.06 N on 14.5 N with the
   // stiffer foundation and PDC fusion before).
   EXPECT_NEAR(ha.normal_force_true_N, hb.normal_force_true_N, 0.15);
+  EXPECT_NEAR(ha.lateral_force_true_N, hb.lateral_force_true_N, 0.05);
+}
+
+TEST(IntegratorAgreementTest, ThePressDefaultSchemeGivesCvodeBdfsHoldForces) {
+  Scenario fine, coarse;
+  fine.material = coarse.material = "neoprene_50a";
+  fine.integrator = "cvode-bdf";
+  fine.rtol = 1e-7;
+  ASSERT_NE(coarse.integrator, fine.integrator);  // the scenario's default scheme at its default tolerance
+  PressResult a, b;
+  std::thread t([&] { a = RunPress(fine, ""); });
+  b = RunPress(coarse, "");
+  t.join();
+  const PressSummary::Hold& ha = a.summary.hold;
+  const PressSummary::Hold& hb = b.summary.hold;
+  std::printf(
+      "hold, cvode-bdf (rtol 1e-7) vs the default %s (rtol %g): estimated normal %.4f vs %.4f N, true normal %.4f "
+      "vs %.4f N, lateral %.4f vs %.4f N; steps %ld vs %ld, rhs %ld vs %ld\n",
+      coarse.integrator.c_str(), coarse.rtol, ha.normal_force_est_N, hb.normal_force_est_N, ha.normal_force_true_N,
+      hb.normal_force_true_N, ha.lateral_force_true_N, hb.lateral_force_true_N, a.summary.sim.steps,
+      b.summary.sim.steps, a.summary.sim.rhs_evals, b.summary.sim.rhs_evals);
+  ASSERT_GT(ha.duration_s, 0.5);
+  ASSERT_GT(hb.duration_s, 0.5);
+  EXPECT_NEAR(ha.normal_force_est_N, hb.normal_force_est_N, 0.05);
+  EXPECT_NEAR(ha.normal_force_true_N, hb.normal_force_true_N, 0.05);
   EXPECT_NEAR(ha.lateral_force_true_N, hb.lateral_force_true_N, 0.05);
 }
 

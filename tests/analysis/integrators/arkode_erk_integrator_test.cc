@@ -93,6 +93,28 @@ TEST(ArkodeErkIntegratorTest, BogackiShampineTakesThreeRightHandSidesPerStep) {
   }
 }
 
+// On a smooth problem whose steps no event bounds, the fifth-order pair needs fewer right-hand sides at a tight
+// tolerance: why the Simulator's default stays "arkode-erk" while the press (steps bounded by its 2 ms ticks, a
+// loose tolerance) uses "arkode-erk3".
+TEST(ArkodeErkIntegratorTest, DormandPrinceIsCheaperOnASmoothProblemAtTightTolerance) {
+  long rhs[2] = {0, 0};
+  const char* names[2] = {"arkode-erk", "arkode-erk3"};
+  for (int i = 0; i < 2; ++i) {
+    test::HarmonicOscillator ode(M_PI);
+    std::vector<double> x = {1.0, 0.0};
+    auto integrator = MakeIntegrator(names[i]);
+    IntegratorSettings s;
+    s.rtol = 1e-6;
+    s.atol = 1e-8;
+    integrator->Initialize(&ode, 0.0, x.data(), s, {});
+    ASSERT_EQ(integrator->Advance(10.0, 10.0).status, AdvanceStatus::kReachedTime);
+    EXPECT_NEAR(x[0], 1.0, 1e-3) << names[i];
+    rhs[i] = integrator->stats().rhs_evals;
+  }
+  std::printf("oscillator [0, 10] s at rtol 1e-6: arkode-erk %ld rhs, arkode-erk3 %ld rhs\n", rhs[0], rhs[1]);
+  EXPECT_LT(1.5 * rhs[0], rhs[1]);
+}
+
 TEST(ArkodeErkIntegratorTest, BogackiShampineRestartKeepsTheStepSize) {
   double x_restarted = 0, x_kept = 0;
   const IntegratorStats restarted = test::RunDecayWindows("arkode-erk3", 100, true, &x_restarted);
