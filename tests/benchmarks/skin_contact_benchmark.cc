@@ -50,6 +50,9 @@ void Evaluate(benchmark::State& state, const char* material, double force) {
   state.counters["newton_P"] = static_cast<double>(outer) / it;
   state.counters["patch_iters"] = static_cast<double>(inner) / it;
   state.counters["F_N"] = r.normal_force;
+  // CPU time per evaluation over the mesh's patch count (the speed target is per patch of the whole mesh).
+  state.counters["ns_per_patch"] = benchmark::Counter(
+      1e-9 * contact.mesh().num_patches(), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void BM_SkinContactEvaluate(benchmark::State& state) { Evaluate(state, "neoprene_50a", 5.0); }
 // The hardest case of the paper's experiment: the softest sample at the 10 N hold, the finger sunk ~15 mm.
