@@ -12,33 +12,44 @@ namespace palpate {
 
 void SkinContactWorkspace::Reset() {
   tau_prev.setZero();
-  delta_prev.setZero();
+  s_prev.setZero();
   ds_prev.setZero();
+  g_prev.setZero();
+  s2_prev.setZero();
   std::fill(active_prev.begin(), active_prev.end(), 0);
   P_prev = 0.0;
 }
 
 SkinContactWorkspace::SkinContactWorkspace(int num_points, int num_patches)
     : tau_prev(Eigen::VectorXd::Zero(num_points)),
-      delta_prev(Eigen::VectorXd::Zero(num_points)),
+      s_prev(Eigen::VectorXd::Zero(num_points)),
       ds_prev(Eigen::VectorXd::Zero(num_points)),
+      g_prev(Eigen::VectorXd::Zero(num_points)),
+      s2_prev(Eigen::VectorXd::Zero(num_points)),
       active_prev(num_points, 0),
       patch(num_points, 0),
       point(num_points, 0),
       delta(num_points),
       cosine(num_points),
       k(num_points),
+      inv_k(num_points),
       a_force(num_points),
       a_vol(num_points),
+      delta_rate(num_points),
       tau(num_points),
       tau_start(num_points),
       s(num_points),
       ds(num_points),
+      s2(num_points),
       rres(num_points),
       ck(num_points),
       g(num_points),
-      q_W(3, num_points),
-      nu_W(3, num_points),
+      f(num_points),
+      off_B(3, num_points),
+      loaded_patch(num_patches, 0),
+      patch_begin(num_patches + 1, 0),
+      patch_q_W(3, num_patches),
+      patch_nu_W(3, num_patches),
       patch_area(Eigen::VectorXd::Zero(num_patches)),
       point_depth(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))),
       point_cosine(Eigen::VectorXd::Zero(num_points / std::max(num_patches, 1))) {}
@@ -144,26 +155,34 @@ SkinContact::SkinContact(std::shared_ptr<const SkinMesh> mesh, const SkinContact
   own_workspace_ = MakeWorkspace();
 }
 
-double SkinContact::SkinCompression(double tau, double* ds_dtau) const {
+double SkinContact::SkinCompression(double tau, double* ds_dtau, double* d2s_dtau2) const {
   if (options_.rigid_skin || !(tau > 0.0)) {
     *ds_dtau = 0.0;
+    if (d2s_dtau2 != nullptr) *d2s_dtau2 = 0.0;
     return 0.0;
   }
   const double tau0 = options_.stress_scale, eps = options_.onset, g0 = mesh_->fluid_gap;
   const double x = tau / tau0;
   const double psi = x * x / (x + eps);
   const double dpsi = x * (x + 2.0 * eps) / ((x + eps) * (x + eps));
+  const double m = options_.knee_exponent;
   double t, q;
-  if (options_.knee_exponent == 8.0) {
+  if (m == 8.0) {
     const double y2 = psi * psi, y4 = y2 * y2;
     t = 1.0 + y4 * y4;
     q = 1.0 / std::sqrt(std::sqrt(std::sqrt(t)));
   } else {
-    t = 1.0 + std::pow(psi, options_.knee_exponent);
-    q = std::pow(t, -1.0 / options_.knee_exponent);
+    t = 1.0 + std::pow(psi, m);
+    q = std::pow(t, -1.0 / m);
   }
   const double ka = options_.bottomed_stiffness;
   *ds_dtau = (g0 * q / t + tau0 / ka) * dpsi / tau0;
+  if (d2s_dtau2 != nullptr) {
+    // sat(psi) = psi q: sat' = q / t, sat'' = -(m + 1) psi^(m - 1) q / t^2; psi'' = 2 eps^2 / (x + eps)^3.
+    const double d2psi = 2.0 * eps * eps / ((x + eps) * (x + eps) * (x + eps));
+    const double sat2 = -(m + 1.0) * std::pow(psi, m - 1.0) * q / (t * t);
+    *d2s_dtau2 = (g0 * (sat2 * dpsi * dpsi + q / t * d2psi) + tau0 / ka * d2psi) / (tau0 * tau0);
+  }
   return g0 * psi * q + tau0 * psi / ka;
 }
 
@@ -216,19 +235,20 @@ void SkinContact::Evaluate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, 
 __attribute__((always_inline))
 #endif
 inline void
-SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double area,
-                       const Eigen::Vector3d& nu_W, const Eigen::Vector3d& q_W, SkinContactWorkspace* ws,
-                       int* m) const {
+SkinContact::AddColumn(int patch, int col, double delta, double cosine, double k, double inv_k, double area,
+                       double delta_rate, const Eigen::Vector3d& off_B, SkinContactWorkspace* ws, int* m) const {
   const int j = (*m)++;
   ws->patch[j] = patch;
   ws->point[j] = col;
   ws->delta[j] = delta;
   ws->cosine[j] = cosine;
   ws->k[j] = k;
+  ws->inv_k[j] = inv_k;
+  ws->ck[j] = cosine * inv_k;
   ws->a_vol[j] = area;
   ws->a_force[j] = area * cosine;
-  ws->nu_W.col(j) = nu_W;
-  ws->q_W.col(j) = q_W;
+  ws->delta_rate[j] = delta_rate;
+  ws->off_B.col(j) = off_B;
   // Its warm start is set once all columns are known (Evaluate, after the geometry pass).
 }
 
@@ -268,7 +288,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   // that penetrates the object (plane-approximated over the patch, along the object's normal) is one column of
   // the series model with its own projected area and obliquity.
   const Eigen::Matrix3d& R_WB = X_WB.linear();
-  int m = 0;
+  int m = 0, num_loaded = 0;
   double* const point_depth = ws->point_depth.data();
   double* const point_cosine = ws->point_cosine.data();
   // A cluster (or the whole skin) whose bounding sphere lies outside the object holds no patch within reach of it.
@@ -285,6 +305,13 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
       if (!(cp.depth > -reach_[i])) continue;
       const Eigen::Vector3d nu_B = R_OB.transpose() * cp.normal_O;
       const Eigen::Vector3d nu_W = R_WO * cp.normal_O, q_W = X_WO * q_O;
+      // The penetration rate of a point q_W + R_WB o of the patch (object static), -nu.(v + w x (q - p_WB)), is
+      // rate0 - o.rate_B: one dot product per column.
+      const Eigen::Vector3d nu_x_w = nu_W.cross(w_WB);
+      const double rate0 = -nu_W.dot(v_WB) - (q_W - p_WB).dot(nu_x_w);
+      const Eigen::Vector3d rate_B = R_WB.transpose() * nu_x_w;
+      const double inv_k = 1.0 / cp.stiffness;
+      const int first = m;
       // Each quadrature point's penetration and obliquity, computed once for the merge test and the columns.
       for (int j = 0; j < nq_; ++j) {
         const int col = i * nq_ + j;
@@ -293,6 +320,7 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
       }
       // Where the whole patch is loaded almost uniformly (a flat facet on a flat object) its points are one column:
       // the same answer for a ninth of the work. The threshold keeps the merge error below ~1e-5 N per patch.
+      bool merged = false;
       if (nq_ > 1) {
         double d_min = std::numeric_limits<double>::infinity(), d_max = -d_min, c_min = d_min, c_max = -d_min;
         double sw = 0.0, swd = 0.0, swc = 0.0;
@@ -309,115 +337,212 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
         }
         if (d_min > 0.0 && c_min > options_.min_cosine && d_max - d_min <= options_.merge_tolerance &&
             c_max - c_min <= 1e-3) {
-          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, outer_area_[i] * sw, nu_W, q_W, ws, &m);
-          continue;
+          AddColumn(i, centre_[i], swd / sw, swc / sw, cp.stiffness, inv_k, outer_area_[i] * sw, rate0,
+                    Eigen::Vector3d::Zero(), ws, &m);
+          merged = true;
         }
       }
-      for (int j = 0; j < nq_; ++j) {
+      for (int j = 0; j < nq_ && !merged; ++j) {
         const int col = i * nq_ + j;
         const double d = point_depth[j];
         if (!(d > 0.0)) continue;
         const double c = point_cosine[j];
         if (c <= options_.min_cosine) continue;
-        AddColumn(i, col, d, c, cp.stiffness, outer_area_[i] * q_weight_[col], nu_W, q_W + R_WB * q_offset_.col(col),
-                  ws, &m);
+        const Eigen::Vector3d off = q_offset_.col(col);
+        AddColumn(i, col, d, c, cp.stiffness, inv_k, outer_area_[i] * q_weight_[col], rate0 - off.dot(rate_B), off, ws,
+                  &m);
+      }
+      if (m > first) {
+        ws->loaded_patch[num_loaded] = i;
+        ws->patch_begin[num_loaded] = first;
+        ws->patch_q_W.col(num_loaded) = q_W;
+        ws->patch_nu_W.col(num_loaded) = nu_W;
+        ++num_loaded;
       }
     }
   }
+  ws->patch_begin[num_loaded] = m;
+  // The columns' arrays, unaliased, for the vectorizer (the "#pragma omp simd" loops: reductions in any order).
+  double* __restrict const x_delta = ws->delta.data();
+  double* __restrict const x_cosine = ws->cosine.data();
+  double* __restrict const x_k = ws->k.data();
+  double* __restrict const x_inv_k = ws->inv_k.data();
+  double* __restrict const x_a_force = ws->a_force.data();
+  double* __restrict const x_a_vol = ws->a_vol.data();
+  double* __restrict const x_delta_rate = ws->delta_rate.data();
+  double* __restrict const x_tau = ws->tau.data();
+  double* __restrict const x_tau_start = ws->tau_start.data();
+  double* __restrict const x_s = ws->s.data();
+  double* __restrict const x_ds = ws->ds.data();
+  double* __restrict const x_s2 = ws->s2.data();
+  double* __restrict const x_rres = ws->rres.data();
+  double* __restrict const x_ck = ws->ck.data();
+  double* __restrict const x_g = ws->g.data();
+  double* __restrict const x_f = ws->f.data();
 
-  // Warm start of every column in one pass over the columns, branch-free so that its divisions vectorize: where
-  // the column was loaded at the last evaluation, the first-order predictor from that solution, dtau/ddelta =
-  // c / (c/k + ds/dtau) at fixed P; elsewhere the series combination of the object-only and skin-only (linearized at
-  // the knee) stresses. The last solution is gathered first (into scratch the solve overwrites).
+  // Warm start: two steps of Newton's method on the whole bordered system (below) from the last solution, with that
+  // solution's derivatives and without evaluating the skin law. A column loaded at the last evaluation starts from
+  // its stress there. The residual of that stress at the new geometry, r0 = ck (tau + P) + s - c delta, and the
+  // fluid's, C P - V, give the first step of P (the Schur complement of step 2 with the last slopes) and of each
+  // stress, dtau1. Its residual is the law's curvature, r1 = s''/2 dtau1^2 per column and -sum a s''/2 dtau1^2 for
+  // the fluid; a second step with the same slopes removes that. What is left is third order in the change of the
+  // penetrations (and of the slopes), so that one sweep of step 2 finishes: the benchmark's 2 um steps leave
+  // ~1e-9 m after the first step alone, and its Newton step then ~1e-13 m, at the tolerance, where this leaves
+  // far less. A column not loaded last time (it just touched) starts from the series combination of the
+  // object-only and skin-only (linearized at the knee) stresses and joins the balance in step 2.
+  // The last solution is gathered first, into scratch the solve overwrites.
   for (int j = 0; j < m; ++j) {
     const int col = ws->point[j];
-    ws->tau_start[j] = ws->tau_prev[col];
-    ws->rres[j] = ws->delta_prev[col];
-    ws->g[j] = ws->ds_prev[col];
-    ws->s[j] = ws->active_prev[col] ? 1.0 : 0.0;
+    x_tau_start[j] = ws->tau_prev[col];
+    x_s[j] = ws->s_prev[col];
+    x_ds[j] = ws->ds_prev[col];
+    x_s2[j] = ws->s2_prev[col];
+    x_g[j] = ws->g_prev[col];
+    x_f[j] = ws->active_prev[col] ? 1.0 : 0.0;
+  }
+  const double C = options_.fluid_compliance;
+  double P = options_.fluid_coupling ? std::max(ws->P_prev, 0.0) : 0.0;
+  double dP1 = 0.0, dP2 = 0.0;
+  {
+    double V0 = 0.0, num = 0.0, den = options_.fluid_coupling ? C : 0.0;
+#pragma omp simd reduction(+ : V0, num, den)
+    for (int j = 0; j < m; ++j) {
+      const double c = x_cosine[j], ck = x_ck[j];
+      const bool warm = x_f[j] != 0.0;
+      const double r0 = warm ? ck * (x_tau_start[j] + P) + x_s[j] - c * x_delta[j] : 0.0;
+      const double w = warm ? x_a_vol[j] * x_ds[j] * x_g[j] : 0.0;
+      x_rres[j] = r0;
+      V0 += warm ? x_a_vol[j] * x_s[j] : 0.0;
+      num += w * r0;
+      den += w * ck;
+    }
+    if (options_.fluid_coupling && den > 0.0) {
+      dP1 = -(C * P - V0 + num) / den;
+      if (!std::isfinite(dP1) || !(P + dP1 >= 0.0)) dP1 = 0.0;
+    }
+    double curvature_volume = 0.0, num2 = 0.0;
+#pragma omp simd reduction(+ : curvature_volume, num2)
+    for (int j = 0; j < m; ++j) {
+      const bool warm = x_f[j] != 0.0;
+      const double dtau1 = -(x_rres[j] + x_ck[j] * dP1) * x_g[j];
+      const double r1 = warm ? 0.5 * x_s2[j] * dtau1 * dtau1 : 0.0;
+      x_s2[j] = r1;  // scratch: the law sweep overwrites it
+      curvature_volume += x_a_vol[j] * r1;
+      num2 += (warm ? x_a_vol[j] * x_ds[j] * x_g[j] : 0.0) * r1;
+    }
+    if (options_.fluid_coupling && den > 0.0) {
+      dP2 = -(-curvature_volume + num2) / den;
+      if (!std::isfinite(dP2) || !(P + dP1 + dP2 >= 0.0)) dP2 = 0.0;
+    }
   }
   const double skin_scale = options_.stress_scale / mesh_->fluid_gap;
+#pragma omp simd
   for (int j = 0; j < m; ++j) {
-    const double c = ws->cosine[j], k = ws->k[j], d = ws->delta[j];
-    const double warm = ws->tau_start[j] + (d - ws->rres[j]) * c / (c / k + ws->g[j]);
-    const double cold = 1.0 / (1.0 / (k * d) + 1.0 / (skin_scale * c * d));
-    ws->tau[j] = ws->s[j] != 0.0 ? warm : cold;
-    ws->tau_start[j] = ws->tau[j];
+    const double c = x_cosine[j], k = x_k[j], d = x_delta[j];
+    const double warm = x_tau_start[j] - (x_rres[j] + x_ck[j] * dP1) * x_g[j] - (x_s2[j] + x_ck[j] * dP2) * x_g[j];
+    const double cold = d * (k * skin_scale * c) / (k + skin_scale * c);  // 1 / (1 / (k d) + 1 / (skin_scale c d))
+    x_tau[j] = x_f[j] != 0.0 ? warm : cold;
+    x_tau_start[j] = x_tau[j];
   }
+  const double P_start = P + dP1 + dP2;
 
   // 2. The bordered solve. First a joint Newton iteration on all column stresses tau_j and P at once: one
-  // evaluation of the skin law per column per sweep, the fluid equation eliminated by its Schur complement. From the
-  // warm start it converges in two or three sweeps. Only if it does not (a cold start far from the solution, a
+  // evaluation of the skin law per column per sweep, the fluid equation eliminated by its Schur complement. Each
+  // sweep ends once Newton's own error estimate says its step lands within the tolerance: the residual left after
+  // a step is s''/2 dtau^2 per column (the law's second derivative comes with the first at the cost of a few
+  // products), so the step is taken, s updated to second order, and no sweep is spent only to confirm. From the
+  // warm start that is one sweep. Only if the iteration does not converge (a cold start far from the solution, a
   // column that leaves its branch) the safeguarded nested solve below runs: Newton on F(P) = C P - V(P) with each
   // column solved exactly for the current P, which always converges.
   int inner = 0, outer = 0;
   bool converged = true;
-  double P = options_.fluid_coupling ? std::max(ws->P_prev, 0.0) : 0.0;
   double V = 0.0;
-  const double C = options_.fluid_compliance;
+  P = options_.fluid_coupling ? P_start : 0.0;
   const double tol_r = 1e-10 * mesh_->fluid_gap;
   bool joint_ok = false;
   if (m > 0 && !options_.rigid_skin && options_.joint_newton) {
     const bool fast = options_.knee_exponent == 8.0;
-    const double inv_tau0 = 1.0 / options_.stress_scale, eps = options_.onset, g0 = mesh_->fluid_gap;
+    const double tau0 = options_.stress_scale, inv_tau0 = 1.0 / tau0, eps = options_.onset, g0 = mesh_->fluid_gap;
     const double tau0_ka = options_.stress_scale / options_.bottomed_stiffness;
-    for (int j = 0; j < m; ++j) ws->ck[j] = ws->cosine[j] / ws->k[j];
+    // s'' just above tau = 0 (the largest it gets), and the step below which its Taylor estimate holds: s''
+    // changes on the scale eps tau0 of the soft start, by ~1% over a hundredth of it.
+    const double s2_zero = (g0 + tau0_ka) * 2.0 / (eps * tau0 * tau0);
+    const double taylor_step = 0.01 * eps * tau0;
     for (int sweep = 1; sweep <= kJointSweeps; ++sweep) {
-      // The skin law of every column, branch-free so that the loop vectorizes (SkinCompression() for m = 8).
+      // The skin law of every column with its first and second derivatives, branch-free so that the loop
+      // vectorizes (SkinCompression() for m = 8).
       if (fast) {
+#pragma omp simd
         for (int j = 0; j < m; ++j) {
-          const double x = std::max(ws->tau[j], 0.0) * inv_tau0;
+          const double tau = x_tau[j];
+          const double x = (tau > 0.0 ? tau : 0.0) * inv_tau0;  // not std::max: its reference defeats omp simd
           const double inv = 1.0 / (x + eps);
           const double psi = x * x * inv;
           const double dpsi = x * (x + 2.0 * eps) * inv * inv;
+          const double d2psi = (x > 0.0 ? 2.0 * eps * eps : 0.0) * inv * inv * inv;
           const double y2 = psi * psi, y4 = y2 * y2;
           const double q = 1.0 / std::sqrt(std::sqrt(std::sqrt(1.0 + y4 * y4)));  // (1 + psi^8)^(-1/8)
-          const double q2 = q * q, q4 = q2 * q2, q9 = q4 * q4 * q;                // = q / (1 + psi^8)
-          ws->s[j] = g0 * psi * q + tau0_ka * psi;
-          ws->ds[j] = (g0 * q9 + tau0_ka) * dpsi * inv_tau0;
+          const double q2 = q * q, q4 = q2 * q2, q8 = q4 * q4, q9 = q8 * q;       // q9 = q / (1 + psi^8)
+          // sat(psi) = psi q: sat' = q^9, sat'' = -9 psi^7 q^17.
+          const double sat2 = -9.0 * y4 * y2 * psi * q9 * q8;
+          x_s[j] = g0 * psi * q + tau0_ka * psi;
+          x_ds[j] = (g0 * q9 + tau0_ka) * dpsi * inv_tau0;
+          x_s2[j] = (g0 * (sat2 * dpsi * dpsi + q9 * d2psi) + tau0_ka * d2psi) * (inv_tau0 * inv_tau0);
         }
       } else {
-        for (int j = 0; j < m; ++j) ws->s[j] = SkinCompression(ws->tau[j], &ws->ds[j]);
+        for (int j = 0; j < m; ++j) x_s[j] = SkinCompression(x_tau[j], &x_ds[j], &x_s2[j]);
       }
       V = 0.0;
       double schur = options_.fluid_coupling ? C : 0.0, rhs_sum = 0.0, r_max = 0.0;
+#pragma omp simd reduction(+ : V, schur, rhs_sum) reduction(max : r_max)
       for (int j = 0; j < m; ++j) {
-        const double ck = ws->ck[j], ds = ws->ds[j];
-        const double r = ck * (ws->tau[j] + P) + ws->s[j] - ws->cosine[j] * ws->delta[j];
-        ws->rres[j] = r;
-        V += ws->a_vol[j] * ws->s[j];
+        const double ck = x_ck[j], ds = x_ds[j];
+        const double r = ck * (x_tau[j] + P) + x_s[j] - x_cosine[j] * x_delta[j];
+        x_rres[j] = r;
+        V += x_a_vol[j] * x_s[j];
         r_max = std::max(r_max, std::abs(r));
         // Eliminating dtau_j = -(r_j + ck dP) / (ck + ds_j) from C dP - sum a_j ds_j dtau_j = V - C P.
         const double g = 1.0 / (ck + ds);
-        ws->g[j] = g;
-        schur += ws->a_vol[j] * ds * ck * g;
-        rhs_sum += ws->a_vol[j] * ds * r * g;
+        x_g[j] = g;
+        schur += x_a_vol[j] * ds * ck * g;
+        rhs_sum += x_a_vol[j] * ds * r * g;
       }
       inner += m;
       const double F = options_.fluid_coupling ? C * P - V : 0.0;
-      if (r_max <= tol_r && std::abs(F) <= 1e-9 * (V + C * P) + 1e-24) {
+      const double tol_F = 1e-9 * (V + C * P) + 1e-24;
+      if (r_max <= tol_r && std::abs(F) <= tol_F) {
         joint_ok = true;
         outer = sweep;
         break;
       }
-      // Close enough that one more Newton step lands within the tolerance (its error is quadratic in r): take it
-      // and update s to first order instead of evaluating the law once more only to confirm.
-      const bool last = r_max <= 1e3 * tol_r && std::abs(F) <= 1e-6 * (V + C * P) + 1e-21;
       const double dP = options_.fluid_coupling ? -(F + rhs_sum) / schur : 0.0;
       if (!std::isfinite(dP)) break;
       const double P_new = P + dP;
+      // The step, s to second order, and the residual it leaves: s''/2 dtau^2 while tau stays on one side of 0
+      // (within the Taylor step); a column that crosses 0 (where s'' jumps from 0 to s2_zero) leaves at most
+      // 2 s2_zero dtau^2. The fluid's residual after the step is the sum of the columns' volume errors.
+      double e_max = 0.0, e_vol = 0.0;
+#pragma omp simd reduction(max : e_max) reduction(+ : e_vol)
       for (int j = 0; j < m; ++j) {
-        const double ck = ws->ck[j];
-        // A column pressed less than P (tau < 0) sits on the law's linear branch (s = 0), where this step is exact.
-        const double dtau = -(ws->rres[j] + ck * dP) * ws->g[j];
-        ws->tau[j] += dtau;
-        if (last) ws->s[j] += ws->ds[j] * dtau;
+        const double tau = x_tau[j];
+        const double dtau = -(x_rres[j] + x_ck[j] * dP) * x_g[j];
+        const double tau_new = tau + dtau;
+        const bool up = tau > 0.0, up_new = tau_new > 0.0;
+        const double s2_bound = up != up_new ? 2.0 * s2_zero : 0.6 * std::abs(x_s2[j]);
+        const double e_taylor = s2_bound * dtau * dtau;
+        const bool outside = (up | up_new) & (std::abs(dtau) > taylor_step);
+        const double e = outside ? std::numeric_limits<double>::infinity() : e_taylor;
+        e_max = std::max(e_max, e);
+        e_vol += x_a_vol[j] * e;
+        x_s[j] += (x_ds[j] + 0.5 * x_s2[j] * dtau) * dtau;
+        x_tau[j] = tau_new;
       }
       if (!(P_new >= 0.0)) break;
       P = P_new;
-      if (last) {
+      if (e_max <= 0.1 * tol_r && e_vol <= 0.1 * tol_F) {
         V = 0.0;
-        for (int j = 0; j < m; ++j) V += ws->a_vol[j] * ws->s[j];
+#pragma omp simd reduction(+ : V)
+        for (int j = 0; j < m; ++j) V += x_a_vol[j] * x_s[j];
         joint_ok = true;
         outer = sweep;
         break;
@@ -426,17 +551,17 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
   }
   if (!joint_ok) {
     P = options_.fluid_coupling ? std::max(ws->P_prev, 0.0) : 0.0;
-    for (int j = 0; j < m; ++j) ws->tau[j] = ws->tau_start[j];
+    for (int j = 0; j < m; ++j) x_tau[j] = x_tau_start[j];
   }
   double P_lo = 0.0, P_hi = std::numeric_limits<double>::infinity();
   for (outer = joint_ok ? outer : 1; !joint_ok && outer <= options_.max_outer_iterations; ++outer) {
     V = 0.0;
     double dF = options_.fluid_coupling ? C : 1.0;
     for (int j = 0; j < m; ++j) {
-      inner += SolvePatch(P, ws->delta[j], ws->cosine[j], ws->k[j], ws->tau[j], &ws->tau[j], &ws->s[j], &ws->ds[j]);
-      V += ws->a_vol[j] * ws->s[j];
-      const double ck = ws->cosine[j] / ws->k[j];
-      if (ws->ds[j] > 0.0) dF += ws->a_vol[j] * ws->ds[j] * ck / (ck + ws->ds[j]);
+      inner += SolvePatch(P, x_delta[j], x_cosine[j], x_k[j], x_tau[j], &x_tau[j], &x_s[j], &x_ds[j]);
+      V += x_a_vol[j] * x_s[j];
+      const double ck = x_cosine[j] / x_k[j];
+      if (x_ds[j] > 0.0) dF += x_a_vol[j] * x_ds[j] * ck / (ck + x_ds[j]);
     }
     if (!options_.fluid_coupling || m == 0) {
       P = 0.0;
@@ -456,74 +581,92 @@ PALPATE_SKIN_SOLVE_CLONES void SkinContact::Evaluate(const Eigen::Isometry3d& X_
     }
     // Predict each column's stress at the new P (dtau/dP = -(c/k) / (c/k + ds/dtau)) so the next sweep starts close.
     for (int j = 0; j < m; ++j) {
-      const double ck = ws->cosine[j] / ws->k[j];
-      ws->tau[j] -= (next - P) * ck / (ck + ws->ds[j]);
+      const double ck = x_cosine[j] / x_k[j];
+      x_tau[j] -= (next - P) * ck / (ck + x_ds[j]);
     }
     P = next;
     if (outer == options_.max_outer_iterations) converged = false;
   }
+  if (!joint_ok) {
+    // The joint sweeps leave ck and 1 / (ck + ds) of each column's final ds; the nested solve does not.
+    // (nor s'': the next warm start takes one step only).
+    for (int j = 0; j < m; ++j) {
+      x_ck[j] = x_cosine[j] / x_k[j];
+      x_g[j] = 1.0 / (x_ck[j] + x_ds[j]);
+      x_s2[j] = 0.0;
+    }
+  }
 
-  // 3. Forces, damping, summaries. Per patch: compression = that of its centre point (where the sensor model
-  // places electrodes; a patch straddling the facet's rim would otherwise mix rim and flat); pressure = its force
-  // over its loaded projected area.
-  skin->compression.setZero();
-  skin->contact_pressure.setZero();
-  for (int j = 0; j < m; ++j) ws->patch_area[ws->patch[j]] = 0.0;
-  std::fill(ws->active_prev.begin(), ws->active_prev.end(), 0);
+  // 3. Forces, damping, summaries. Per column (one branch-free pass): the elastic pressure p = tau + P = k w, the
+  // damping, the force. Per loaded patch: the sums its columns' forces and moments reduce to, the compression of its
+  // centre point (where the sensor model places electrodes; a patch straddling the facet's rim would otherwise mix
+  // rim and flat) and its pressure, the patch's force over its loaded projected area.
   const double eta_over_w =
       options_.damping_reference_frequency > 0.0 ? material.loss_factor / options_.damping_reference_frequency : 0.0;
-  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
-  double N = 0.0, area = 0.0, w_max = 0.0, w_area = 0.0;
+  const double p_onset = options_.damping_onset_pressure;
+  double area = 0.0, w_max = 0.0, w_area = 0.0;
   // dP/dt: differentiating the columns' residuals and the fluid equation at the solution, with the penetrations
   // moving at delta_rate, gives dP (C + sum a ds ck / (ck + ds)) = sum a ds c / (ck + ds) d(delta).
   double dP_num = 0.0, dP_den = options_.fluid_coupling ? C : 0.0;
+#pragma omp simd reduction(+ : area, w_area, dP_num, dP_den) reduction(max : w_max)
   for (int j = 0; j < m; ++j) {
-    const int i = ws->patch[j];
-    const double k = ws->k[j], c = ws->cosine[j];
-    const double p_el = ws->tau[j] + P;  // = k w
-    const double w = p_el / k;
-    const Eigen::Vector3d nu = ws->nu_W.col(j);
-    const Eigen::Vector3d q = ws->q_W.col(j);
-    // Penetration rate (object static) and the share of it the object takes (P fixed): dw/ddelta = c/(c + k s').
-    const Eigen::Vector3d v_q = v_WB + w_WB.cross(q - p_WB);
-    const double delta_rate = -nu.dot(v_q);
-    // The joint solve left 1 / (ck + ds) of each column's final ds in g (the nested solve does not).
-    const double ck = joint_ok ? ws->ck[j] : c / k, g = joint_ok ? ws->g[j] : 1.0 / (ck + ws->ds[j]);
-    const double dw_ddelta = ck * g;  // = c / (c + k s')
-    dP_num += ws->a_vol[j] * ws->ds[j] * c * g * delta_rate;
-    dP_den += ws->a_vol[j] * ws->ds[j] * dw_ddelta;
-    // The damping fades in with the column's elastic pressure (Hunt & Crossley 1975: damping that vanishes at first
-    // touch). At full strength a column would carry eta/omega k delta_rate the instant it touches: at the contact
-    // onset of polyurethane 30A that step took an explicit integrator 169 right-hand sides in one 2 ms tick (57 with
-    // the fade), too slow for the real-time emulation.
-    const double p_on = std::max(p_el, 0.0);
-    const double fade = options_.damping_onset_pressure > 0.0 ? p_on / (p_on + options_.damping_onset_pressure) : 1.0;
-    const double p = std::max(0.0, p_el + fade * eta_over_w * k * dw_ddelta * delta_rate);
-    const double f = p * ws->a_force[j];
-    force += f * nu;
-    torque += (q - p_WB).cross(f * nu);
-    p_c += f * q;
-    N += f;
-    if (p > 0.0) {
-      area += ws->a_force[j];
-      w_area += ws->a_force[j] * w;
-      w_max = std::max(w_max, w);
-      ws->patch_area[i] += ws->a_force[j];
-    }
-    if (ws->point[j] == centre_[i]) skin->compression[i] = ws->s[j];
-    skin->contact_pressure[i] += f;
-    ws->tau_prev[ws->point[j]] = ws->tau[j];
-    ws->delta_prev[ws->point[j]] = ws->delta[j];
-    ws->ds_prev[ws->point[j]] = ws->ds[j];
-    ws->active_prev[ws->point[j]] = 1;
+    const double c = x_cosine[j], ck = x_ck[j], g = x_g[j];
+    const double p_el = x_tau[j] + P;  // = k w
+    const double w = p_el * x_inv_k[j];
+    const double delta_rate = x_delta_rate[j];
+    const double a_ds = x_a_vol[j] * x_ds[j];
+    dP_num += a_ds * c * g * delta_rate;
+    dP_den += a_ds * ck * g;
+    // The object's share of the penetration rate (P fixed) is dw/ddelta = c / (c + k s') = ck g, so its damping
+    // pressure is eta/omega k dw/dt = eta/omega c g delta_rate. The damping fades in with the column's elastic
+    // pressure (Hunt & Crossley 1975: damping that vanishes at first touch). At full strength a column would carry
+    // eta/omega k delta_rate the instant it touches: at the contact onset of polyurethane 30A that step took an
+    // explicit integrator 169 right-hand sides in one 2 ms tick (57 with the fade), too slow for the real-time
+    // emulation.
+    const double p_on = p_el > 0.0 ? p_el : 0.0;
+    const double fade = p_onset > 0.0 ? p_on / (p_on + p_onset) : 1.0;
+    const double p_damped = p_el + fade * eta_over_w * c * g * delta_rate;
+    const double p = p_damped > 0.0 ? p_damped : 0.0;
+    const double a_f = x_a_force[j];
+    x_f[j] = p * a_f;
+    const bool loaded = p > 0.0;
+    area += loaded ? a_f : 0.0;
+    w_area += loaded ? a_f * w : 0.0;
+    const double w_loaded = loaded ? w : 0.0;
+    w_max = w_max > w_loaded ? w_max : w_loaded;
   }
-  for (int j = 0; j < m; ++j) {
-    const int i = ws->patch[j];
-    if (ws->patch_area[i] > 0.0) {
-      skin->contact_pressure[i] /= ws->patch_area[i];
-      ws->patch_area[i] = 0.0;  // divide once per patch
+  skin->compression.setZero();
+  skin->contact_pressure.setZero();
+  std::fill(ws->active_prev.begin(), ws->active_prev.end(), 0);
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_c = Eigen::Vector3d::Zero();
+  double N = 0.0;
+  for (int l = 0; l < num_loaded; ++l) {
+    const int i = ws->loaded_patch[l];
+    double F_i = 0.0, a_i = 0.0;
+    Eigen::Vector3d O_i = Eigen::Vector3d::Zero();  // sum f o (B)
+    for (int j = ws->patch_begin[l]; j < ws->patch_begin[l + 1]; ++j) {
+      const double f = x_f[j];
+      F_i += f;
+      O_i += f * ws->off_B.col(j);
+      a_i += f > 0.0 ? x_a_force[j] : 0.0;
+      const int col = ws->point[j];
+      if (col == centre_[i]) skin->compression[i] = x_s[j];
+      ws->tau_prev[col] = x_tau[j];
+      ws->s_prev[col] = x_s[j];
+      ws->ds_prev[col] = x_ds[j];
+      ws->g_prev[col] = x_g[j];
+      ws->s2_prev[col] = x_s2[j];
+      ws->active_prev[col] = 1;
     }
+    // Sum over the columns at q_W + R_WB o: force f nu, moment (q - p_WB) x f nu, first moment f q.
+    const Eigen::Vector3d nu = ws->patch_nu_W.col(l), q = ws->patch_q_W.col(l);
+    const Eigen::Vector3d fq = F_i * q + R_WB * O_i;
+    force += F_i * nu;
+    torque += (fq - F_i * p_WB).cross(nu);
+    p_c += fq;
+    N += F_i;
+    skin->contact_pressure[i] = a_i > 0.0 ? F_i / a_i : F_i;
   }
   ws->P_prev = P;
 

@@ -20,9 +20,11 @@
 // tightly curved rim; a patch loaded uniformly within merge_tolerance (a flat facet on a flat object) is one column.
 // The sealed fluid: P = V / C with V = sum A_outer s (one lumped bulge compliance C = 3000 mm^3/MPa). The columns'
 // stresses and P are solved together by Newton's method on the bordered system (the fluid row eliminated by its
-// Schur complement), warm-started from the previous solution kept in a SkinContactWorkspace; should that not
-// converge, a safeguarded nested solve (Newton on C P - V(P), each patch solved to convergence inside) takes over. The skin is massless: its equilibrium is
-// solved in every evaluation, never integrated as a stiff state.
+// Schur complement), warm-started by two law-free Newton steps from the previous solution kept in a
+// SkinContactWorkspace and stopped by Newton's own error estimate, so that a warm evaluation usually costs one sweep
+// of the skin law (docs/skin-model.md, "How the equilibrium is solved"); should that not converge, a safeguarded
+// nested solve (Newton on C P - V(P), each patch solved to convergence inside) takes over. The skin is massless: its
+// equilibrium is solved in every evaluation, never integrated as a stiff state.
 // Object damping (loss factor eta): a pressure (eta / omega_ref) dp/dt added in parallel, with dp/dt = k dw/dt
 // from the series stiffness (P held fixed) and the patch's penetration rate: cheap, approximate, and zero at rest.
 // It fades in with the column's elastic pressure p as p / (p + damping_onset_pressure), so that a column does not
@@ -120,14 +122,21 @@ class SkinContactWorkspace {
  private:
   friend class SkinContact;
   SkinContactWorkspace(int num_points, int num_patches);
-  // Warm start, per quadrature point of the mesh.
-  Eigen::VectorXd tau_prev, delta_prev, ds_prev;
+  // Warm start, per quadrature point of the mesh: the last solution's stress, compression, ds/dtau,
+  // g = 1 / (c/k + ds/dtau) and d2s/dtau2 (P_prev: its fluid pressure).
+  Eigen::VectorXd tau_prev, s_prev, ds_prev, g_prev, s2_prev;
   std::vector<char> active_prev;
   double P_prev = 0.0;
-  // Per loaded quadrature point (compacted): its patch, its column in the mesh's quadrature, and the column data.
+  // Per loaded quadrature point (compacted, the columns of one patch contiguous): its patch, its column in the
+  // mesh's quadrature, and the column data, one array per quantity so that the sweeps over the columns vectorize.
+  // off_B: the point's offset from its patch's outer point (B; 0 for a merged patch); delta_rate: the rate of its
+  // penetration; s2 = d2s/dtau2; g = 1 / (ck + ds).
   std::vector<int> patch, point;
-  Eigen::VectorXd delta, cosine, k, a_force, a_vol, tau, tau_start, s, ds, rres, ck, g;  // g = 1 / (ck + ds)
-  Eigen::Matrix3Xd q_W, nu_W;
+  Eigen::VectorXd delta, cosine, k, inv_k, a_force, a_vol, delta_rate, tau, tau_start, s, ds, s2, rres, ck, g, f;
+  Eigen::Matrix3Xd off_B;
+  // Per loaded patch (compacted): its index, its first column, its outer point and the object's normal there (W).
+  std::vector<int> loaded_patch, patch_begin;
+  Eigen::Matrix3Xd patch_q_W, patch_nu_W;
   Eigen::VectorXd patch_area;                 // scratch per patch
   Eigen::VectorXd point_depth, point_cosine;  // scratch per quadrature point of one patch
 };
@@ -164,16 +173,17 @@ class SkinContact {
   Eigen::Vector3d CalcShearRate(const Eigen::Isometry3d& X_WB, const Vector6d& V_WB, const Eigen::Vector3d& shear_B,
                                 const SkinContactResult& contact) const;
 
-  /// The skin law: normal compression s (m) under effective stress tau = p - P (Pa), and ds/dtau.
-  double SkinCompression(double tau, double* ds_dtau) const;
+  /// The skin law: normal compression s (m) under effective stress tau = p - P (Pa), ds/dtau and, if asked,
+  /// d2s/dtau2 (0 for tau <= 0).
+  double SkinCompression(double tau, double* ds_dtau, double* d2s_dtau2 = nullptr) const;
 
  private:
   // Solves one patch for tau given P (returns iterations).
   int SolvePatch(double P, double delta, double cosine, double k, double guess, double* tau, double* s,
                  double* ds) const;
   // Appends one column (a quadrature point, or a uniformly loaded patch) to the workspace.
-  void AddColumn(int patch, int col, double delta, double cosine, double k, double area, const Eigen::Vector3d& nu_W,
-                 const Eigen::Vector3d& q_W, SkinContactWorkspace* ws, int* m) const;
+  void AddColumn(int patch, int col, double delta, double cosine, double k, double inv_k, double area,
+                 double delta_rate, const Eigen::Vector3d& off_B, SkinContactWorkspace* ws, int* m) const;
   // Shear rate in W relative to the core, and the stick flag.
   Eigen::Vector3d ShearRateW(const Eigen::Vector3d& xi_W, double N, const Eigen::Vector3d& nu,
                              const Eigen::Vector3d& p_c, const Eigen::Vector3d& p_WB, const Vector6d& V_WB, double mu,
