@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -159,6 +161,21 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
         "SkinMeshOptions: 'shaft_coverage' must lie in [0, shaft_length = " + std::to_string(params_.shaft_length) +
         " m], got " + std::to_string(opt.shaft_coverage));
   }
+  // A mesh depends only on the parameters and the options, and it is immutable once built, so one process builds each
+  // once (about 50 ms for 800 patches) and shares it: every press of a sweep or an experiment builds the same two
+  // meshes, and the force-plate calibration a third. Concurrent callers wait for the one that builds it.
+  const std::vector<double> key = {params_.core_radius,      params_.shaft_length,
+                                   params_.facet_normal.x(), params_.facet_normal.y(),
+                                   params_.facet_normal.z(), params_.facet_offset,
+                                   params_.pad_start,        params_.pad_extension,
+                                   params_.pad_radius,       params_.pad_rim_radius,
+                                   params_.blend_radius,     params_.fluid_gap,
+                                   params_.skin_thickness,   static_cast<double>(opt.num_patches),
+                                   opt.shaft_coverage,       opt.max_normal_z};
+  static std::mutex cache_mutex;
+  static std::map<std::vector<double>, std::shared_ptr<const SkinMesh>> cache;
+  std::lock_guard<std::mutex> lock(cache_mutex);
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
   const double R = params_.core_radius;
   const double L = opt.shaft_coverage;
   // One cell of the capsule parametrization: tip cells are (polar angle phi from +x, azimuth theta), shaft cells
@@ -264,6 +281,7 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
     else
       wq.setConstant(1.0 / (kSub * kSub));
   }
+  cache.emplace(key, mesh);
   return mesh;
 }
 
