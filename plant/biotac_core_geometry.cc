@@ -172,6 +172,9 @@ std::shared_ptr<const SkinMesh> BioTacCoreGeometry::MakeSkinMesh(const SkinMeshO
                                    params_.blend_radius,     params_.fluid_gap,
                                    params_.skin_thickness,   static_cast<double>(opt.num_patches),
                                    opt.shaft_coverage,       opt.max_normal_z};
+  // A field added to Params or SkinMeshOptions must join the key: these fail to compile until the sizes are updated.
+  static_assert(sizeof(Params) == 13 * sizeof(double), "BioTacCoreGeometry::Params changed: update the mesh cache key");
+  static_assert(sizeof(SkinMeshOptions) == 3 * sizeof(double), "SkinMeshOptions changed: update the mesh cache key");
   static std::mutex cache_mutex;
   static std::map<std::vector<double>, std::shared_ptr<const SkinMesh>> cache;
   std::lock_guard<std::mutex> lock(cache_mutex);
