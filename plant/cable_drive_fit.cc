@@ -94,6 +94,32 @@ double CalcLockedDriveFacetDeflection(const WamConfig& config, const Eigen::Ref<
   return -(model.CalcFramePose(facet).translation() - X0.translation()).dot(n);
 }
 
+CableFitResult FitCableStiffness(const WamConfig& config, const Eigen::Ref<const Eigen::VectorXd>& q_press,
+                                 double force, double target) {
+  if (!(target > 0.0) || !(force > 0.0)) {
+    throw std::invalid_argument("FitCableStiffness: force and target deflection must be > 0");
+  }
+  CableFitResult result;
+  double s = 1.0;
+  for (result.iterations = 1; result.iterations <= 50; ++result.iterations) {
+    const double d = CalcLockedDriveFacetDeflection(WithCableRules(config, s, 1.0, 0.0), q_press, force);
+    if (!(d > 0.0)) {
+      throw std::runtime_error("FitCableStiffness: the facet does not yield under the force (deflection " +
+                               std::to_string(d) + " m at s = " + std::to_string(s) + "); check the pose");
+    }
+    result.scale = s;
+    result.deflection = d;
+    if (std::abs(d - target) < 1e-9 * target) break;
+    s *= d / target;  // deflection ~ 1/s: a fixed point that converges in a few steps
+  }
+  if (std::abs(result.deflection - target) > 1e-6 * target) {
+    throw std::runtime_error("FitCableStiffness: no convergence (deflection " + std::to_string(result.deflection) +
+                             " m, target " + std::to_string(target) + " m)");
+  }
+  for (int j = 0; j < 7; ++j) result.stiffness[j] = result.scale * CableStiffnessRule(config.continuous_torque[j]);
+  return result;
+}
+
 CableDriveFitResult FitCableDrive(const WamConfig& config, const Eigen::Ref<const Eigen::VectorXd>& q_press,
                                   const CableDriveFitTargets& t) {
   if (!(t.force_low > 0.0) || !(t.force_high > t.force_low) || !(t.deflection_low > 0.0) ||

@@ -45,6 +45,20 @@ WamConfig WithCableRules(const WamConfig& config, double scale, double soft_rati
 double CalcLockedDriveFacetDeflection(const WamConfig& config, const Eigen::Ref<const Eigen::VectorXd>& q,
                                       double force);
 
+struct CableFitResult {
+  double scale = 0.0;                 ///< s (1/rad)
+  std::array<double, 7> stiffness{};  ///< k_j = s CableStiffnessRule(tau_cont,j) (N m/rad)
+  double deflection = 0.0;            ///< at the fitted s (m)
+  int iterations = 0;
+};
+
+/// The linear drives' fit (DefaultWamConfig's kCableLinearScale): k_j = s CableStiffnessRule(tau_cont,j) with
+/// k_lo = k_hi and no slack, s such that CalcLockedDriveFacetDeflection(q_press, force) = target (13.5 mm at 10 N:
+/// Figure 9's 15 mm less about 1.4 mm of skin). Throws std::invalid_argument for a force or target <= 0 and
+/// std::runtime_error if it fails.
+CableFitResult FitCableStiffness(const WamConfig& config, const Eigen::Ref<const Eigen::VectorXd>& q_press,
+                                 double force = 10.0, double target = 0.0135);
+
 /// Seats the drives at q_press (cable_seat_torque = the gravity torques there) and fits s and b so that the
 /// locked-drive deflections at q_press are the targets. Throws std::invalid_argument for
 /// targets out of range and std::runtime_error if no b in [1e-4, 10] reaches deflection_low.

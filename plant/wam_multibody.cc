@@ -48,7 +48,8 @@ WamMultibody::WamMultibody(const WamConfig& config, const WamMultibodyOptions& o
                                   std::to_string(config.reflected_inertia[j]) + ")");
     }
     laws_[j] = CableLawOf(config, j);
-    damping_scale_[j] = 2.0 * config.cable_damping_ratio * std::sqrt(config.reflected_inertia[j]);
+    linear_[j] = laws_[j].k_lo == laws_[j].k_hi || !(laws_[j].slack_torque > 0.0);
+    linear_damping_[j] = 2.0 * config.cable_damping_ratio * std::sqrt(laws_[j].k_hi * config.reflected_inertia[j]);
   }
   impl_->tau.resize(kNumJoints);
 }
@@ -73,9 +74,15 @@ void WamMultibody::SetFastState(const double* x) {
   impl_->fast.SetState(x, x + kNumJoints);
 }
 
+double WamMultibody::DriveDamping(int j, double spring_torque) const {
+  if (linear_[j]) return linear_damping_[j];
+  return 2.0 * config_.cable_damping_ratio *
+         std::sqrt(CableTangentStiffnessAtTorque(laws_[j], spring_torque) * config_.reflected_inertia[j]);
+}
+
 double WamMultibody::CalcCableTorque(int j, double stretch, double stretch_rate) const {
   double tau = CableSpringTorque(laws_[j], stretch);
-  if (options_.damping) tau += damping_scale_[j] * std::sqrt(CableTangentStiffness(laws_[j], stretch)) * stretch_rate;
+  if (options_.damping) tau += DriveDamping(j, tau) * stretch_rate;
   return tau;
 }
 
@@ -89,11 +96,8 @@ void WamMultibody::CalcDerivatives(const double* x, const Eigen::Ref<const Eigen
   for (int j = 0; j < kNumJoints; ++j) {
     // The law (CableSpringTorque, wam_parameters.h); the damping follows its tangent stiffness, so every drive mode
     // keeps its damping ratio wherever the drive is along its law.
-    const double spring = CableSpringTorque(laws_[j], th[j] - q[j]);
-    double cable = spring;
-    if (options_.damping) {
-      cable += damping_scale_[j] * std::sqrt(CableTangentStiffnessAtTorque(laws_[j], spring)) * (om[j] - u[j]);
-    }
+    double cable = CableSpringTorque(laws_[j], th[j] - q[j]);
+    if (options_.damping) cable += DriveDamping(j, cable) * (om[j] - u[j]);
     double link = cable;
     if (options_.friction) {
       link -= config_.viscous_friction[j] * u[j] +

@@ -101,10 +101,13 @@ class WamMultibody {
   struct Impl;
   void SetSimbodyState(const double* x);
   void SetFastState(const double* x);
+  // Joint j's drive damping (N m s/rad) at the spring torque it carries: 2 zeta sqrt(k_tangent I_m).
+  double DriveDamping(int j, double spring_torque) const;
   WamConfig config_;
   WamMultibodyOptions options_;
   std::array<CableLaw, 7> laws_{};
-  std::array<double, 7> damping_scale_{};  ///< 2 zeta sqrt(I_m): the damping is damping_scale sqrt(k_tangent)
+  std::array<bool, 7> linear_{};            ///< the law is the linear spring k_hi d
+  std::array<double, 7> linear_damping_{};  ///< 2 zeta sqrt(k_hi I_m), a linear drive's damping
   std::unique_ptr<Impl> impl_;
 };
 

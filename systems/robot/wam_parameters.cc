@@ -161,6 +161,21 @@ void CheckCableLaws(const WamConfig& config, const std::string& where) {
   }
 }
 
+WamConfig WithSoftSeatCableDrives(WamConfig config) {
+  // Fitted by FitCableDrive (plant/cable_drive_fit.h, docs/contact-drive.md): k_hi,j = s CableStiffnessRule(tau_cont,j),
+  // k_lo,j = r k_hi,j, tau0,j = CableSlackRule(b, tau_cont,j); r is chosen, s and b are fitted so that, in the
+  // pressing pose with the drives locked at the angles that hold the arm against gravity, the facet deflects
+  // kCableFitDeflectionLow at kCableFitForceLow and kCableFitDeflectionHigh at kCableFitForceHigh.
+  // The seat torques are the gravity torques in WamPressingPose() (DhRobotModel; cable_drive_fit_test checks them).
+  config.cable_seat_torque = kCableSeatTorque;
+  for (int j = 0; j < 7; ++j) {
+    config.cable_stiffness[j] = kCableScale * CableStiffnessRule(config.continuous_torque[j]);
+    config.cable_soft_stiffness[j] = kCableSoftRatio * config.cable_stiffness[j];
+    config.cable_slack_torque[j] = CableSlackRule(kCableSlackFraction, config.continuous_torque[j]);
+  }
+  return config;
+}
+
 WamConfig DefaultWamConfig() {
   WamConfig c;
   // wam7_kinematics.csv rows 1-7 (libbarrett config/wam7w.conf kinematics.moving); d7 = 0.0609 (libbarrett; the
@@ -204,17 +219,13 @@ WamConfig DefaultWamConfig() {
   // wam7_control_libbarrett.csv joint_position_control.kp / kd (libbarrett config/wam7w.conf).
   c.kp = {900, 2500, 600, 500, 50, 50, 8};
   c.kd = {10, 20, 5, 2, 0.5, 0.5, 0.05};
-  // Fitted by FitCableDrive (plant/cable_drive_fit.h, docs/contact-drive.md): k_hi,j = s CableStiffnessRule(tau_cont,j),
-  // k_lo,j = r k_hi,j, tau0,j = CableSlackRule(b, tau_cont,j); r is chosen, s and b are fitted so that, in the
-  // pressing pose with the drives locked at the angles that hold the arm against gravity, the facet deflects
-  // kCableFitDeflectionLow at kCableFitForceLow and kCableFitDeflectionHigh at kCableFitForceHigh.
-  // The seat torques are the gravity torques in WamPressingPose() (DhRobotModel; cable_drive_fit_test checks them).
-  const double s = kCableScale, r = kCableSoftRatio, b = kCableSlackFraction;
-  c.cable_seat_torque = kCableSeatTorque;
+  // Linear drives, fitted by FitCableStiffness (plant/cable_drive_fit.h): k_j = s CableStiffnessRule(tau_cont,j), s
+  // chosen so the facet deflects 13.5 mm under 10 N along its normal in the pressing pose with the drives locked.
   for (int j = 0; j < 7; ++j) {
-    c.cable_stiffness[j] = s * CableStiffnessRule(c.continuous_torque[j]);
-    c.cable_soft_stiffness[j] = r * c.cable_stiffness[j];
-    c.cable_slack_torque[j] = CableSlackRule(b, c.continuous_torque[j]);
+    c.cable_stiffness[j] = kCableLinearScale * CableStiffnessRule(c.continuous_torque[j]);
+    c.cable_soft_stiffness[j] = c.cable_stiffness[j];
+    c.cable_slack_torque[j] = 0.0;
+    c.cable_seat_torque[j] = 0.0;
   }
 
   // BH8-280 palm: wam7_inertia.csv row BH8-280_palm_with_palm_pad_tensor (Barrett wiki Hand/280/MassByJoint,

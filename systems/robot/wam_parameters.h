@@ -123,8 +123,15 @@ struct WamConfig {
   std::optional<WamToolDescription> tool;
 };
 
-/// The defaults, with the sources cited in wam_parameters.cc.
+/// The defaults, with the sources cited in wam_parameters.cc. The cable drives are linear (kCableLinearScale).
 WamConfig DefaultWamConfig();
+
+/// `config` with soft-seat cable drives: k_hi,j = kCableScale CableStiffnessRule(tau_cont,j),
+/// k_lo,j = kCableSoftRatio k_hi,j, tau0,j = CableSlackRule(kCableSlackFraction, tau_cont,j), seated at
+/// kCableSeatTorque (the gravity torques of WamPressingPose() for the default arm). Fitted to the seed paper's
+/// Figure 9 on aluminium (3.8 mm at 1 N, 15.4 mm at 10 N with the drives locked); not the default because, measured,
+/// it widens the materials' Figure 9 spreads and slows the press (docs/contact-drive.md).
+WamConfig WithSoftSeatCableDrives(WamConfig config);
 
 /// The elastic law of one cable drive (joint side): a stiff cable k_hi in series with a slack (seating, play) that a
 /// small load takes up, centred on the load the drive is seated at. As stretch for a torque:
@@ -158,7 +165,11 @@ double CableStretchForTorque(const CableLaw& law, double torque);
 /// cable_slack_torque >= 0 and cable_seat_torque are finite on every joint.
 void CheckCableLaws(const WamConfig& config, const std::string& where);
 
-/// The cable drives' fitted numbers (DefaultWamConfig, robots/wam7_bh280_biotac.drives.yaml, docs/contact-drive.md).
+/// The default (linear) cable drives: k_j = kCableLinearScale CableStiffnessRule(tau_cont,j), k_lo = k_hi, no slack;
+/// s is what FitCableStiffness (plant/cable_drive_fit.h) returns for 13.5 mm of facet deflection at 10 N.
+inline constexpr double kCableLinearScale = 0.663115;  ///< s (1/rad), fitted
+
+/// The soft-seat cable drives' numbers (WithSoftSeatCableDrives, docs/contact-drive.md), an option, not the default.
 /// r = k_lo / k_hi is chosen (an estimate: the low-load compliance 1 / r times the loaded one); s and b are
 /// what FitCableDrive returns for the targets below, and cable_drive_fit_test checks that they still are.
 inline constexpr double kCableSoftRatio = 0.1;

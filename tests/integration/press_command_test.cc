@@ -1,7 +1,7 @@
 // The palpate program's press as a user runs it (examples/palpate/main.cc, diagrams/press.cc): summary.json records
 // the build, the seed and the whole scenario, `press --from-summary` runs the same press to the same numbers, a press
 // writes press.png, the compliance index is one number whether read from summary.json, from `palpate features` on
-// the trace or from a sweep's row, and `palpate graph` prints the same graph every time. Short presses: 3 N on
+// the trace or from a sweep's row, and `palpate graph` prints the same graph every time. Short presses: 2 N on
 // neoprene with a 200-patch sensor and a 0.3 s hold.
 #include <cmath>
 #include <filesystem>
@@ -55,7 +55,7 @@ std::string FileText(const std::string& path) {
 // The short press's scenario file (the options set material, seed and integrator).
 std::string ShortPressScenario(const std::string& dir) {
   const std::string path = dir + "/short.yaml";
-  std::ofstream(path) << "patches: 200\ntarget_force_N: 3\nhold_s: 0.3\nsurface_gap_mm: 2\n";
+  std::ofstream(path) << "patches: 200\ntarget_force_N: 2\nhold_s: 0.3\nsurface_gap_mm: 2\n";
   return path;
 }
 
@@ -159,7 +159,7 @@ TEST(PressCommand, TheComplianceIndexIsOneNumberThroughSummaryFeaturesAndSweep) 
   EXPECT_EQ(from_sweep, from_summary);
   EXPECT_EQ(from_sweep_features, from_summary);
   EXPECT_EQ(features.at("press_features").at("feat_compliance_index").get<double>(), from_summary);
-  EXPECT_EQ(features.at("target_force_N"), 3.0);
+  EXPECT_EQ(features.at("target_force_N"), 2.0);
   // The recording index is another quantity, under another name.
   EXPECT_TRUE(features.contains("recording_compliance_index"));
   EXPECT_NE(features.at("recording_compliance_index"), features.at("compliance_index"));

@@ -1,4 +1,4 @@
-// FitCableDrive: the fit reproduces WamConfig's stored cable laws and its two target deflections, and the same
+// FitCableStiffness: the linear fit reproduces the default drives. FitCableDrive: the fit reproduces WamConfig's stored cable laws and its two target deflections, and the same
 // deflections measured independently through the Simbody plant (WamMultibody) agree.
 #include "plant/cable_drive_fit.h"
 
@@ -14,10 +14,27 @@ namespace {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using State = Eigen::Matrix<double, 28, 1>;
 
+// The default (linear) drives' fit: s = kCableLinearScale, DefaultWamConfig's stiffnesses and 13.5 mm at 10 N.
+TEST(CableDriveFitTest, LinearFitGivesTheDefaultDrivesAndThirteenAndAHalfMillimetres) {
+  const WamConfig c = DefaultWamConfig();
+  const CableFitResult fit = FitCableStiffness(c, WamPressingPose());
+  std::printf("linear cable fit: s = %.6f 1/rad, deflection %.4f mm, %d iterations\n", fit.scale, 1e3 * fit.deflection,
+              fit.iterations);
+  EXPECT_NEAR(fit.deflection, 0.0135, 1e-8);
+  EXPECT_NEAR(fit.scale, kCableLinearScale, 1e-5 * kCableLinearScale);
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(fit.stiffness[j], c.cable_stiffness[j], 1e-5 * c.cable_stiffness[j]);
+  // Linear drives: ten times the force is about ten times the deflection (10.65: the geometric stiffness of the force
+  // and of gravity soften the arm a little as it yields), where the soft-seat drives give 4.
+  const double d1 = CalcLockedDriveFacetDeflection(c, WamPressingPose(), 1.0);
+  EXPECT_GT(fit.deflection / d1, 10.0);
+  EXPECT_LT(fit.deflection / d1, 11.0);
+  EXPECT_THROW(FitCableStiffness(c, WamPressingPose(), 10.0, -1.0), std::invalid_argument);
+}
+
 // The fit, and the same deflections measured independently through Simbody: drives locked at the gravity-holding
 // angles, the force pushing the facet back along its normal, Newton on the link accelerations.
 TEST(CableDriveFitTest, FitGivesTheTargetDeflectionsSoftFirstThenStiff) {
-  const WamConfig c = DefaultWamConfig();
+  const WamConfig c = WithSoftSeatCableDrives(DefaultWamConfig());
   const CableDriveFitResult fit = FitCableDrive(c, WamPressingPose());
   std::printf("cable fit: s = %.6f 1/rad, b = %.6f, r = %.3f; %.4f mm at %.1f N, %.4f mm at %.1f N; %d iterations\n",
               fit.scale, fit.slack_fraction, kCableSoftRatio, 1e3 * fit.deflection_low, kCableFitForceLow,
@@ -97,7 +114,7 @@ TEST(CableDriveFitTest, FitGivesTheTargetDeflectionsSoftFirstThenStiff) {
 // The law's stretch under given torques scales as 1/s (k_hi and 1/d0 both scale with s): doubling s nearly halves the
 // deflection. Not exactly: gravity's stiffness and the force's geometric stiffness do not scale with s.
 TEST(CableDriveFitTest, DeflectionScalesInverselyWithTheScale) {
-  const WamConfig c = DefaultWamConfig();
+  const WamConfig c = WithSoftSeatCableDrives(DefaultWamConfig());
   const double d1 = CalcLockedDriveFacetDeflection(c, WamPressingPose(), 10.0);
   const double d2 = CalcLockedDriveFacetDeflection(
       WithCableRules(c, 2.0 * kCableScale, kCableSoftRatio, kCableSlackFraction), WamPressingPose(), 10.0);
@@ -107,7 +124,8 @@ TEST(CableDriveFitTest, DeflectionScalesInverselyWithTheScale) {
 
 // A linear drive (r = 1) has no soft zone: the deflection is then proportional to the force.
 TEST(CableDriveFitTest, LinearDriveDeflectsInProportion) {
-  const WamConfig c = WithCableRules(DefaultWamConfig(), kCableScale, 1.0, kCableSlackFraction);
+  const WamConfig c =
+      WithCableRules(WithSoftSeatCableDrives(DefaultWamConfig()), kCableScale, 1.0, kCableSlackFraction);
   const double d1 = CalcLockedDriveFacetDeflection(c, WamPressingPose(), 1.0);
   const double d10 = CalcLockedDriveFacetDeflection(c, WamPressingPose(), 10.0);
   EXPECT_NEAR(d10 / d1, 10.0, 0.6);

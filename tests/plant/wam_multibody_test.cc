@@ -200,11 +200,8 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
   ConstantTorqueOde ode(&plant, tau);
   auto integrator = MakeIntegrator("arkode-erk");
   IntegratorSettings settings;
-  // The drives' law bends sharply about its seat (k_lo to k_hi over tau0), which the swing crosses many times: the
-  // integration error, which is all the drift is (it falls from 3.7e-4 to 1.0e-5 to 2.4e-6 of E0 at rtol 1e-9,
-  // 1e-10, 1e-11), needs the tighter tolerance.
-  settings.rtol = 1e-11;
-  settings.atol = 1e-13;
+  settings.rtol = 1e-10;
+  settings.atol = 1e-12;
   settings.max_steps_per_advance = 10000000;
   integrator->Initialize(&ode, 0.0, x.data(), settings, {});
   double worst = 0.0;
@@ -214,14 +211,14 @@ TEST(WamMultibodyTest, EnergyIsConservedWithoutFrictionAndDamping) {
     worst = std::max(worst, std::abs(energy(x) - E0));
   }
   std::printf(
-      "energy over 10 s (arkode-erk, rtol 1e-11): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
+      "energy over 10 s (arkode-erk, rtol 1e-10): E0 = %.6f J, initial kinetic %.4f J, max |E - E0| = "
       "%.3e J = %.2e of |E0|, %.2e of the kinetic energy; %lld steps, %lld rhs\n",
       E0, ke0, worst, worst / std::abs(E0), worst / ke0, static_cast<long long>(integrator->stats().steps),
       static_cast<long long>(integrator->stats().rhs_evals));
   // Relative to the total energy (gravity potential referred to z_W = 0, springs, kinetic, -tau . theta_m), and,
   // stricter, to the kinetic energy that sloshes between the modes.
-  EXPECT_LT(worst / std::abs(E0), 5e-6);
-  EXPECT_LT(worst / ke0, 2e-4);
+  EXPECT_LT(worst / std::abs(E0), 1e-6);
+  EXPECT_LT(worst / ke0, 1e-5);
 }
 
 }  // namespace

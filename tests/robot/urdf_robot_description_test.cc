@@ -281,10 +281,7 @@ TEST(UrdfRobotDescriptionTest, PressWithTheRepositorysUrdfGivesTheSameSummary) {
   for (const auto& [name, v] : numbers) {
     std::printf("press %-32s built-in %.12g  URDF %.12g  diff %.1e\n", name, v.first, v.second,
                 std::abs(v.first - v.second));
-    // The URDF's numbers agree with the built-in ones to about 1e-15 (the drive file's exactly). The cable drives
-    // are soft about their seats, where the press's closed loop (the servo's discrete steps among it) lets those
-    // differences grow to about 3e-5 of a number by the end of the hold.
-    EXPECT_NEAR(v.first, v.second, 1e-4 * std::max(1.0, std::abs(v.first))) << name;
+    EXPECT_NEAR(v.first, v.second, 1e-8 * std::max(1.0, std::abs(v.first))) << name;
   }
 }
 
@@ -428,18 +425,18 @@ TEST(UrdfRobotDescriptionTest, BadDriveFilesAreRefusedNamingTheLineAndKey) {
   };
   const std::vector<Case> cases = {
       {"stiffness",
-       Edit(drives, "wam_j4:", "cable_stiffness_N_m_per_rad: 1409.4226781920001", "cable_stiffness_N_m_per_rad: -4"),
+       Edit(drives, "wam_j4:", "cable_stiffness_N_m_per_rad: 476.2757176", "cable_stiffness_N_m_per_rad: -4"),
        {"stiffness.drives.yaml:26: joints/wam_j4/cable_stiffness_N_m_per_rad", "> 0"}},
       {"soft_above_stiff",
-       Edit(drives, "wam_j4:", "cable_soft_stiffness_N_m_per_rad: 140.94226781920003",
+       Edit(drives, "wam_j4:", "cable_soft_stiffness_N_m_per_rad: 476.2757176",
             "cable_soft_stiffness_N_m_per_rad: 2000"),
        {"soft_above_stiff.drives.yaml:26: joints/wam_j4/cable_soft_stiffness_N_m_per_rad: 2000 must not exceed "
-        "cable_stiffness_N_m_per_rad (1409.422678192"}},
+        "cable_stiffness_N_m_per_rad (476.2757176"}},
       {"slack_negative",
-       Edit(drives, "wam_j6:", "cable_slack_torque_N_m: 0.39311114700000005", "cable_slack_torque_N_m: -0.1"),
+       Edit(drives, "wam_j6:", "cable_slack_torque_N_m: 0,", "cable_slack_torque_N_m: -0.1,"),
        {"slack_negative.drives.yaml:28: joints/wam_j6/cable_slack_torque_N_m", ">= 0"}},
       {"seat_missing",
-       Edit(drives, "wam_j2:", " cable_seat_torque_N_m: -33.00043537,", ""),
+       Edit(drives, "wam_j2:", " cable_seat_torque_N_m: 0,", ""),
        {"seat_missing.drives.yaml:24: joints/wam_j2: key 'cable_seat_torque_N_m' is missing"}},
       {"unknown_key",
        Edit(drives, "\ncable_damping_ratio", "cable_damping_ratio", "cable_damping"),

@@ -60,9 +60,9 @@ TEST(WamParametersTest, BioTacContinuesTheDistalLinkWithThePadOnTheGraspSide) {
 }
 
 // The cable law (CableSpringTorque): soft (k_lo) about its seat, stiff (k_hi) away from it, its inverse, its slope
-// and its energy consistent with each other, on the default wrist (J6) and shoulder (J2) drives.
+// and its energy consistent with each other, on the soft-seat wrist (J6) and shoulder (J2) drives.
 TEST(WamParametersTest, CableLawIsSoftAboutItsSeatAndStiffAway) {
-  const WamConfig c = DefaultWamConfig();
+  const WamConfig c = WithSoftSeatCableDrives(DefaultWamConfig());
   for (int j : {1, 5}) {
     const CableLaw law = CableLawOf(c, j);
     const double d_s = CableStretchForTorque(law, law.seat);
@@ -97,6 +97,33 @@ TEST(WamParametersTest, CableLawIsSoftAboutItsSeatAndStiffAway) {
   bad = c;
   bad.cable_slack_torque[4] = -1.0;
   EXPECT_THROW(CheckCableLaws(bad, "test"), std::invalid_argument);
+}
+
+// The default drives are the linear springs k = kCableLinearScale tau_cont^2: the law gives k d exactly, its damping
+// slope is k, and WithSoftSeatCableDrives changes only the four cable fields.
+TEST(WamParametersTest, DefaultCableDrivesAreLinearAndSoftSeatIsAnOption) {
+  const WamConfig c = DefaultWamConfig();
+  const WamConfig soft = WithSoftSeatCableDrives(c);
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(c.cable_stiffness[j], 0.663115 * CableStiffnessRule(c.continuous_torque[j]));
+    EXPECT_EQ(c.cable_soft_stiffness[j], c.cable_stiffness[j]);
+    EXPECT_EQ(c.cable_slack_torque[j], 0.0);
+    EXPECT_EQ(c.cable_seat_torque[j], 0.0);
+    const CableLaw law = CableLawOf(c, j);
+    for (double d : {-0.03, -1e-4, 0.0, 2e-5, 0.01}) {
+      EXPECT_EQ(CableSpringTorque(law, d), c.cable_stiffness[j] * d);
+      EXPECT_EQ(CableTangentStiffness(law, d), c.cable_stiffness[j]);
+      EXPECT_EQ(CableStretchForTorque(law, c.cable_stiffness[j] * d), c.cable_stiffness[j] * d / c.cable_stiffness[j]);
+    }
+    EXPECT_EQ(soft.cable_stiffness[j], kCableScale * CableStiffnessRule(c.continuous_torque[j]));
+    EXPECT_EQ(soft.cable_soft_stiffness[j], kCableSoftRatio * soft.cable_stiffness[j]);
+    EXPECT_EQ(soft.cable_slack_torque[j], kCableSlackFraction * c.continuous_torque[j]);
+    EXPECT_EQ(soft.cable_seat_torque[j], kCableSeatTorque[j]);
+    EXPECT_LT(soft.cable_soft_stiffness[j], soft.cable_stiffness[j]);
+    EXPECT_EQ(soft.reflected_inertia[j], c.reflected_inertia[j]);
+    EXPECT_EQ(soft.kp[j], c.kp[j]);
+  }
+  EXPECT_EQ(soft.cable_damping_ratio, c.cable_damping_ratio);
 }
 
 }  // namespace
